@@ -1,0 +1,150 @@
+//! The brush parameter table.
+//!
+//! Every brush parameter is declared exactly once, in the [`brush_params!`] invocation
+//! below, with its name, unit, range, default and meaning (the libmypaint approach). The
+//! [`BrushParams`] struct, its `Default`, the TOML field names, range validation and the
+//! generated documentation all come from that one declaration. No brush model may keep
+//! a tunable in a private constant: if it changes the look, it belongs in this table.
+
+use serde::{Deserialize, Serialize};
+
+/// The static description of one brush parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// The TOML key.
+    pub name: &'static str,
+    /// Unit, for docs.
+    pub unit: &'static str,
+    /// Smallest allowed value (inclusive).
+    pub min: f32,
+    /// Largest allowed value (inclusive).
+    pub max: f32,
+    /// Value used when a preset omits the key.
+    pub default: f32,
+    /// What the parameter does.
+    pub doc: &'static str,
+}
+
+macro_rules! brush_params {
+    ($( $(#[doc = $doc:literal])+ $name:ident : $unit:literal, [$min:expr, $max:expr], $default:expr; )+) => {
+        /// All tunable brush parameters; see [`PARAMS`] for units and ranges.
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct BrushParams {
+            $( $(#[doc = $doc])+ pub $name: f32, )+
+        }
+
+        impl Default for BrushParams {
+            fn default() -> Self {
+                BrushParams { $( $name: $default, )+ }
+            }
+        }
+
+        /// The parameter table: one row per field of [`BrushParams`], in declaration order.
+        pub const PARAMS: &[ParamSpec] = &[
+            $( ParamSpec {
+                name: stringify!($name),
+                unit: $unit,
+                min: $min,
+                max: $max,
+                default: $default,
+                doc: concat!($($doc),+),
+            }, )+
+        ];
+
+        impl BrushParams {
+            /// `(name, value)` for every parameter, in table order.
+            pub fn values(&self) -> Vec<(&'static str, f32)> {
+                vec![ $( (stringify!($name), self.$name), )+ ]
+            }
+        }
+    };
+}
+
+brush_params! {
+    /// Multiplies the stroke's projected width.
+    width_scale: "factor", [0.05, 10.0], 1.0;
+    /// Peak opacity of the paint film a full-pressure pass lays down.
+    opacity: "fraction", [0.0, 1.0], 0.9;
+    /// Edge hardness: 0 is a soft, feathered edge, 1 a crisp one.
+    hardness: "fraction", [0.0, 1.0], 0.6;
+    /// Share of the stroke length over which pressure tapers in at the start and out at the end.
+    taper: "fraction of length", [0.0, 0.5], 0.15;
+    /// Paint volume laid by a full-coverage pass, in height units (1 is a thick ridge).
+    thickness: "height units", [0.0, 4.0], 0.3;
+    /// Number of bristles across the brush (bristle model).
+    bristles: "count", [1.0, 256.0], 24.0;
+    /// Bristle radius as a fraction of the spacing between neighbouring bristles.
+    bristle_radius: "fraction of spacing", [0.1, 4.0], 1.1;
+    /// Mean paint load per bristle at the start of a stroke.
+    load: "fraction", [0.0, 1.0], 0.8;
+    /// Standard deviation of the per-bristle load (striations).
+    load_jitter: "fraction", [0.0, 1.0], 0.2;
+    /// Paint a bristle loses per pixel of travel at full contact, as a share of a full load.
+    depletion: "1/px", [0.0, 1.0], 0.004;
+    /// How far the footprint spreads under pressure: width at pressure p is `1 - spread + spread * p` of the full width.
+    pressure_spread: "fraction", [0.0, 1.0], 0.5;
+    /// Bristle stiffness: 1 moves as a rigid stamp, 0 lags and splays freely through curves.
+    stiffness: "fraction", [0.0, 1.0], 0.6;
+    /// How strongly bristles fan out sideways at the stroke's start and in curves.
+    splay: "fraction of width", [0.0, 1.0], 0.15;
+    /// How much the canvas grain breaks up light, dry passes (0 ignores the grain).
+    grain_response: "fraction", [0.0, 1.0], 0.5;
+    /// Share of the wet paint under a bristle that it picks up and drags (smear).
+    pickup: "fraction", [0.0, 1.0], 0.2;
+    /// Wetness of freshly laid paint.
+    wetness: "fraction", [0.0, 1.0], 0.8;
+    /// Extra paint piled where the brush lifts, as a share of `thickness` (Painter's plow).
+    plow: "fraction", [0.0, 2.0], 0.3;
+    /// Depth of the grooves the bristles comb into the paint, as a share of `thickness`.
+    ridges: "fraction", [0.0, 1.0], 0.4;
+}
+
+impl BrushParams {
+    /// Checks every value against its row of [`PARAMS`]; the error names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        for ((name, v), spec) in self.values().into_iter().zip(PARAMS) {
+            debug_assert_eq!(name, spec.name);
+            if !v.is_finite() {
+                return Err(format!(
+                    "parameter `{name}` is {v}, expected a finite number"
+                ));
+            }
+            if v < spec.min || v > spec.max {
+                return Err(format!(
+                    "parameter `{name}` = {v} is out of range [{}, {}] ({})",
+                    spec.min, spec.max, spec.unit
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_in_range() {
+        BrushParams::default().validate().unwrap();
+        for spec in PARAMS {
+            assert!(
+                spec.min <= spec.default && spec.default <= spec.max,
+                "{}",
+                spec.name
+            );
+            assert!(!spec.doc.is_empty());
+        }
+    }
+
+    #[test]
+    fn out_of_range_names_the_key() {
+        let p = BrushParams {
+            opacity: 1.5,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert!(e.contains("`opacity`") && e.contains("[0, 1]"), "{e}");
+    }
+}

@@ -1,0 +1,1 @@
+//! Corel Painter script export and replay (under construction).

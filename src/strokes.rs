@@ -1,0 +1,86 @@
+//! The projected stroke stream.
+//!
+//! A [`Stroke`] is what every paint back end consumes: the raster compositor, the
+//! Painter-script writer and the preview all read the same `Vec<Stroke>`, already in
+//! painting order (far to near). A stroke is pure 2D data in canvas pixels, plus the
+//! depth it came from and a stable identity. It knows nothing about meshes or cameras,
+//! and nothing here paints: that is the brush's job.
+//!
+//! Coordinates are canvas pixels with the origin at the top-left corner and y pointing
+//! down, pixel centres at half-integers (the pixel `(0, 0)` covers `[0,1)×[0,1)`).
+
+use glam::Vec2;
+
+/// A stable stroke identity: the object index in the high 32 bits, the particle index
+/// within the object in the low 32 bits. It never depends on scheduling.
+pub type StrokeId = u64;
+
+/// Builds the [`StrokeId`] of particle `particle` of object `object`.
+pub fn stroke_id(object: u32, particle: u32) -> StrokeId {
+    ((object as u64) << 32) | particle as u64
+}
+
+/// One point of a stroke's path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrokePoint {
+    /// Position in canvas pixels (origin top-left, y down).
+    pub pos: Vec2,
+    /// Brush pressure, 0 (barely touching) to 1 (full pressure).
+    pub pressure: f32,
+    /// Sideways tilt of the brush, -1 (full tilt to the stroke's left) to 1 (right).
+    /// 0 is upright.
+    pub tilt: f32,
+}
+
+/// A projected brush stroke, ready to paint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stroke {
+    /// Stable identity (see [`stroke_id`]); also breaks depth ties.
+    pub id: StrokeId,
+    /// The path, at least one point. Consecutive points may coincide.
+    pub points: Vec<StrokePoint>,
+    /// Full brush width at pressure 1, in canvas pixels.
+    pub width: f32,
+    /// Paint colour as linear-light RGB reflectance in `[0, 1]`, after per-particle lighting.
+    pub color: [f32; 3],
+    /// Opacity multiplier in `[0, 1]`, used to fade strokes in and out.
+    pub opacity: f32,
+    /// Camera-space depth of the stroke's anchor point, in scene units (larger is farther).
+    pub depth: f32,
+    /// Index of the brush preset in the frame's brush table.
+    pub brush: usize,
+    /// Seed for the brush's own random variation (bristle loads and so on).
+    pub seed: u64,
+}
+
+impl Stroke {
+    /// Total path length in pixels.
+    pub fn length(&self) -> f32 {
+        self.points
+            .windows(2)
+            .map(|w| w[0].pos.distance(w[1].pos))
+            .sum()
+    }
+
+    /// Conservative pixel bounds `(x0, y0, x1, y1)` (inclusive-exclusive) of everything the
+    /// stroke may touch, given a footprint radius of `reach` pixels around the path.
+    pub fn bounds(&self, reach: f32) -> (i32, i32, i32, i32) {
+        let mut lo = Vec2::splat(f32::INFINITY);
+        let mut hi = Vec2::splat(f32::NEG_INFINITY);
+        for p in &self.points {
+            lo = lo.min(p.pos);
+            hi = hi.max(p.pos);
+        }
+        (
+            (lo.x - reach).floor() as i32,
+            (lo.y - reach).floor() as i32,
+            (hi.x + reach).ceil() as i32 + 1,
+            (hi.y + reach).ceil() as i32 + 1,
+        )
+    }
+}
+
+/// Sorts strokes into painting order: far to near, ties broken by id.
+pub fn sort_far_to_near(strokes: &mut [Stroke]) {
+    strokes.sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.id.cmp(&b.id)));
+}
