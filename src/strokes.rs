@@ -84,3 +84,23 @@ impl Stroke {
 pub fn sort_far_to_near(strokes: &mut [Stroke]) {
     strokes.sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.id.cmp(&b.id)));
 }
+
+/// One frame's strokes with everything a paint back end needs to paint them. This is the
+/// stream the raster compositor and the Painter-script writer both consume.
+#[derive(Clone, Debug)]
+pub struct StrokeStream {
+    /// Frame number.
+    pub frame: i64,
+    /// Canvas width in pixels.
+    pub width: u32,
+    /// Canvas height in pixels.
+    pub height: u32,
+    /// The scene's global seed.
+    pub seed: u64,
+    /// The canvas ground and grain.
+    pub canvas: crate::canvas::CanvasConfig,
+    /// Brush table; [`Stroke::brush`] indexes into it.
+    pub brushes: Vec<crate::brush::BrushPreset>,
+    /// Strokes in painting order (far to near).
+    pub strokes: Vec<Stroke>,
+}
