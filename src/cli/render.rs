@@ -1,30 +1,169 @@
-//! `impasto demo` and `impasto render` (under construction).
+//! `impasto demo` and `impasto render`.
 
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::anyhow;
 use clap::Args;
 
-use super::CmdResult;
+use super::{CmdResult, Failure};
+use crate::frames::{expand_pattern, parse_frame_spec};
+use crate::output::{write_frame, OutputOptions};
+use crate::render::{FrameStats, RenderOptions, Renderer};
+use crate::scene::Scene;
 
 /// Arguments of `impasto demo`.
 #[derive(Debug, Args)]
 pub struct DemoArgs {
-    /// Output folder.
+    /// Folder to write the demo scene, its generated meshes and its frames into.
+    #[arg(long, default_value = "demo")]
+    pub out: PathBuf,
+    /// Frames to render (e.g. `1-12`, `1-3,5`). Default: all 12 frames of the demo.
     #[arg(long)]
-    pub out: std::path::PathBuf,
+    pub frames: Option<String>,
+    /// Canvas width in pixels.
+    #[arg(long, default_value_t = 960)]
+    pub width: u32,
+    /// Canvas height in pixels.
+    #[arg(long, default_value_t = 540)]
+    pub height: u32,
+    /// Only write the scene, do not render it.
+    #[arg(long)]
+    pub no_render: bool,
+    /// Worker threads (default: all cores). Output does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of `impasto render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The scene file.
-    pub scene: std::path::PathBuf,
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    /// Frames to render: `1-48`, `12`, or a list with steps such as `1-3,5,7-20:2`.
+    /// Default: the scene's `[frames]` range.
+    #[arg(long)]
+    pub frames: Option<String>,
+    /// Output path pattern; `####` or `{frame:04}` is the zero-padded frame number.
+    /// Default: the scene's `output`, relative to the scene file.
+    #[arg(long, short)]
+    pub out: Option<String>,
+    /// Worker threads (default: all cores). Output does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Paint every stroke with this brush model instead of its preset's (e.g. `stamp`).
+    #[arg(long)]
+    pub brush_model: Option<String>,
+    /// Write per-frame statistics (stroke counts, seconds per stage) to this JSON file.
+    #[arg(long)]
+    pub stats: Option<PathBuf>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs `demo`.
-pub fn run_demo(_a: DemoArgs) -> CmdResult {
-    Ok(())
+pub fn run_demo(a: DemoArgs) -> CmdResult {
+    let opts = crate::demo::DemoOptions {
+        width: a.width,
+        height: a.height,
+        ..Default::default()
+    };
+    let scene = crate::demo::write_demo(&a.out, &opts).map_err(Failure::runtime)?;
+    if !a.quiet {
+        eprintln!("wrote demo scene {}", scene.display());
+    }
+    if a.no_render {
+        return Ok(());
+    }
+    run_render(RenderArgs {
+        scene,
+        frames: a.frames,
+        out: None,
+        threads: a.threads,
+        brush_model: None,
+        stats: None,
+        quiet: a.quiet,
+    })
 }
 
 /// Runs `render`.
-pub fn run_render(_a: RenderArgs) -> CmdResult {
+pub fn run_render(a: RenderArgs) -> CmdResult {
+    configure_threads(a.threads)?;
+    let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+    let frames: Vec<i64> = match &a.frames {
+        Some(s) => parse_frame_spec(s).map_err(|e| Failure::input(anyhow!(e)))?,
+        None => scene.frame_range().collect(),
+    };
+    let pattern = match &a.out {
+        Some(p) => p.clone(),
+        None => scene.resolve(&scene.file.output).display().to_string(),
+    };
+    if frames.len() > 1 && !crate::frames::has_frame_field(&pattern) {
+        return Err(Failure::input(anyhow!(
+            "output `{pattern}` has no frame field (`####` or `{{frame:04}}`) but {} frames are requested",
+            frames.len()
+        )));
+    }
+    let shade = scene.file.impasto.clone();
+    let renderer = Renderer::new(scene).map_err(Failure::input)?;
+    let opts = RenderOptions {
+        brush_model: a.brush_model.clone(),
+    };
+    let mut all_stats: Vec<FrameStats> = Vec::new();
+    for &frame in &frames {
+        let t = Instant::now();
+        let path = PathBuf::from(expand_pattern(&pattern, frame));
+        let (canvas, _stream, stats) = renderer
+            .render(frame, &opts)
+            .map_err(|e| Failure::runtime(anyhow!("frame {frame}: {e}")))?;
+        ensure_parent(&path)?;
+        write_frame(&canvas, &shade, &path, &OutputOptions::default())
+            .map_err(|e| Failure::runtime(anyhow!("frame {frame}: {e}")))?;
+        if !a.quiet {
+            eprintln!(
+                "frame {frame}: {} strokes ({} culled: {} view, {} back-facing, {} hidden) in {:.2} s -> {}",
+                stats.painted,
+                stats.generated - stats.painted,
+                stats.culled_view,
+                stats.culled_backface,
+                stats.culled_hidden,
+                t.elapsed().as_secs_f64(),
+                path.display()
+            );
+        }
+        all_stats.push(stats);
+    }
+    if let Some(p) = &a.stats {
+        let json = serde_json::to_string_pretty(&all_stats).map_err(Failure::runtime)?;
+        std::fs::write(p, json).map_err(|e| Failure::runtime(anyhow!("{}: {e}", p.display())))?;
+    }
+    Ok(())
+}
+
+/// Sets the global rayon pool size (once per process).
+pub fn configure_threads(threads: Option<usize>) -> CmdResult {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(Failure::input(anyhow!("--threads must be at least 1")));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(Failure::runtime)?;
+    }
+    Ok(())
+}
+
+/// Creates `path`'s parent folder.
+pub fn ensure_parent(path: &Path) -> CmdResult {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Failure::runtime(anyhow!("{}: cannot create folder: {e}", dir.display()))
+        })?;
+    }
     Ok(())
 }

@@ -1,0 +1,283 @@
+//! Reading one OBJ file into a [`Mesh`], with diagnostics that name the line at fault.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+use super::{Material, Mesh, Texture};
+use crate::color::srgb_to_linear;
+
+/// Errors from loading meshes.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The file is missing or unreadable.
+    #[error("{path}: cannot read mesh: {source}")]
+    Io {
+        /// The mesh file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file is not a valid OBJ, or holds values impasto cannot use.
+    #[error("{0}")]
+    Invalid(String),
+    /// A sequence changed its topology between frames.
+    #[error("{0}")]
+    Topology(String),
+}
+
+/// Loads an OBJ. With `with_materials`, its MTL files and `map_Kd` textures are read too
+/// (textures through `cache`, so a texture shared by many frames decodes once).
+pub fn load_obj(
+    path: &Path,
+    with_materials: bool,
+    cache: &mut HashMap<PathBuf, Arc<Texture>>,
+) -> Result<Mesh, MeshError> {
+    let text = std::fs::read(path).map_err(|source| MeshError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let invalid = |msg: String| MeshError::Invalid(format!("{}: {msg}", path.display()));
+    let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let loaded = tobj::load_obj_buf(&mut text.as_slice(), &opts, |p| {
+        if with_materials {
+            tobj::load_mtl(dir.join(p))
+        } else {
+            Ok((Vec::new(), Default::default()))
+        }
+    });
+    let (models, materials) = match loaded {
+        Ok(x) => x,
+        Err(e) => {
+            return Err(invalid(match diagnose(&text) {
+                Some((line, what)) => format!("line {line}: {what}"),
+                None => format!("not a valid OBJ file ({e})"),
+            }))
+        }
+    };
+    let mtls = if with_materials {
+        materials.map_err(|e| invalid(format!("cannot read its material library (mtllib): {e}")))?
+    } else {
+        Vec::new()
+    };
+
+    let mut mesh = Mesh {
+        source: path.to_path_buf(),
+        positions: Vec::new(),
+        normals: Vec::new(),
+        uvs: Some(Vec::new()),
+        triangles: Vec::new(),
+        tri_material: Vec::new(),
+        materials: Vec::new(),
+    };
+    let mut all_normals = true;
+    for m in &models {
+        let mm = &m.mesh;
+        let base = mesh.positions.len() as u32;
+        let n = mm.positions.len() / 3;
+        mesh.positions.extend(
+            mm.positions
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2])),
+        );
+        if mm.normals.len() == mm.positions.len() {
+            mesh.normals.extend(
+                mm.normals
+                    .chunks_exact(3)
+                    .map(|c| Vec3::new(c[0], c[1], c[2])),
+            );
+        } else {
+            all_normals = false;
+        }
+        match (&mut mesh.uvs, mm.texcoords.len() == 2 * n) {
+            (Some(uvs), true) => {
+                uvs.extend(mm.texcoords.chunks_exact(2).map(|c| Vec2::new(c[0], c[1])))
+            }
+            _ => mesh.uvs = None,
+        }
+        let mat = mm.material_id.unwrap_or(usize::MAX).min(u32::MAX as usize) as u32;
+        for t in mm.indices.chunks_exact(3) {
+            let tri = [t[0] + base, t[1] + base, t[2] + base];
+            if tri.iter().any(|&i| i as usize >= mesh.positions.len()) {
+                return Err(invalid(format!(
+                    "face index {:?} is out of range (only {} vertices)",
+                    tri,
+                    mesh.positions.len()
+                )));
+            }
+            mesh.triangles.push(tri);
+            mesh.tri_material.push(mat);
+        }
+    }
+    if mesh.triangles.is_empty() {
+        return Err(invalid("contains no faces".into()));
+    }
+    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
+        let at = diagnose(&text).map_or(String::new(), |(l, _)| format!("line {l}: "));
+        return Err(invalid(format!(
+            "{at}vertex {} has a non-finite position {:?}",
+            i + 1,
+            mesh.positions[i]
+        )));
+    }
+    if all_normals
+        && mesh
+            .normals
+            .iter()
+            .all(|n| n.is_finite() && n.length_squared() > 1e-12)
+    {
+        for n in &mut mesh.normals {
+            *n = n.normalize();
+        }
+    } else {
+        mesh.compute_normals();
+    }
+    if mesh
+        .uvs
+        .as_ref()
+        .is_some_and(|u| u.is_empty() || u.iter().any(|v| !v.is_finite()))
+    {
+        mesh.uvs = None;
+    }
+
+    for m in mtls {
+        let texture = match &m.diffuse_texture {
+            Some(name) if !name.trim().is_empty() => {
+                let tpath = dir.join(name.trim());
+                if let Some(t) = cache.get(&tpath) {
+                    Some(t.clone())
+                } else {
+                    let t = Arc::new(
+                        Texture::load(&tpath)
+                            .map_err(|e| invalid(format!("material `{}`: {e}", m.name)))?,
+                    );
+                    cache.insert(tpath, t.clone());
+                    Some(t)
+                }
+            }
+            _ => None,
+        };
+        let kd = m
+            .diffuse
+            .unwrap_or([0.8; 3])
+            .map(|c| srgb_to_linear(c.clamp(0.0, 1.0)));
+        mesh.materials.push(Material {
+            name: m.name.clone(),
+            kd,
+            texture,
+        });
+    }
+    Ok(mesh)
+}
+
+/// Finds the first line that makes an OBJ invalid: an unparsable or non-finite number,
+/// or a face index outside the vertices defined so far. Returns `(line, problem)`.
+fn diagnose(text: &[u8]) -> Option<(usize, String)> {
+    let text = String::from_utf8_lossy(text);
+    let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
+    for (i, line) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let mut it = line.split_whitespace();
+        let Some(tag) = it.next() else { continue };
+        let rest: Vec<&str> = it.collect();
+        let floats = |want: usize, what: &str| -> Option<String> {
+            if rest.len() < want {
+                return Some(format!(
+                    "`{tag}` needs {want} numbers, found {}",
+                    rest.len()
+                ));
+            }
+            for (k, tok) in rest.iter().enumerate().take(want) {
+                match tok.parse::<f32>() {
+                    Ok(v) if v.is_finite() => {}
+                    Ok(v) => {
+                        return Some(format!(
+                            "{what} component {} is {v}, expected a finite number",
+                            k + 1
+                        ))
+                    }
+                    Err(_) => {
+                        return Some(format!(
+                            "{what} component {} `{tok}` is not a number",
+                            k + 1
+                        ))
+                    }
+                }
+            }
+            None
+        };
+        match tag {
+            "v" => {
+                if let Some(e) = floats(3, "vertex position") {
+                    return Some((line_no, e));
+                }
+                nv += 1;
+            }
+            "vt" => {
+                if let Some(e) = floats(1, "texture coordinate") {
+                    return Some((line_no, e));
+                }
+                nt += 1;
+            }
+            "vn" => {
+                if let Some(e) = floats(3, "normal") {
+                    return Some((line_no, e));
+                }
+                nn += 1;
+            }
+            "f" => {
+                if rest.len() < 3 {
+                    return Some((
+                        line_no,
+                        format!("face has {} vertices, expected at least 3", rest.len()),
+                    ));
+                }
+                for tok in &rest {
+                    for (k, (part, count, what)) in tok
+                        .split('/')
+                        .zip([(nv, "vertex"), (nt, "texture coordinate"), (nn, "normal")])
+                        .map(|(p, (c, w))| (p, c, w))
+                        .enumerate()
+                    {
+                        if part.is_empty() && k > 0 {
+                            continue;
+                        }
+                        let Ok(idx) = part.parse::<i64>() else {
+                            return Some((
+                                line_no,
+                                format!("face index `{part}` in `{tok}` is not an integer"),
+                            ));
+                        };
+                        let resolved = if idx < 0 { count + idx + 1 } else { idx };
+                        if idx == 0 || resolved < 1 || resolved > count {
+                            return Some((line_no, format!("face refers to {what} {idx}, but only {count} are defined so far")));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn diagnoses_lines() {
+        assert_eq!(diagnose(b"v 0 0 0\nv 1 0 0\nv nan 1 0\n").unwrap().0, 3);
+        let (l, m) = diagnose(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").unwrap();
+        assert_eq!(l, 4);
+        assert!(m.contains("vertex 4") && m.contains("only 3"), "{m}");
+        assert!(diagnose(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -1\n").is_none());
+    }
+}

@@ -1,0 +1,64 @@
+//! Diffuse textures, decoded once to linear RGB and sampled bilinearly.
+
+use std::path::Path;
+
+use glam::Vec2;
+
+use crate::color::srgb_to_linear;
+
+/// A decoded texture in linear RGB.
+#[derive(Clone, Debug)]
+pub struct Texture {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    texels: Vec<[f32; 3]>,
+}
+
+impl Texture {
+    /// Reads an image file (PNG, JPEG or TIFF, sRGB-encoded).
+    pub fn load(path: &Path) -> Result<Texture, String> {
+        let img = image::open(path)
+            .map_err(|e| format!("{}: cannot read texture: {e}", path.display()))?;
+        let rgb = img.to_rgb8();
+        let lut: Vec<f32> = (0..256).map(|c| srgb_to_linear(c as f32 / 255.0)).collect();
+        Ok(Texture {
+            width: rgb.width(),
+            height: rgb.height(),
+            texels: rgb.pixels().map(|p| p.0.map(|c| lut[c as usize])).collect(),
+        })
+    }
+
+    /// A texture from linear texels, row-major from the top row.
+    pub fn from_texels(width: u32, height: u32, texels: Vec<[f32; 3]>) -> Texture {
+        assert_eq!(texels.len(), (width * height) as usize);
+        Texture {
+            width,
+            height,
+            texels,
+        }
+    }
+
+    /// Bilinear sample at OBJ texture coordinates (`v` = 0 at the bottom), wrapping.
+    pub fn sample(&self, uv: Vec2) -> [f32; 3] {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let x = uv.x.rem_euclid(1.0) * w as f32 - 0.5;
+        let y = (1.0 - uv.y.rem_euclid(1.0)) * h as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let at = |xi: i64, yi: i64| self.texels[(yi.rem_euclid(h) * w + xi.rem_euclid(w)) as usize];
+        let (xi, yi) = (x0 as i64, y0 as i64);
+        let (a, b, c, d) = (
+            at(xi, yi),
+            at(xi + 1, yi),
+            at(xi, yi + 1),
+            at(xi + 1, yi + 1),
+        );
+        std::array::from_fn(|k| {
+            let top = a[k] + (b[k] - a[k]) * fx;
+            let bot = c[k] + (d[k] - c[k]) * fx;
+            top + (bot - top) * fy
+        })
+    }
+}

@@ -1,0 +1,427 @@
+//! `[[objects]]`: what is painted and with which strokes.
+
+use serde::{Deserialize, Serialize};
+
+use super::animation::{Interpolation, Keyed};
+use super::spec::{check_rgb, check_vec};
+
+/// A clamped Gaussian: samples are `mean + std · N(0, 1)`, clamped to `[min, max]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Distribution {
+    /// Mean.
+    pub mean: f32,
+    /// Standard deviation, ≥ 0. Default 0.
+    #[serde(default)]
+    pub std: f32,
+    /// Lower clamp. Default: unbounded below (but see each attribute's own limits).
+    #[serde(default = "neg_inf")]
+    pub min: f32,
+    /// Upper clamp. Default: unbounded above.
+    #[serde(default = "pos_inf")]
+    pub max: f32,
+}
+
+fn neg_inf() -> f32 {
+    f32::NEG_INFINITY
+}
+fn pos_inf() -> f32 {
+    f32::INFINITY
+}
+
+impl Distribution {
+    /// A fixed value.
+    pub fn constant(v: f32) -> Distribution {
+        Distribution {
+            mean: v,
+            std: 0.0,
+            min: f32::NEG_INFINITY,
+            max: f32::INFINITY,
+        }
+    }
+
+    /// `mean ± std`, clamped to `[min, max]`.
+    pub fn new(mean: f32, std: f32, min: f32, max: f32) -> Distribution {
+        Distribution {
+            mean,
+            std,
+            min,
+            max,
+        }
+    }
+
+    /// Clamps `v` to the range.
+    pub fn clamp(&self, v: f32) -> f32 {
+        v.max(self.min).min(self.max)
+    }
+
+    pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        if !self.mean.is_finite() {
+            errs.push(format!("{key}.mean: {} must be finite", self.mean));
+        }
+        if !(self.std >= 0.0 && self.std.is_finite()) {
+            errs.push(format!(
+                "{key}.std: {} must be a finite number ≥ 0",
+                self.std
+            ));
+        }
+        if self.min.is_nan() || self.max.is_nan() {
+            errs.push(format!("{key}: min/max must not be NaN"));
+        } else if self.min > self.max {
+            errs.push(format!("{key}: min {} > max {}", self.min, self.max));
+        }
+    }
+}
+
+/// A clamped Gaussian over an sRGB 0–255 colour, per channel.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RgbDistribution {
+    /// Mean colour, sRGB 0–255. With `color_source = "texture"` this is ignored and the
+    /// texture colour is the mean.
+    #[serde(default = "grey")]
+    pub mean: [f32; 3],
+    /// Standard deviation per channel, 0–255 units. Default 0.
+    #[serde(default)]
+    pub std: [f32; 3],
+    /// Lower clamp per channel. Default `[0, 0, 0]`.
+    #[serde(default)]
+    pub min: [f32; 3],
+    /// Upper clamp per channel. Default `[255, 255, 255]`.
+    #[serde(default = "white")]
+    pub max: [f32; 3],
+}
+
+fn grey() -> [f32; 3] {
+    [128.0; 3]
+}
+fn white() -> [f32; 3] {
+    [255.0; 3]
+}
+
+impl Default for RgbDistribution {
+    fn default() -> Self {
+        RgbDistribution {
+            mean: grey(),
+            std: [0.0; 3],
+            min: [0.0; 3],
+            max: white(),
+        }
+    }
+}
+
+impl RgbDistribution {
+    pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        check_rgb(&format!("{key}.mean"), self.mean, errs);
+        check_rgb(&format!("{key}.min"), self.min, errs);
+        check_rgb(&format!("{key}.max"), self.max, errs);
+        if self.std.iter().any(|s| !(*s >= 0.0 && s.is_finite())) {
+            errs.push(format!(
+                "{key}.std: {:?} must be finite numbers ≥ 0",
+                self.std
+            ));
+        }
+        for c in 0..3 {
+            if self.min[c] > self.max[c] {
+                errs.push(format!(
+                    "{key}: min {:?} > max {:?} in channel {c}",
+                    self.min, self.max
+                ));
+                break;
+            }
+        }
+    }
+}
+
+/// Where a particle's base colour comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ColorSource {
+    /// `color.mean` for every particle (plus `color.std` jitter).
+    #[default]
+    Constant,
+    /// The MTL `map_Kd` texture at the particle's UV (plus `color.std` jitter).
+    Texture,
+}
+
+/// The goal stroke direction.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrientationSpec {
+    /// Goal direction O in object space; strokes follow its projection onto the surface.
+    /// Default `[0, 1, 0]`.
+    #[serde(default = "y_up")]
+    pub goal: [f32; 3],
+    /// Standard deviation of the angular jitter within the tangent plane, degrees ≥ 0. Default 15.
+    #[serde(default = "default_jitter")]
+    pub jitter: f32,
+    /// Largest jitter, degrees (a clamp on `|jitter sample|`), 0–180. Default 45.
+    #[serde(default = "default_max_jitter")]
+    pub max_jitter: f32,
+}
+
+fn y_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_jitter() -> f32 {
+    15.0
+}
+fn default_max_jitter() -> f32 {
+    45.0
+}
+
+impl Default for OrientationSpec {
+    fn default() -> Self {
+        OrientationSpec {
+            goal: y_up(),
+            jitter: default_jitter(),
+            max_jitter: default_max_jitter(),
+        }
+    }
+}
+
+/// One key of a rigid transform.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransformKey {
+    /// Frame of the key.
+    pub frame: f32,
+    /// Translation, scene units. Default zero.
+    #[serde(default)]
+    pub translate: [f32; 3],
+    /// Rotation as XYZ Euler angles, degrees (applied X, then Y, then Z). Default zero.
+    #[serde(default)]
+    pub rotate: [f32; 3],
+    /// Uniform scale, > 0. Default 1.
+    #[serde(default = "one")]
+    pub scale: f32,
+}
+
+fn one() -> f32 {
+    1.0
+}
+
+/// `[objects.transform]`: an animated rigid transform (plus uniform scale), applied to the
+/// mesh after loading.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransformSpec {
+    /// Keys; without keys the transform is the identity (plus any spin).
+    #[serde(default)]
+    pub keys: Vec<TransformKey>,
+    /// Interpolation between keys. Default `linear`.
+    #[serde(default = "linear")]
+    pub interpolation: Interpolation,
+    /// Turntable spin about +Y through the object's origin, degrees per frame, applied
+    /// before the keyed transform. Default 0.
+    #[serde(default)]
+    pub spin: f32,
+}
+
+fn linear() -> Interpolation {
+    Interpolation::Linear
+}
+
+impl TransformSpec {
+    /// The object-to-scene matrix at `frame`.
+    pub fn matrix(&self, frame: f32) -> glam::Mat4 {
+        let it = self.interpolation;
+        let k = |f: &dyn Fn(&TransformKey) -> [f32; 3]| {
+            Keyed::new(
+                self.keys.iter().map(|x| (x.frame, f(x))).collect(),
+                [0.0; 3],
+                it,
+            )
+        };
+        let t = k(&|x| x.translate).at(frame);
+        let r = k(&|x| x.rotate).at(frame);
+        let s = Keyed::new(
+            self.keys.iter().map(|x| (x.frame, x.scale)).collect(),
+            1.0,
+            it,
+        )
+        .at(frame);
+        let rot = glam::Quat::from_euler(
+            glam::EulerRot::ZYX,
+            r[2].to_radians(),
+            r[1].to_radians(),
+            r[0].to_radians(),
+        );
+        let spin = glam::Quat::from_rotation_y((self.spin * frame).to_radians());
+        glam::Mat4::from_scale_rotation_translation(glam::Vec3::splat(s), rot, t.into())
+            * glam::Mat4::from_quat(spin)
+    }
+}
+
+/// One `[[objects]]` entry.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Unique object name; seeds the object's particles, so renaming reseeds them. Required.
+    pub name: String,
+    /// A static OBJ file, relative to the scene. One of `mesh` or `sequence` is required.
+    #[serde(default)]
+    pub mesh: Option<String>,
+    /// A per-frame OBJ pattern such as `walk/cesium_man_{frame:03}.obj` (or `####`).
+    #[serde(default)]
+    pub sequence: Option<String>,
+    /// Added to the scene frame to get the sequence's file number. Default 0.
+    #[serde(default)]
+    pub frame_offset: i64,
+    /// Frame whose mesh the particles are scattered on. Default: `frames.start`.
+    #[serde(default)]
+    pub init_frame: Option<i64>,
+    /// Brush preset name. Default `round-oil`.
+    #[serde(default = "default_brush")]
+    pub brush: String,
+    /// Strokes per unit of surface area (scene units², at the init frame), ≥ 0. Required.
+    pub density: f32,
+    /// Multiplier on `density`, ≥ 0. Default 1.
+    #[serde(default = "one")]
+    pub density_scale: f32,
+    /// Stroke width, scene units. Clamped to > 0.
+    pub width: Distribution,
+    /// Stroke length, scene units. Clamped to ≥ 0.
+    pub length: Distribution,
+    /// Stroke base colour.
+    #[serde(default)]
+    pub color: RgbDistribution,
+    /// Where the base colour comes from: `constant` or `texture`. Default `constant`.
+    #[serde(default)]
+    pub color_source: ColorSource,
+    /// Goal orientation and jitter.
+    #[serde(default)]
+    pub orientation: OrientationSpec,
+    /// Brush pressure, 0–1. Default mean 0.8, std 0.1, clamped to [0.05, 1].
+    #[serde(default = "default_pressure")]
+    pub pressure: Distribution,
+    /// Stroke bend: total turning of the stroke in the tangent plane, degrees. Default 0 ± 10.
+    #[serde(default = "default_bend")]
+    pub bend: Distribution,
+    /// Diffuse reflectance multiplier of per-particle lighting, 0–4. Default 1.
+    #[serde(default = "one")]
+    pub diffuse: f32,
+    /// Specular strength of per-particle lighting (Blinn–Phong), 0–4. Default 0.15.
+    #[serde(default = "default_specular")]
+    pub specular: f32,
+    /// Blinn–Phong exponent, 1–10000. Default 24.
+    #[serde(default = "default_shininess")]
+    pub shininess: f32,
+    /// Animated rigid transform. Default identity.
+    #[serde(default)]
+    pub transform: Option<TransformSpec>,
+}
+
+fn default_brush() -> String {
+    "round-oil".into()
+}
+fn default_pressure() -> Distribution {
+    Distribution::new(0.8, 0.1, 0.05, 1.0)
+}
+fn default_bend() -> Distribution {
+    Distribution::new(0.0, 10.0, -90.0, 90.0)
+}
+fn default_specular() -> f32 {
+    0.15
+}
+fn default_shininess() -> f32 {
+    24.0
+}
+
+impl ObjectSpec {
+    /// The init frame, given the scene's first frame.
+    pub fn init_frame(&self, scene_start: i64) -> i64 {
+        self.init_frame.unwrap_or(scene_start)
+    }
+
+    /// The object-to-scene matrix at `frame`.
+    pub fn matrix(&self, frame: i64) -> glam::Mat4 {
+        self.transform
+            .as_ref()
+            .map_or(glam::Mat4::IDENTITY, |t| t.matrix(frame as f32))
+    }
+
+    pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        if self.name.trim().is_empty() {
+            errs.push(format!("{key}.name: must not be empty"));
+        }
+        match (&self.mesh, &self.sequence) {
+            (None, None) => errs.push(format!(
+                "{key}: needs `mesh` (a static OBJ) or `sequence` (a per-frame pattern)"
+            )),
+            (Some(_), Some(_)) => errs.push(format!("{key}: give `mesh` or `sequence`, not both")),
+            (None, Some(p)) if !crate::frames::has_frame_field(p) => errs.push(format!(
+                "{key}.sequence: `{p}` has no frame field (`####` or `{{frame:03}}`)"
+            )),
+            _ => {}
+        }
+        if !(self.density >= 0.0 && self.density.is_finite()) {
+            errs.push(format!(
+                "{key}.density: {} must be a finite number ≥ 0",
+                self.density
+            ));
+        }
+        if !(self.density_scale >= 0.0 && self.density_scale.is_finite()) {
+            errs.push(format!(
+                "{key}.density_scale: {} must be a finite number ≥ 0",
+                self.density_scale
+            ));
+        }
+        self.width.validate(&format!("{key}.width"), errs);
+        self.length.validate(&format!("{key}.length"), errs);
+        self.pressure.validate(&format!("{key}.pressure"), errs);
+        self.bend.validate(&format!("{key}.bend"), errs);
+        self.color.validate(&format!("{key}.color"), errs);
+        check_vec(
+            &format!("{key}.orientation.goal"),
+            self.orientation.goal,
+            errs,
+        );
+        let o = &self.orientation;
+        if !(o.jitter >= 0.0 && o.jitter.is_finite()) {
+            errs.push(format!(
+                "{key}.orientation.jitter: {} must be a finite number ≥ 0",
+                o.jitter
+            ));
+        }
+        if !(0.0..=180.0).contains(&o.max_jitter) {
+            errs.push(format!(
+                "{key}.orientation.max_jitter: {} must be in 0–180",
+                o.max_jitter
+            ));
+        }
+        for (n, v, lo, hi) in [
+            ("diffuse", self.diffuse, 0.0, 4.0),
+            ("specular", self.specular, 0.0, 4.0),
+            ("shininess", self.shininess, 1.0, 10000.0),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                errs.push(format!("{key}.{n}: {v} is outside {lo}–{hi}"));
+            }
+        }
+        if let Some(t) = &self.transform {
+            if t.keys.windows(2).any(|w| w[1].frame <= w[0].frame) {
+                errs.push(format!(
+                    "{key}.transform.keys: key frames must strictly increase"
+                ));
+            }
+            for (i, k) in t.keys.iter().enumerate() {
+                check_vec(
+                    &format!("{key}.transform.keys[{i}].translate"),
+                    k.translate,
+                    errs,
+                );
+                check_vec(&format!("{key}.transform.keys[{i}].rotate"), k.rotate, errs);
+                if !(k.scale > 0.0 && k.scale.is_finite()) {
+                    errs.push(format!(
+                        "{key}.transform.keys[{i}].scale: {} must be > 0",
+                        k.scale
+                    ));
+                }
+            }
+            if !t.spin.is_finite() {
+                errs.push(format!("{key}.transform.spin: must be finite"));
+            }
+        }
+    }
+}

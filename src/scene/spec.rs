@@ -1,0 +1,427 @@
+//! The scene file's top-level tables, as serde structs.
+//!
+//! Every struct denies unknown fields and documents each key's unit and default; the
+//! scene reference in `docs/scene.md` is generated from these doc comments' source
+//! (see `scene::reference`).
+
+use serde::{Deserialize, Serialize};
+
+use super::animation::{Interpolation, Keyed};
+use super::object::ObjectSpec;
+
+/// Largest accepted canvas side, in pixels.
+pub const MAX_CANVAS_SIDE: u32 = 16384;
+/// Largest accepted canvas area, in pixels (a 16K × 8K canvas, about 2 GiB of paint state).
+pub const MAX_CANVAS_PIXELS: u64 = 1 << 27;
+
+/// The whole scene file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Global random seed. Default 1.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Output path pattern, relative to the scene file; `####` or `{frame:04}` is the
+    /// zero-padded frame number. Default `out/frame.####.png`.
+    #[serde(default = "default_output")]
+    pub output: String,
+    /// Extra folders of brush preset files, relative to the scene file. Default none.
+    #[serde(default)]
+    pub brush_dirs: Vec<String>,
+    /// The canvas.
+    pub canvas: CanvasSpec,
+    /// The frame range and rate.
+    pub frames: FramesSpec,
+    /// The camera.
+    pub camera: CameraSpec,
+    /// Scene lights, applied per particle. Default: none (ambient only).
+    #[serde(default)]
+    pub lights: Vec<LightSpec>,
+    /// Per-particle lighting and culling settings.
+    #[serde(default)]
+    pub render: RenderSpec,
+    /// Impasto lighting of the paint height field.
+    #[serde(default)]
+    pub impasto: crate::shade::ShadeConfig,
+    /// The objects to paint.
+    #[serde(default)]
+    pub objects: Vec<ObjectSpec>,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+fn default_output() -> String {
+    "out/frame.####.png".into()
+}
+
+/// `[canvas]`: the painting surface.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CanvasSpec {
+    /// Width in pixels, 1 to 16384. Required.
+    pub width: u32,
+    /// Height in pixels, 1 to 16384. Required. Width × height is at most 2^27.
+    pub height: u32,
+    /// Ground (primer) colour, sRGB 0–255. Default `[204, 194, 173]`, a warm off-white.
+    #[serde(default = "default_ground")]
+    pub ground: [f32; 3],
+}
+
+fn default_ground() -> [f32; 3] {
+    [204.0, 194.0, 173.0]
+}
+
+impl CanvasSpec {
+    pub(crate) fn validate(&self, errs: &mut Vec<String>) {
+        for (k, v) in [("width", self.width), ("height", self.height)] {
+            if v == 0 || v > MAX_CANVAS_SIDE {
+                errs.push(format!(
+                    "canvas.{k}: {v} px is outside 1..={MAX_CANVAS_SIDE}"
+                ));
+            }
+        }
+        let px = self.width as u64 * self.height as u64;
+        if px > MAX_CANVAS_PIXELS {
+            errs.push(format!(
+                "canvas: {}×{} = {px} pixels exceeds the limit of {MAX_CANVAS_PIXELS}",
+                self.width, self.height
+            ));
+        }
+        check_rgb("canvas.ground", self.ground, errs);
+    }
+}
+
+/// `[frames]`: which frames the scene has.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FramesSpec {
+    /// First frame, inclusive. Required.
+    pub start: i64,
+    /// Last frame, inclusive. Required.
+    pub end: i64,
+    /// Frames per second (for Painter-script timing and motion). Default 24.
+    #[serde(default = "default_fps")]
+    pub fps: f32,
+}
+
+fn default_fps() -> f32 {
+    24.0
+}
+
+/// `[camera]`: a perspective pinhole camera, static, keyframed or orbiting.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    /// Eye position, scene units. Default `[0, 0, 5]`.
+    #[serde(default = "default_eye")]
+    pub position: [f32; 3],
+    /// Point looked at, scene units. Default the origin.
+    #[serde(default)]
+    pub look_at: [f32; 3],
+    /// Up vector. Default `[0, 1, 0]`.
+    #[serde(default = "default_up")]
+    pub up: [f32; 3],
+    /// Vertical field of view, degrees, in (0, 179). Default 40.
+    #[serde(default = "default_fov")]
+    pub fov: f32,
+    /// Near clipping distance, scene units, > 0. Default 0.01.
+    #[serde(default = "default_near")]
+    pub near: f32,
+    /// Keyframes; when present they override `position`/`look_at`/`up`/`fov` per frame.
+    #[serde(default)]
+    pub keys: Vec<CameraKey>,
+    /// Interpolation between keys: `linear`, `smooth` (Catmull–Rom) or `step`. Default `smooth`.
+    #[serde(default)]
+    pub interpolation: Interpolation,
+    /// Turntable shorthand: the camera circles `center`. Overrides `position` and `look_at`.
+    #[serde(default)]
+    pub orbit: Option<OrbitSpec>,
+}
+
+fn default_eye() -> [f32; 3] {
+    [0.0, 0.0, 5.0]
+}
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_fov() -> f32 {
+    40.0
+}
+fn default_near() -> f32 {
+    0.01
+}
+
+/// One `[[camera.keys]]` entry. Omitted values hold the camera's static value.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraKey {
+    /// Frame number of the key.
+    pub frame: f32,
+    /// Eye position at this key.
+    pub position: Option<[f32; 3]>,
+    /// Look-at point at this key.
+    pub look_at: Option<[f32; 3]>,
+    /// Up vector at this key.
+    pub up: Option<[f32; 3]>,
+    /// Vertical field of view at this key, degrees.
+    pub fov: Option<f32>,
+}
+
+/// `[camera.orbit]`: the camera circles a centre about the +Y axis.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitSpec {
+    /// Centre of the orbit, also the look-at point. Default the origin.
+    #[serde(default)]
+    pub center: [f32; 3],
+    /// Horizontal distance from the centre, scene units, > 0. Required.
+    pub radius: f32,
+    /// Eye height above the centre, scene units. Default 0.
+    #[serde(default)]
+    pub height: f32,
+    /// Angle at frame `frames.start`, degrees; 0 puts the eye on +Z. Default 0.
+    #[serde(default)]
+    pub start_angle: f32,
+    /// Degrees turned per frame (positive is counter-clockwise seen from above). Default 7.5.
+    #[serde(default = "default_orbit_speed")]
+    pub degrees_per_frame: f32,
+}
+
+fn default_orbit_speed() -> f32 {
+    7.5
+}
+
+impl CameraSpec {
+    pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        let fov_ok = |f: f32| f > 0.0 && f < 179.0;
+        if !fov_ok(self.fov) {
+            errs.push(format!(
+                "{key}.fov: {} degrees is outside (0, 179)",
+                self.fov
+            ));
+        }
+        if !(self.near > 0.0 && self.near.is_finite()) {
+            errs.push(format!(
+                "{key}.near: {} must be a positive number",
+                self.near
+            ));
+        }
+        check_vec(&format!("{key}.position"), self.position, errs);
+        check_vec(&format!("{key}.look_at"), self.look_at, errs);
+        check_vec(&format!("{key}.up"), self.up, errs);
+        for (i, k) in self.keys.iter().enumerate() {
+            let kk = format!("{key}.keys[{i}]");
+            if !k.frame.is_finite() {
+                errs.push(format!("{kk}.frame: must be a finite number"));
+            }
+            if let Some(f) = k.fov {
+                if !fov_ok(f) {
+                    errs.push(format!("{kk}.fov: {f} degrees is outside (0, 179)"));
+                }
+            }
+            for (n, v) in [
+                ("position", k.position),
+                ("look_at", k.look_at),
+                ("up", k.up),
+            ] {
+                if let Some(v) = v {
+                    check_vec(&format!("{kk}.{n}"), v, errs);
+                }
+            }
+        }
+        if self.keys.windows(2).any(|w| w[1].frame <= w[0].frame) {
+            errs.push(format!("{key}.keys: key frames must strictly increase"));
+        }
+        if let Some(o) = &self.orbit {
+            if !(o.radius > 0.0 && o.radius.is_finite()) {
+                errs.push(format!(
+                    "{key}.orbit.radius: {} must be a positive number",
+                    o.radius
+                ));
+            }
+            check_vec(&format!("{key}.orbit.center"), o.center, errs);
+            if !(o.height.is_finite()
+                && o.start_angle.is_finite()
+                && o.degrees_per_frame.is_finite())
+            {
+                errs.push(format!(
+                    "{key}.orbit: height, start_angle and degrees_per_frame must be finite"
+                ));
+            }
+        }
+    }
+
+    /// Keyed tracks built from `keys`, each falling back to the static value.
+    pub fn tracks(
+        &self,
+    ) -> (
+        Keyed<[f32; 3]>,
+        Keyed<[f32; 3]>,
+        Keyed<[f32; 3]>,
+        Keyed<f32>,
+    ) {
+        let track = |f: &dyn Fn(&CameraKey) -> Option<[f32; 3]>, dflt: [f32; 3]| {
+            Keyed::new(
+                self.keys
+                    .iter()
+                    .map(|k| (k.frame, f(k).unwrap_or(dflt)))
+                    .collect(),
+                dflt,
+                self.interpolation,
+            )
+        };
+        (
+            track(&|k| k.position, self.position),
+            track(&|k| k.look_at, self.look_at),
+            track(&|k| k.up, self.up),
+            Keyed::new(
+                self.keys
+                    .iter()
+                    .map(|k| (k.frame, k.fov.unwrap_or(self.fov)))
+                    .collect(),
+                self.fov,
+                self.interpolation,
+            ),
+        )
+    }
+}
+
+/// The kind of a light.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightKind {
+    /// Parallel light travelling along `direction`.
+    Directional,
+    /// Light from `position`, falling off with the square of distance.
+    Point,
+}
+
+/// One `[[lights]]` entry.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightSpec {
+    /// `directional` or `point`. Required.
+    pub kind: LightKind,
+    /// Direction the light travels (directional lights), scene space. Default `[-1, -1, -1]`.
+    #[serde(default = "default_light_dir")]
+    pub direction: [f32; 3],
+    /// Position (point lights), scene units. Default `[0, 5, 5]`.
+    #[serde(default = "default_light_pos")]
+    pub position: [f32; 3],
+    /// Colour, sRGB 0–255. Default white.
+    #[serde(default = "default_white")]
+    pub color: [f32; 3],
+    /// Intensity multiplier, ≥ 0 (point lights: at distance 1). Default 1.
+    #[serde(default = "default_one")]
+    pub intensity: f32,
+}
+
+fn default_light_dir() -> [f32; 3] {
+    [-1.0, -1.0, -1.0]
+}
+fn default_light_pos() -> [f32; 3] {
+    [0.0, 5.0, 5.0]
+}
+fn default_white() -> [f32; 3] {
+    [255.0, 255.0, 255.0]
+}
+fn default_one() -> f32 {
+    1.0
+}
+
+impl LightSpec {
+    pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        check_rgb(&format!("{key}.color"), self.color, errs);
+        if !(self.intensity >= 0.0 && self.intensity.is_finite()) {
+            errs.push(format!(
+                "{key}.intensity: {} must be a finite number ≥ 0",
+                self.intensity
+            ));
+        }
+        check_vec(&format!("{key}.position"), self.position, errs);
+        check_vec(&format!("{key}.direction"), self.direction, errs);
+        if self.kind == LightKind::Directional && glam::Vec3::from(self.direction).length() < 1e-6 {
+            errs.push(format!("{key}.direction: must not be the zero vector"));
+        }
+    }
+}
+
+/// `[render]`: per-particle lighting, culling and stroke shape.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSpec {
+    /// Ambient light level applied to every particle, 0–1. Default 0.35.
+    #[serde(default = "default_ambient")]
+    pub ambient: f32,
+    /// Depth-test slack as a fraction of the scene's bounding-box diagonal, 0–1. Default 0.004.
+    #[serde(default = "default_depth_tolerance")]
+    pub depth_tolerance: f32,
+    /// Points per stroke path, 2–64. Default 8.
+    #[serde(default = "default_points")]
+    pub stroke_points: u32,
+    /// Where the particle sits along its stroke, 0–1: 0 starts the stroke at the particle
+    /// (P to P + O'·length, as in the thesis), 0.5 centres it. Default 0.
+    #[serde(default)]
+    pub stroke_anchor: f32,
+}
+
+fn default_ambient() -> f32 {
+    0.35
+}
+fn default_depth_tolerance() -> f32 {
+    0.004
+}
+fn default_points() -> u32 {
+    8
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        RenderSpec {
+            ambient: default_ambient(),
+            depth_tolerance: default_depth_tolerance(),
+            stroke_points: default_points(),
+            stroke_anchor: 0.0,
+        }
+    }
+}
+
+impl RenderSpec {
+    pub(crate) fn validate(&self, errs: &mut Vec<String>) {
+        if !(0.0..=4.0).contains(&self.ambient) {
+            errs.push(format!("render.ambient: {} is outside 0–4", self.ambient));
+        }
+        if !(0.0..=1.0).contains(&self.depth_tolerance) {
+            errs.push(format!(
+                "render.depth_tolerance: {} is outside 0–1",
+                self.depth_tolerance
+            ));
+        }
+        if !(2..=64).contains(&self.stroke_points) {
+            errs.push(format!(
+                "render.stroke_points: {} is outside 2–64",
+                self.stroke_points
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.stroke_anchor) {
+            errs.push(format!(
+                "render.stroke_anchor: {} is outside 0–1",
+                self.stroke_anchor
+            ));
+        }
+    }
+}
+
+pub(crate) fn check_rgb(key: &str, c: [f32; 3], errs: &mut Vec<String>) {
+    if c.iter().any(|v| !(0.0..=255.0).contains(v)) {
+        errs.push(format!("{key}: {c:?} must be three numbers in 0–255"));
+    }
+}
+
+pub(crate) fn check_vec(key: &str, v: [f32; 3], errs: &mut Vec<String>) {
+    if v.iter().any(|x| !x.is_finite()) {
+        errs.push(format!("{key}: {v:?} must be finite"));
+    }
+}
