@@ -154,6 +154,24 @@ impl Renderer {
         Ok(local.transformed(&o.spec.matrix(frame)))
     }
 
+    /// Loads every object's mesh on every frame in `frames` and checks its topology,
+    /// returning every problem found (not just the first). Renders nothing.
+    pub fn validate_frames(&self, frames: &[i64]) -> Vec<String> {
+        let mut errs = Vec::new();
+        let mut cache = HashMap::new();
+        for (i, o) in self.objects.iter().enumerate() {
+            if o.spec.sequence.is_none() {
+                continue;
+            }
+            for &f in frames {
+                if let Err(e) = self.mesh_at(i, f, &mut cache) {
+                    errs.push(e.to_string());
+                }
+            }
+        }
+        errs
+    }
+
     /// The camera at `frame`.
     pub fn camera(&self, frame: i64) -> Camera {
         let f = &self.scene.file;

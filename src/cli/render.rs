@@ -110,6 +110,10 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
     }
     let shade = scene.file.impasto.clone();
     let renderer = Renderer::new(scene).map_err(Failure::input)?;
+    let problems = renderer.validate_frames(&frames);
+    if !problems.is_empty() {
+        return Err(Failure::input(anyhow!("{}", problems.join("\n"))));
+    }
     let opts = RenderOptions {
         brush_model: a.brush_model.clone(),
     };

@@ -1,0 +1,82 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+/// `../shared/data`, or `None` (with a note) when it is missing outside CI.
+/// Under `CI=true` a missing data folder fails the test instead of skipping it.
+pub fn shared_data() -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    if p.join("meshes").is_dir() {
+        return Some(p);
+    }
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!(
+            "test data {} is missing, and CI=true: tests that need it must not skip",
+            p.display()
+        );
+    }
+    eprintln!("note: {} is missing; skipping this test", p.display());
+    None
+}
+
+/// Writes `text` to `dir/name` and returns the path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// An OBJ square in the plane z = `z`, side `size`, centred on (cx, cy), facing +Z,
+/// split into `n × n` quads.
+pub fn square_obj(cx: f32, cy: f32, z: f32, size: f32, n: usize) -> String {
+    let mut s = String::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let x = cx - size / 2.0 + size * i as f32 / n as f32;
+            let y = cy - size / 2.0 + size * j as f32 / n as f32;
+            s += &format!("v {x} {y} {z}\n");
+        }
+    }
+    let at = |i: usize, j: usize| j * (n + 1) + i + 1;
+    for j in 0..n {
+        for i in 0..n {
+            s += &format!(
+                "f {} {} {} {}\n",
+                at(i, j),
+                at(i + 1, j),
+                at(i + 1, j + 1),
+                at(i, j + 1)
+            );
+        }
+    }
+    s
+}
+
+/// A scene header: canvas, frames, a camera on +Z looking at the origin.
+pub fn header(w: u32, h: u32, frames: (i64, i64)) -> String {
+    format!(
+        "seed = 7\noutput = \"out/f.####.png\"\n[canvas]\nwidth = {w}\nheight = {h}\n[frames]\nstart = {}\nend = {}\n[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n",
+        frames.0, frames.1
+    )
+}
+
+/// An `[[objects]]` table painting `mesh` with the stamp brush.
+pub fn object(name: &str, mesh: &str, density: f32, extra: &str) -> String {
+    format!(
+        "[[objects]]\nname = \"{name}\"\nmesh = \"{mesh}\"\nbrush = \"stamp\"\ndensity = {density}\nwidth = {{ mean = 0.08, std = 0.01, min = 0.02, max = 0.2 }}\nlength = {{ mean = 0.2, std = 0.03, min = 0.05, max = 0.4 }}\ncolor = {{ mean = [200, 60, 40], std = [10, 10, 10] }}\n{extra}\n"
+    )
+}
+
+/// Runs the impasto binary; returns (exit code, stdout, stderr).
+pub fn impasto(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_impasto"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
