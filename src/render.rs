@@ -58,6 +58,8 @@ pub struct FrameStats {
 pub struct RenderOptions {
     /// Paint every stroke with this brush model instead of its preset's (previews).
     pub brush_model: Option<String>,
+    /// Tiled compositor settings.
+    pub composite: crate::composite::CompositeOptions,
 }
 
 struct ObjectState {
@@ -285,7 +287,7 @@ impl Renderer {
     ) -> Result<(Canvas, StrokeStream, FrameStats)> {
         let (stream, mut stats) = self.stroke_stream(frame, opts)?;
         let t = Instant::now();
-        let canvas = crate::composite::paint_reference(&stream)?;
+        let canvas = crate::composite::paint(&stream, &opts.composite)?;
         stats.t_paint = t.elapsed().as_secs_f64();
         Ok((canvas, stream, stats))
     }

@@ -57,6 +57,9 @@ pub struct RenderArgs {
     /// Paint every stroke with this brush model instead of its preset's (e.g. `stamp`).
     #[arg(long)]
     pub brush_model: Option<String>,
+    /// Compositor tile side in pixels. Output does not depend on it.
+    #[arg(long, default_value_t = 64)]
+    pub tile_size: u32,
     /// Write per-frame statistics (stroke counts, seconds per stage) to this JSON file.
     #[arg(long)]
     pub stats: Option<PathBuf>,
@@ -85,6 +88,7 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         out: None,
         threads: a.threads,
         brush_model: None,
+        tile_size: 64,
         stats: None,
         quiet: a.quiet,
     })
@@ -116,6 +120,9 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
     }
     let opts = RenderOptions {
         brush_model: a.brush_model.clone(),
+        composite: crate::composite::CompositeOptions {
+            tile_size: a.tile_size,
+        },
     };
     let mut all_stats: Vec<FrameStats> = Vec::new();
     for &frame in &frames {
