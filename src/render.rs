@@ -18,6 +18,7 @@ use std::time::Instant;
 use glam::{Quat, Vec3};
 use rayon::prelude::*;
 
+use crate::brush::path::smoothstep;
 use crate::camera::Camera;
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::color::{linear_to_srgb8, srgb8_to_linear};
@@ -25,7 +26,7 @@ use crate::error::{Error, Result};
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{locate, scatter, Particle};
 use crate::scene::{LightKind, ObjectSpec, Scene};
-use crate::strokes::{sort_far_to_near, stroke_id, Stroke, StrokePoint, StrokeStream};
+use crate::strokes::{sort_in_layers, stroke_id, Stroke, StrokePoint, StrokeStream};
 use crate::visibility::DepthBuffer;
 
 /// Per-frame counts and timings.
@@ -224,6 +225,7 @@ impl Renderer {
                 slack: file.render.depth_tolerance * self.scene_diagonal,
                 points: file.render.stroke_points.clamp(2, 64) as usize,
                 anchor: file.render.stroke_anchor,
+                facing_fade: file.render.facing_fade,
                 goal: o
                     .spec
                     .matrix(frame)
@@ -243,7 +245,10 @@ impl Renderer {
                 }
             }
         }
-        sort_far_to_near(&mut strokes);
+        sort_in_layers(
+            &mut strokes,
+            file.render.order_tolerance * self.scene_diagonal,
+        );
         stats.painted = strokes.len();
         stats.t_strokes = t2.elapsed().as_secs_f64();
 
@@ -352,6 +357,7 @@ struct StrokeContext<'a> {
     slack: f32,
     points: usize,
     anchor: f32,
+    facing_fade: f32,
     goal: Vec3,
     object: u32,
     brush: usize,
@@ -402,19 +408,37 @@ impl StrokeContext<'_> {
         if outside || !width.is_finite() {
             return Err(Cull::View);
         }
+        // Fade rather than cut: towards silhouettes by the facing ratio, and behind other
+        // surfaces over one more depth slack, so strokes do not pop in and out.
+        let facing = n.dot(to_eye);
         let px_size = anchor.depth / self.cam.focal_px();
-        let slack = self.slack + px_size / n.dot(to_eye).max(0.2);
-        if !self.zbuf.visible(anchor.pixel, anchor.depth, slack)
-            && self.zbuf.at_point(anchor.pixel).is_some()
-        {
+        let slack = self.slack + px_size / facing.max(0.2);
+        let behind = self
+            .zbuf
+            .at_point(anchor.pixel)
+            .map_or(0.0, |z| anchor.depth - z);
+        let hidden_fade = 1.0 - smoothstep(slack, 2.0 * slack, behind);
+        if hidden_fade <= 0.0 {
             return Err(Cull::Hidden);
+        }
+        let facing_fade = if self.facing_fade > 0.0 {
+            smoothstep(0.0, self.facing_fade, facing)
+        } else {
+            1.0
+        };
+        if facing_fade * hidden_fade < 1.0 / 512.0 {
+            return Err(if facing_fade < hidden_fade {
+                Cull::Backface
+            } else {
+                Cull::Hidden
+            });
         }
         Ok(Stroke {
             id: stroke_id(self.object, p.index),
             points: pts,
             width,
             color: quantize(self.light(p.color, pos, n, to_eye)),
-            opacity: 1.0,
+            opacity: facing_fade * hidden_fade,
             depth: anchor.depth,
             brush: self.brush,
             seed: p.seed,

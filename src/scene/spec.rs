@@ -365,6 +365,22 @@ pub struct RenderSpec {
     /// (P to P + O'·length, as in the thesis), 0.5 centres it. Default 0.
     #[serde(default)]
     pub stroke_anchor: f32,
+    /// Facing ratio N·V below which strokes fade out towards silhouettes, 0–1 (0 cuts
+    /// them hard at N·V = 0). Default 0.15.
+    #[serde(default = "default_facing_fade")]
+    pub facing_fade: f32,
+    /// Depth-order bucket, as a fraction of the scene's bounding-box diagonal, 0–1.
+    /// Strokes closer in depth than this keep a fixed per-particle order instead of
+    /// swapping as the camera moves (0 sorts by exact depth). Default 0.02.
+    #[serde(default = "default_order_tolerance")]
+    pub order_tolerance: f32,
+}
+
+fn default_facing_fade() -> f32 {
+    0.15
+}
+fn default_order_tolerance() -> f32 {
+    0.02
 }
 
 fn default_ambient() -> f32 {
@@ -384,6 +400,8 @@ impl Default for RenderSpec {
             depth_tolerance: default_depth_tolerance(),
             stroke_points: default_points(),
             stroke_anchor: 0.0,
+            facing_fade: default_facing_fade(),
+            order_tolerance: default_order_tolerance(),
         }
     }
 }
@@ -403,6 +421,18 @@ impl RenderSpec {
             errs.push(format!(
                 "render.stroke_points: {} is outside 2–64",
                 self.stroke_points
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.facing_fade) {
+            errs.push(format!(
+                "render.facing_fade: {} is outside 0–1",
+                self.facing_fade
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.order_tolerance) {
+            errs.push(format!(
+                "render.order_tolerance: {} is outside 0–1",
+                self.order_tolerance
             ));
         }
         if !(0.0..=1.0).contains(&self.stroke_anchor) {
