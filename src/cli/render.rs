@@ -63,6 +63,10 @@ pub struct RenderArgs {
     /// Write per-frame statistics (stroke counts, seconds per stage) to this JSON file.
     #[arg(long)]
     pub stats: Option<PathBuf>,
+    /// Skip frames whose output file already exists (writes are atomic, so an existing
+    /// frame is always complete).
+    #[arg(long)]
+    pub resume: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -90,6 +94,7 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         brush_model: None,
         tile_size: 64,
         stats: None,
+        resume: false,
         quiet: a.quiet,
     })
 }
@@ -125,29 +130,24 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
         },
     };
     let mut all_stats: Vec<FrameStats> = Vec::new();
+    let progress = Progress::new(frames.len(), a.quiet);
     for &frame in &frames {
         let t = Instant::now();
         let path = PathBuf::from(expand_pattern(&pattern, frame));
+        if a.resume && path.exists() {
+            progress.skipped(frame, &path);
+            continue;
+        }
         let (canvas, _stream, stats) = renderer
             .render(frame, &opts)
-            .map_err(|e| Failure::runtime(anyhow!("frame {frame}: {e}")))?;
+            .map_err(|e| Failure::runtime(anyhow!("frame {frame} failed: {e}")))?;
         ensure_parent(&path)?;
         write_frame(&canvas, &shade, &path, &OutputOptions::default())
-            .map_err(|e| Failure::runtime(anyhow!("frame {frame}: {e}")))?;
-        if !a.quiet {
-            eprintln!(
-                "frame {frame}: {} strokes ({} culled: {} view, {} back-facing, {} hidden) in {:.2} s -> {}",
-                stats.painted,
-                stats.generated - stats.painted,
-                stats.culled_view,
-                stats.culled_backface,
-                stats.culled_hidden,
-                t.elapsed().as_secs_f64(),
-                path.display()
-            );
-        }
+            .map_err(|e| Failure::runtime(anyhow!("frame {frame} failed: {e}")))?;
+        progress.done(&stats, t.elapsed().as_secs_f64(), &path);
         all_stats.push(stats);
     }
+    progress.finish();
     if let Some(p) = &a.stats {
         let json = serde_json::to_string_pretty(&all_stats).map_err(Failure::runtime)?;
         std::fs::write(p, json).map_err(|e| Failure::runtime(anyhow!("{}: {e}", p.display())))?;
@@ -177,4 +177,69 @@ pub fn ensure_parent(path: &Path) -> CmdResult {
         })?;
     }
     Ok(())
+}
+
+/// Per-frame reporting: a progress bar with ETA on a terminal, one plain line per frame
+/// otherwise (what render-farm logs show), nothing with `--quiet`.
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    quiet: bool,
+}
+
+impl Progress {
+    /// Reporting for `n` frames.
+    pub fn new(n: usize, quiet: bool) -> Progress {
+        use std::io::IsTerminal;
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(n as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} frames  {elapsed} elapsed, ETA {eta}  {msg}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        });
+        Progress { bar, quiet }
+    }
+
+    fn line(&self, msg: String) {
+        match &self.bar {
+            Some(b) => {
+                b.set_message(msg);
+                b.inc(1);
+            }
+            None if !self.quiet => eprintln!("{msg}"),
+            None => {}
+        }
+    }
+
+    /// A frame was skipped by `--resume`.
+    pub fn skipped(&self, frame: i64, path: &Path) {
+        self.line(format!(
+            "frame {frame}: exists, skipped -> {}",
+            path.display()
+        ));
+    }
+
+    /// A frame was written.
+    pub fn done(&self, s: &FrameStats, seconds: f64, path: &Path) {
+        self.line(format!(
+            "frame {}: {} strokes ({} culled: {} view, {} back-facing, {} hidden) in {seconds:.2} s -> {}",
+            s.frame,
+            s.painted,
+            s.generated - s.painted,
+            s.culled_view,
+            s.culled_backface,
+            s.culled_hidden,
+            path.display()
+        ));
+    }
+
+    /// All frames are done.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish();
+        }
+    }
 }
