@@ -54,9 +54,24 @@ pub struct FrameStats {
     pub t_paint: f64,
 }
 
+/// Deliberately incoherent renders, as baselines for the temporal-coherence metric.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Baseline {
+    /// The normal, coherent render.
+    #[default]
+    None,
+    /// New random particles every frame: the flicker of painting each frame by hand.
+    Reseed,
+    /// Strokes fixed in screen space at their first-frame positions and colours, shown
+    /// where the surface now is: the "shower door" effect.
+    ShowerDoor,
+}
+
 /// Render-time choices that are not part of the scene.
 #[derive(Clone, Debug, Default)]
 pub struct RenderOptions {
+    /// A deliberately incoherent baseline instead of the normal render.
+    pub baseline: Baseline,
     /// Paint every stroke with this brush model instead of its preset's (previews).
     pub brush_model: Option<String>,
     /// Tiled compositor settings.
@@ -233,8 +248,17 @@ impl Renderer {
                 object: oi as u32,
                 brush: o.brush,
             };
+            let reseeded;
+            let particles = if opts.baseline == Baseline::Reseed {
+                let seed =
+                    crate::particles::mix64(file.seed ^ crate::particles::mix64(frame as u64));
+                reseeded = scatter(mesh, &o.spec, seed).map_err(Error::Invalid)?;
+                &reseeded
+            } else {
+                &o.particles
+            };
             let built: Vec<std::result::Result<Stroke, Cull>> =
-                o.particles.par_iter().map(|p| ctx.build(p)).collect();
+                particles.par_iter().map(|p| ctx.build(p)).collect();
             stats.generated += built.len();
             for b in built {
                 match b {
@@ -244,6 +268,21 @@ impl Renderer {
                     Err(Cull::Hidden) => stats.culled_hidden += 1,
                 }
             }
+        }
+        if opts.baseline == Baseline::ShowerDoor && frame != file.frames.start {
+            let first = RenderOptions {
+                baseline: Baseline::None,
+                ..opts.clone()
+            };
+            let (s0, _) = self.stroke_stream(file.frames.start, &first)?;
+            strokes = s0
+                .strokes
+                .into_iter()
+                .filter(|s| {
+                    let mid = s.points[s.points.len() / 2].pos;
+                    zbuf.at_point(mid).is_some_and(f32::is_finite)
+                })
+                .collect();
         }
         sort_in_layers(
             &mut strokes,

@@ -63,6 +63,9 @@ pub struct RenderArgs {
     /// Write per-frame statistics (stroke counts, seconds per stage) to this JSON file.
     #[arg(long)]
     pub stats: Option<PathBuf>,
+    /// Render a deliberately incoherent baseline (for `impasto coherence`).
+    #[arg(long, value_enum, default_value_t = crate::render::Baseline::None)]
+    pub baseline: crate::render::Baseline,
     /// Skip frames whose output file already exists (writes are atomic, so an existing
     /// frame is always complete).
     #[arg(long)]
@@ -95,6 +98,7 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         tile_size: 64,
         stats: None,
         resume: false,
+        baseline: crate::render::Baseline::None,
         quiet: a.quiet,
     })
 }
@@ -124,6 +128,7 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
         return Err(Failure::input(anyhow!("{}", problems.join("\n"))));
     }
     let opts = RenderOptions {
+        baseline: a.baseline,
         brush_model: a.brush_model.clone(),
         composite: crate::composite::CompositeOptions {
             tile_size: a.tile_size,
