@@ -14,7 +14,21 @@ use rayon::prelude::*;
 use crate::camera::Camera;
 use crate::mesh::Mesh;
 
-/// Nearest view depth per canvas pixel; `f32::INFINITY` where no surface is.
+/// The surface point seen at a pixel: which object and face, and where on the face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    /// Object index (scene order).
+    pub object: u32,
+    /// Face index within the object's mesh.
+    pub face: u32,
+    /// Barycentric coordinates on that face.
+    pub bary: [f32; 3],
+}
+
+const NO_OBJECT: u32 = u32::MAX;
+
+/// Nearest view depth per canvas pixel, and the surface point there; `f32::INFINITY`
+/// where no surface is.
 #[derive(Clone, Debug)]
 pub struct DepthBuffer {
     /// Width in pixels.
@@ -23,45 +37,58 @@ pub struct DepthBuffer {
     pub height: u32,
     /// Row-major depths.
     pub depth: Vec<f32>,
+    /// Row-major surface points (object `u32::MAX` where bare).
+    hits: Vec<SurfaceHit>,
 }
 
 const BAND: usize = 32;
+
+/// A screen-space triangle ready to rasterise.
+struct ScreenTri {
+    px: [Vec2; 3],
+    inv_z: [f32; 3],
+    /// Barycentric coordinates of each corner on the original face (corners move when
+    /// the face is clipped at the near plane).
+    bary: [Vec3; 3],
+    object: u32,
+    face: u32,
+}
 
 impl DepthBuffer {
     /// Rasterises `meshes` (scene space) as seen by `camera`.
     pub fn render(camera: &Camera, meshes: &[&Mesh]) -> DepthBuffer {
         let (w, h) = (camera.width as usize, camera.height as usize);
-        // Screen-space triangles: (pixel xy, 1/depth) per corner, after near clipping.
-        let mut tris: Vec<[(Vec2, f32); 3]> = Vec::new();
-        for mesh in meshes {
+        let mut tris: Vec<ScreenTri> = Vec::new();
+        for (oi, mesh) in meshes.iter().enumerate() {
             let view: Vec<Vec3> = mesh.positions.iter().map(|p| camera.to_view(*p)).collect();
-            for t in &mesh.triangles {
+            for (fi, t) in mesh.triangles.iter().enumerate() {
                 let v = t.map(|i| view[i as usize]);
-                clip_near(v, camera.near, &mut |poly| {
-                    let s = poly.map(|p| {
-                        let pr = camera.project_view(p);
-                        (pr.pixel, 1.0 / pr.depth)
+                clip_near(v, camera.near, &mut |poly, bary| {
+                    let pr = poly.map(|p| camera.project_view(p));
+                    tris.push(ScreenTri {
+                        px: pr.map(|p| p.pixel),
+                        inv_z: pr.map(|p| 1.0 / p.depth),
+                        bary,
+                        object: oi as u32,
+                        face: fi as u32,
                     });
-                    tris.push(s);
                 });
             }
         }
+        let bare = SurfaceHit { object: NO_OBJECT, face: 0, bary: [0.0; 3] };
         let mut depth = vec![f32::INFINITY; w * h];
-        depth
-            .par_chunks_mut(BAND * w.max(1))
-            .enumerate()
-            .for_each(|(band, rows)| {
+        let mut hits = vec![bare; w * h];
+        let band_len = BAND * w.max(1);
+        depth.par_chunks_mut(band_len).zip(hits.par_chunks_mut(band_len)).enumerate().for_each(
+            |(band, (rows, hit_rows))| {
                 let y0 = band * BAND;
                 let y1 = y0 + rows.len() / w.max(1);
                 for tri in &tris {
-                    raster_tri(tri, w, y0, y1, rows);
+                    raster_tri(tri, w, y0, y1, rows, hit_rows);
                 }
-            });
-        DepthBuffer {
-            width: camera.width,
-            height: camera.height,
-            depth,
-        }
+            },
+        );
+        DepthBuffer { width: camera.width, height: camera.height, depth, hits }
     }
 
     /// Depth at pixel `(x, y)`; `None` outside the canvas.
@@ -70,6 +97,12 @@ impl DepthBuffer {
             return None;
         }
         Some(self.depth[y as usize * self.width as usize + x as usize])
+    }
+
+    /// The surface point seen at pixel `(x, y)`, if any.
+    pub fn hit(&self, x: u32, y: u32) -> Option<SurfaceHit> {
+        let h = self.hits[y as usize * self.width as usize + x as usize];
+        (h.object != NO_OBJECT).then_some(h)
     }
 
     /// Depth under the canvas point `p` (pixels); `None` outside the canvas.
@@ -89,37 +122,41 @@ impl DepthBuffer {
     }
 }
 
-/// Clips a view-space triangle against `z = -near`, emitting 0, 1 or 2 triangles.
-fn clip_near(v: [Vec3; 3], near: f32, emit: &mut impl FnMut([Vec3; 3])) {
+/// Clips a view-space triangle against `z = -near`, emitting 0, 1 or 2 triangles with
+/// the barycentric coordinates of their corners on the original triangle.
+fn clip_near(v: [Vec3; 3], near: f32, emit: &mut impl FnMut([Vec3; 3], [Vec3; 3])) {
     let inside = |p: Vec3| -p.z >= near;
     let n_in = v.iter().filter(|p| inside(**p)).count();
     if n_in == 3 {
-        emit(v);
+        emit(v, [Vec3::X, Vec3::Y, Vec3::Z]);
         return;
     }
     if n_in == 0 {
         return;
     }
-    let mut poly: Vec<Vec3> = Vec::with_capacity(4);
+    let corners = [Vec3::X, Vec3::Y, Vec3::Z];
+    let mut poly: Vec<(Vec3, Vec3)> = Vec::with_capacity(4);
     for i in 0..3 {
-        let (a, b) = (v[i], v[(i + 1) % 3]);
+        let j = (i + 1) % 3;
+        let (a, b) = (v[i], v[j]);
         if inside(a) {
-            poly.push(a);
+            poly.push((a, corners[i]));
         }
         if inside(a) != inside(b) {
             let t = (-near - a.z) / (b.z - a.z);
-            poly.push(a + (b - a) * t);
+            poly.push((a + (b - a) * t, corners[i].lerp(corners[j], t)));
         }
     }
     for i in 1..poly.len().saturating_sub(1) {
-        emit([poly[0], poly[i], poly[i + 1]]);
+        emit([poly[0].0, poly[i].0, poly[i + 1].0], [poly[0].1, poly[i].1, poly[i + 1].1]);
     }
 }
 
-/// Rasterises one screen triangle into rows `y0..y1` (`rows` holds exactly those rows),
-/// sampling pixel centres and keeping the minimum depth.
-fn raster_tri(tri: &[(Vec2, f32); 3], w: usize, y0: usize, y1: usize, rows: &mut [f32]) {
-    let [(a, za), (b, zb), (c, zc)] = *tri;
+/// Rasterises one screen triangle into rows `y0..y1` (`rows` and `hits` hold exactly
+/// those rows), sampling pixel centres and keeping the nearest surface.
+fn raster_tri(tri: &ScreenTri, w: usize, y0: usize, y1: usize, rows: &mut [f32], hits: &mut [SurfaceHit]) {
+    let [a, b, c] = tri.px;
+    let [za, zb, zc] = tri.inv_z;
     let area = (b - a).perp_dot(c - a);
     if !(area.abs() > 1e-12) || !area.is_finite() {
         return; // degenerate or edge-on
@@ -132,8 +169,8 @@ fn raster_tri(tri: &[(Vec2, f32); 3], w: usize, y0: usize, y1: usize, rows: &mut
     let ye = ((hi.y - 0.5).floor() + 1.0).min(y1 as f32).max(0.0) as usize;
     let inv = 1.0 / area;
     for y in ys..ye {
-        let row = &mut rows[(y - y0) * w..(y - y0 + 1) * w];
-        for (x, out) in row.iter_mut().enumerate().take(xe).skip(xs) {
+        let base = (y - y0) * w;
+        for x in xs..xe {
             let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
             let w0 = (b - p).perp_dot(c - p) * inv;
             let w1 = (c - p).perp_dot(a - p) * inv;
@@ -144,8 +181,12 @@ fn raster_tri(tri: &[(Vec2, f32); 3], w: usize, y0: usize, y1: usize, rows: &mut
             let inv_z = w0 * za + w1 * zb + w2 * zc;
             if inv_z > 0.0 {
                 let z = 1.0 / inv_z;
-                if z < *out {
-                    *out = z;
+                if z < rows[base + x] {
+                    rows[base + x] = z;
+                    // Perspective-correct weights of the corners, then of the face.
+                    let (p0, p1, p2) = (w0 * za * z, w1 * zb * z, w2 * zc * z);
+                    let bary = tri.bary[0] * p0 + tri.bary[1] * p1 + tri.bary[2] * p2;
+                    hits[base + x] = SurfaceHit { object: tri.object, face: tri.face, bary: bary.to_array() };
                 }
             }
         }
