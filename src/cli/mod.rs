@@ -7,6 +7,7 @@
 use clap::{Parser, Subcommand};
 
 pub mod brushes;
+pub mod coherence;
 pub mod compare;
 pub mod painter;
 pub mod render;
@@ -36,6 +37,8 @@ pub enum Command {
     Replay(painter::ReplayArgs),
     /// Compare a candidate image against a reference.
     Compare(compare::CompareArgs),
+    /// Measure temporal coherence (warping error, popping) of an EXR sequence.
+    Coherence(coherence::CoherenceArgs),
 }
 
 /// An error with the exit code it maps to.
@@ -85,6 +88,7 @@ pub fn main() -> i32 {
         Command::ExportPainter(a) => painter::run_export(a),
         Command::Replay(a) => painter::run_replay(a),
         Command::Compare(a) => compare::run(a),
+        Command::Coherence(a) => coherence::run(a),
     };
     match result {
         Ok(()) => 0,
