@@ -84,13 +84,17 @@ pub fn load_image(path: &Path, background: [u8; 3]) -> Result<SrgbImage, Compare
             message: "image is empty (0 pixels)".into(),
         });
     }
-    let bg = background.map(|c| srgb_to_linear(c as f32 / 255.0));
+    let bg_srgb = background.map(|c| c as f32 / 255.0);
+    let bg = bg_srgb.map(srgb_to_linear);
     let pixels = rgba
         .into_iter()
         .map(|[r, g, b, a]| {
             let a = if a.is_nan() { 0.0 } else { a.clamp(0.0, 1.0) };
             match enc {
                 Encoding::Srgb if a >= 1.0 => [r, g, b],
+                // Exact background where nothing covers it (no transfer round trip).
+                Encoding::Srgb if a <= 0.0 => bg_srgb,
+                Encoding::Linear if a <= 0.0 && [r, g, b] == [0.0; 3] => bg_srgb,
                 Encoding::Srgb => {
                     let mut out = [0.0; 3];
                     for (o, (c, k)) in out.iter_mut().zip([r, g, b].into_iter().zip(bg)) {
