@@ -29,7 +29,9 @@ fn pattern(x: u32, y: u32) -> [f32; 3] {
 #[test]
 fn identical_images_give_infinite_psnr_and_ssim_one() {
     let a = image(40, 30, pattern);
-    let r = compare_images(&a, &a, &CompareOptions::default()).unwrap().report;
+    let r = compare_images(&a, &a, &CompareOptions::default())
+        .unwrap()
+        .report;
     assert_eq!(r.psnr, None);
     assert!((r.ssim - 1.0).abs() < 1e-12, "SSIM {}", r.ssim);
     assert_eq!(r.flip_mean, 0.0);
@@ -45,10 +47,15 @@ fn known_noise_level_gives_known_psnr() {
         let s = if (x + y) % 2 == 0 { 4.0 } else { -4.0 };
         pattern(x, y).map(|v| v + s)
     });
-    let r = compare_images(&a, &b, &CompareOptions::default()).unwrap().report;
+    let r = compare_images(&a, &b, &CompareOptions::default())
+        .unwrap()
+        .report;
     let expected = 10.0 * (255.0f64 * 255.0 / 16.0).log10(); // 36.0853 dB
     let psnr = r.psnr.unwrap();
-    assert!((psnr - expected).abs() < 1e-4, "PSNR {psnr}, expected {expected}");
+    assert!(
+        (psnr - expected).abs() < 1e-4,
+        "PSNR {psnr}, expected {expected}"
+    );
     for c in 0..3 {
         assert!((r.mean_abs_error[c] - 4.0).abs() < 1e-4);
         assert!((r.max_abs_error[c] - 4.0).abs() < 1e-4);
@@ -87,10 +94,16 @@ fn ssim_of_constant_images_is_the_luminance_term() {
     // Zero variance: SSIM = (2ab + C1) / (a² + b² + C1), C1 = (0.01·255)².
     let a = image(16, 16, |_, _| [100.0; 3]);
     let b = image(16, 16, |_, _| [110.0; 3]);
-    let r = compare_images(&a, &b, &CompareOptions::default()).unwrap().report;
+    let r = compare_images(&a, &b, &CompareOptions::default())
+        .unwrap()
+        .report;
     let c1 = (0.01f64 * 255.0).powi(2);
     let expected = (2.0 * 100.0 * 110.0 + c1) / (100.0f64.powi(2) + 110.0f64.powi(2) + c1);
-    assert!((r.ssim - expected).abs() < 1e-6, "SSIM {} expected {expected}", r.ssim);
+    assert!(
+        (r.ssim - expected).abs() < 1e-6,
+        "SSIM {} expected {expected}",
+        r.ssim
+    );
 }
 
 #[test]
@@ -103,7 +116,10 @@ fn too_small_and_mismatched_sizes_are_errors() {
     let c = image(20, 15, pattern);
     let e = compare_images(&b, &c, &CompareOptions::default()).unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("size mismatch") && msg.contains("40×30") && msg.contains("20×15"), "{msg}");
+    assert!(
+        msg.contains("size mismatch") && msg.contains("40×30") && msg.contains("20×15"),
+        "{msg}"
+    );
     assert!(msg.contains("--resize"), "{msg}");
 }
 
@@ -111,7 +127,9 @@ fn too_small_and_mismatched_sizes_are_errors() {
 fn resize_resamples_the_candidate() {
     // A smooth gradient downsampled 2× stays close to the reference.
     let big = image(80, 60, |x, y| [x as f32 * 3.0, y as f32 * 4.0, 128.0]);
-    let small = image(40, 30, |x, y| [x as f32 * 6.0 + 1.5, y as f32 * 8.0 + 2.0, 128.0]);
+    let small = image(40, 30, |x, y| {
+        [x as f32 * 6.0 + 1.5, y as f32 * 8.0 + 2.0, 128.0]
+    });
     let opts = CompareOptions {
         resize: true,
         ..CompareOptions::default()
@@ -144,12 +162,21 @@ fn alpha_is_composited_over_the_background() {
         .save(&half)
         .unwrap();
     let opts = CompareOptions::default();
-    assert_eq!(compare_files(&clear, &white, &opts).unwrap().report.psnr, None);
+    assert_eq!(
+        compare_files(&clear, &white, &opts).unwrap().report.psnr,
+        None
+    );
     let over_grey = CompareOptions {
         background: [128, 64, 0],
         ..opts.clone()
     };
-    assert_eq!(compare_files(&clear, &grey, &over_grey).unwrap().report.psnr, None);
+    assert_eq!(
+        compare_files(&clear, &grey, &over_grey)
+            .unwrap()
+            .report
+            .psnr,
+        None
+    );
     let loaded = impasto::compare::load::load_image(&half, [255, 255, 255]).unwrap();
     let v = loaded.pixels[0][0] * 255.0;
     assert!((v - 187.18).abs() < 0.05, "50% black over white: {v}");
@@ -181,13 +208,21 @@ fn linear_exr_is_encoded_to_srgb_and_alpha_is_premultiplied() {
     }
     let exp_png = dir.path().join("expected.png");
     expected.save(&exp_png).unwrap();
-    let r = compare_files(&exp_png, &exr, &CompareOptions::default()).unwrap().report;
+    let r = compare_files(&exp_png, &exr, &CompareOptions::default())
+        .unwrap()
+        .report;
     for c in 0..3 {
-        assert!(r.max_abs_error[c] < 0.01, "channel {c} max error {}", r.max_abs_error[c]);
+        assert!(
+            r.max_abs_error[c] < 0.01,
+            "channel {c} max error {}",
+            r.max_abs_error[c]
+        );
     }
     assert!(r.psnr.is_none_or(|p| p > 80.0), "PSNR {:?}", r.psnr);
     // And the plain PNG differs exactly in the transparent block.
-    let r = compare_files(&png, &exr, &CompareOptions::default()).unwrap().report;
+    let r = compare_files(&png, &exr, &CompareOptions::default())
+        .unwrap()
+        .report;
     assert!(r.max_abs_error.iter().any(|&e| e > 100.0));
 }
 
@@ -204,8 +239,14 @@ fn sixteen_bit_png_is_read_at_full_precision() {
     image::RgbImage::from_pixel(16, 16, image::Rgb([128, 128, 128]))
         .save(&p8)
         .unwrap();
-    let r = compare_files(&p8, &p16, &CompareOptions::default()).unwrap().report;
+    let r = compare_files(&p8, &p16, &CompareOptions::default())
+        .unwrap()
+        .report;
     for c in 0..3 {
-        assert!((r.max_abs_error[c] - 32961.0 * 255.0 / 65535.0 + 128.0).abs() < 1e-3, "{:?}", r.max_abs_error);
+        assert!(
+            (r.max_abs_error[c] - 32961.0 * 255.0 / 65535.0 + 128.0).abs() < 1e-3,
+            "{:?}",
+            r.max_abs_error
+        );
     }
 }

@@ -22,7 +22,11 @@ const H: u32 = 73;
 fn pattern(x: u32, y: u32) -> [f64; 3] {
     let (fx, fy) = (x as f64, y as f64);
     let r = 128.0 + 100.0 * (fx * 0.11).sin() * (fy * 0.07).cos();
-    let g = if (x / 12 + y / 9) % 2 == 0 { 200.0 } else { 40.0 };
+    let g = if (x / 12 + y / 9) % 2 == 0 {
+        200.0
+    } else {
+        40.0
+    };
     let b = 255.0 * fx / W as f64 * 0.6 + 80.0 * (fy / H as f64);
     [r, g, b]
 }
@@ -99,8 +103,12 @@ fn ssim_and_psnr_match_scikit_image() {
         let n = n2[idx(x, y)];
         [p[0] + n[0], p[1] + n[1], p[2] + n[2]]
     });
-    save8(&d.join("shift.png"), |x, y| pattern(x + 1, y.saturating_sub(2)));
-    save8(&d.join("dark.png"), |x, y| pattern(x, y).map(|v| v * 0.8 + 5.0));
+    save8(&d.join("shift.png"), |x, y| {
+        pattern(x + 1, y.saturating_sub(2))
+    });
+    save8(&d.join("dark.png"), |x, y| {
+        pattern(x, y).map(|v| v * 0.8 + 5.0)
+    });
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let speckle: Vec<bool> = (0..W * H).map(|_| rng.random_bool(0.02)).collect();
     save8(&d.join("speckle.png"), |x, y| {

@@ -40,7 +40,7 @@ enum Encoding {
 /// Loads `path` and composites it over `background` (8-bit sRGB code values).
 pub fn load_image(path: &Path, background: [u8; 3]) -> Result<SrgbImage, CompareError> {
     let p = || PathBuf::from(path);
-    let exr = is_exr(path).map_err(|source| CompareError::Io { path: p(), source })?;
+    let exr = is_exr(path).map_err(|cause| CompareError::Io { path: p(), cause })?;
     let (width, height, rgba, enc) = if exr {
         let ch = ExrChannels::read(path)
             .map_err(|message| CompareError::Decode { path: p(), message })?;
@@ -61,9 +61,9 @@ pub fn load_image(path: &Path, background: [u8; 3]) -> Result<SrgbImage, Compare
         (ch.width as u32, ch.height as u32, rgba, Encoding::Linear)
     } else {
         let reader = image::ImageReader::open(path)
-            .map_err(|source| CompareError::Io { path: p(), source })?
+            .map_err(|cause| CompareError::Io { path: p(), cause })?
             .with_guessed_format()
-            .map_err(|source| CompareError::Io { path: p(), source })?;
+            .map_err(|cause| CompareError::Io { path: p(), cause })?;
         if reader.format().is_none() {
             return Err(CompareError::UnknownFormat { path: p() });
         }
@@ -71,7 +71,7 @@ pub fn load_image(path: &Path, background: [u8; 3]) -> Result<SrgbImage, Compare
             image::ImageError::Unsupported(_) => CompareError::UnknownFormat { path: p() },
             other => CompareError::Decode {
                 path: p(),
-                message: other.to_string(),
+                message: format!("cannot decode image: {other}"),
             },
         })?;
         let (w, h) = (img.width(), img.height());

@@ -25,12 +25,12 @@ pub use load::SrgbImage;
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
     /// A file could not be opened or read.
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read: {cause}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The file is not an image format impasto reads.
     #[error("{}: unknown image format (expected PNG, JPEG, TIFF or OpenEXR)", path.display())]
