@@ -196,8 +196,8 @@ fn target(
         if !z.is_finite() || (z - expected).abs() > tol * expected.abs() {
             return None;
         }
-        for c in 0..3 {
-            rgb[c] += wt * next.rgb[j][c];
+        for (o, v) in rgb.iter_mut().zip(next.rgb[j]) {
+            *o += wt * v;
         }
     }
     Some(rgb)
