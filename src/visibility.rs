@@ -75,20 +75,31 @@ impl DepthBuffer {
                 });
             }
         }
-        let bare = SurfaceHit { object: NO_OBJECT, face: 0, bary: [0.0; 3] };
+        let bare = SurfaceHit {
+            object: NO_OBJECT,
+            face: 0,
+            bary: [0.0; 3],
+        };
         let mut depth = vec![f32::INFINITY; w * h];
         let mut hits = vec![bare; w * h];
         let band_len = BAND * w.max(1);
-        depth.par_chunks_mut(band_len).zip(hits.par_chunks_mut(band_len)).enumerate().for_each(
-            |(band, (rows, hit_rows))| {
+        depth
+            .par_chunks_mut(band_len)
+            .zip(hits.par_chunks_mut(band_len))
+            .enumerate()
+            .for_each(|(band, (rows, hit_rows))| {
                 let y0 = band * BAND;
                 let y1 = y0 + rows.len() / w.max(1);
                 for tri in &tris {
                     raster_tri(tri, w, y0, y1, rows, hit_rows);
                 }
-            },
-        );
-        DepthBuffer { width: camera.width, height: camera.height, depth, hits }
+            });
+        DepthBuffer {
+            width: camera.width,
+            height: camera.height,
+            depth,
+            hits,
+        }
     }
 
     /// Depth at pixel `(x, y)`; `None` outside the canvas.
@@ -148,13 +159,23 @@ fn clip_near(v: [Vec3; 3], near: f32, emit: &mut impl FnMut([Vec3; 3], [Vec3; 3]
         }
     }
     for i in 1..poly.len().saturating_sub(1) {
-        emit([poly[0].0, poly[i].0, poly[i + 1].0], [poly[0].1, poly[i].1, poly[i + 1].1]);
+        emit(
+            [poly[0].0, poly[i].0, poly[i + 1].0],
+            [poly[0].1, poly[i].1, poly[i + 1].1],
+        );
     }
 }
 
 /// Rasterises one screen triangle into rows `y0..y1` (`rows` and `hits` hold exactly
 /// those rows), sampling pixel centres and keeping the nearest surface.
-fn raster_tri(tri: &ScreenTri, w: usize, y0: usize, y1: usize, rows: &mut [f32], hits: &mut [SurfaceHit]) {
+fn raster_tri(
+    tri: &ScreenTri,
+    w: usize,
+    y0: usize,
+    y1: usize,
+    rows: &mut [f32],
+    hits: &mut [SurfaceHit],
+) {
     let [a, b, c] = tri.px;
     let [za, zb, zc] = tri.inv_z;
     let area = (b - a).perp_dot(c - a);
@@ -186,7 +207,11 @@ fn raster_tri(tri: &ScreenTri, w: usize, y0: usize, y1: usize, rows: &mut [f32],
                     // Perspective-correct weights of the corners, then of the face.
                     let (p0, p1, p2) = (w0 * za * z, w1 * zb * z, w2 * zc * z);
                     let bary = tri.bary[0] * p0 + tri.bary[1] * p1 + tri.bary[2] * p2;
-                    hits[base + x] = SurfaceHit { object: tri.object, face: tri.face, bary: bary.to_array() };
+                    hits[base + x] = SurfaceHit {
+                        object: tri.object,
+                        face: tri.face,
+                        bary: bary.to_array(),
+                    };
                 }
             }
         }

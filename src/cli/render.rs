@@ -7,7 +7,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::{CmdResult, Failure};
-use crate::frames::{expand_pattern, parse_frame_spec};
+use crate::frames::{expand_pattern, FrameSpec};
 use crate::output::{write_frame, OutputOptions};
 use crate::render::{FrameStats, RenderOptions, Renderer};
 use crate::scene::Scene;
@@ -108,14 +108,14 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
     configure_threads(a.threads)?;
     let scene = Scene::load(&a.scene).map_err(Failure::input)?;
     let frames: Vec<i64> = match &a.frames {
-        Some(s) => parse_frame_spec(s).map_err(|e| Failure::input(anyhow!(e)))?,
+        Some(s) => FrameSpec::parse(s).map_err(Failure::input)?,
         None => scene.frame_range().collect(),
     };
     let pattern = match &a.out {
         Some(p) => p.clone(),
         None => scene.resolve(&scene.file.output).display().to_string(),
     };
-    if frames.len() > 1 && !crate::frames::has_frame_field(&pattern) {
+    if frames.len() > 1 && !crate::frames::pattern_has_frame(&pattern) {
         return Err(Failure::input(anyhow!(
             "output `{pattern}` has no frame field (`####` or `{{frame:04}}`) but {} frames are requested",
             frames.len()

@@ -350,7 +350,7 @@ impl ObjectSpec {
                 "{key}: needs `mesh` (a static OBJ) or `sequence` (a per-frame pattern)"
             )),
             (Some(_), Some(_)) => errs.push(format!("{key}: give `mesh` or `sequence`, not both")),
-            (None, Some(p)) if !crate::frames::has_frame_field(p) => errs.push(format!(
+            (None, Some(p)) if !crate::frames::pattern_has_frame(p) => errs.push(format!(
                 "{key}.sequence: `{p}` has no frame field (`####` or `{{frame:03}}`)"
             )),
             _ => {}
