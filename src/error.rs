@@ -12,6 +12,12 @@ pub enum Error {
     /// A brush preset problem.
     #[error(transparent)]
     Preset(#[from] PresetError),
+    /// A bad `[impasto]` shading setting.
+    #[error(transparent)]
+    Shade(#[from] crate::shade::ShadeError),
+    /// A frame could not be written.
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
     /// Invalid input described by a message that names its source.
     #[error("{0}")]
     Invalid(String),

@@ -1,0 +1,120 @@
+//! OpenEXR encoding of every render pass, in scene-linear values.
+//!
+//! One scan-line part, no layer name, channels (sorted as OpenEXR stores them):
+//! `A, B, G, N.x, N.y, N.z, R, Z, height` and, when the frame has motion,
+//! `motion.x, motion.y`. The data window is the canvas rectangle at its absolute
+//! position; the display window is the full frame. Each pass is half or float as
+//! [`ExrPrecision`] says. The channel table and conventions are in `docs/output.md`.
+//! This file encodes into a writer; it does not pick names or write atomically.
+
+use std::io::{Seek, Write};
+use std::path::Path;
+
+use exr::prelude::*;
+use ndarray::{ArrayView2, Axis};
+
+use super::error::OutputError;
+use super::options::{ExrColor, ExrCompression, ExrPrecision, OutputOptions, Precision};
+use super::passes::FramePasses;
+
+/// Every channel name impasto can write, in the order [`channels`] lists them.
+pub const CHANNEL_NAMES: [&str; 11] = [
+    "R", "G", "B", "A", "Z", "height", "N.x", "N.y", "N.z", "motion.x", "motion.y",
+];
+
+fn samples(values: impl Iterator<Item = f32>, p: Precision) -> FlatSamples {
+    match p {
+        Precision::Half => FlatSamples::F16(values.map(f16::from_f32).collect()),
+        Precision::Float => FlatSamples::F32(values.collect()),
+    }
+}
+
+fn plane(a: ArrayView2<'_, f32>) -> impl Iterator<Item = f32> + '_ {
+    a.into_iter().copied()
+}
+
+/// The named channel values of `passes` (row-major, x fastest) with their precision,
+/// before OpenEXR sorting. `R,G,B` are premultiplied when `opts.exr_color` says so; bare
+/// pixels (non-finite depth) get `opts.bare_depth` in `Z`.
+pub fn channels(passes: &FramePasses, opts: &OutputOptions) -> Vec<(&'static str, FlatSamples)> {
+    let pr: ExrPrecision = opts.exr_precision;
+    let premul = opts.exr_color == ExrColor::Premultiplied;
+    let alpha = passes.alpha.view();
+    let mut out = Vec::with_capacity(11);
+    for (k, name) in ["R", "G", "B"].into_iter().enumerate() {
+        let c = passes.rgb.index_axis(Axis(2), k);
+        let v = c
+            .into_iter()
+            .zip(alpha.iter())
+            .map(|(&v, &a)| if premul { v * a } else { v });
+        out.push((name, samples(v, pr.color)));
+    }
+    out.push(("A", samples(plane(alpha), pr.alpha)));
+    let bare = opts.bare_depth;
+    let z = plane(passes.depth.view()).map(|d| if d.is_finite() { d } else { bare });
+    out.push(("Z", samples(z, pr.depth)));
+    out.push(("height", samples(plane(passes.height.view()), pr.height)));
+    for (k, name) in ["N.x", "N.y", "N.z"].into_iter().enumerate() {
+        out.push((
+            name,
+            samples(plane(passes.normal.index_axis(Axis(2), k)), pr.normal),
+        ));
+    }
+    if let Some(m) = &passes.motion {
+        for (k, name) in ["motion.x", "motion.y"].into_iter().enumerate() {
+            out.push((name, samples(plane(m.index_axis(Axis(2), k)), pr.motion)));
+        }
+    }
+    out
+}
+
+fn exr_err(path: &Path, e: exr::error::Error) -> OutputError {
+    match e {
+        exr::error::Error::Io(io) => OutputError::io(path, io),
+        exr::error::Error::NotSupported(m) => {
+            OutputError::unsupported(path, format!("OpenEXR: {m}"))
+        }
+        other => OutputError::invalid(path, format!("OpenEXR encoding failed: {other}")),
+    }
+}
+
+/// Encodes `passes` as an OpenEXR file into `sink`; `path` names the file in errors.
+pub fn encode_exr<W: Write + Seek>(
+    passes: &FramePasses,
+    opts: &OutputOptions,
+    sink: W,
+    path: &Path,
+) -> std::result::Result<(), OutputError> {
+    passes.check(path)?;
+    let (h, w) = passes.alpha.dim();
+    let list: SmallVec<[AnyChannel<FlatSamples>; 4]> = channels(passes, opts)
+        .into_iter()
+        .map(|(name, s)| AnyChannel::new(name, s))
+        .collect();
+    let compression = match opts.exr_compression {
+        ExrCompression::None => Compression::Uncompressed,
+        ExrCompression::Rle => Compression::RLE,
+        ExrCompression::Zip => Compression::ZIP16,
+        ExrCompression::Piz => Compression::PIZ,
+    };
+    let encoding = Encoding {
+        compression,
+        blocks: Blocks::ScanLines,
+        line_order: LineOrder::Increasing,
+    };
+    let mut attrs = LayerAttributes {
+        layer_position: Vec2(passes.x0, passes.y0),
+        ..LayerAttributes::default()
+    };
+    attrs.software_name = Some(Text::from("impasto"));
+    let layer = Layer::new((w, h), attrs, encoding, AnyChannels::sort(list));
+    let mut image = Image::from_layer(layer);
+    let full = Vec2(passes.full_width as usize, passes.full_height as usize);
+    if full.0 > 0 && full.1 > 0 {
+        image.attributes.display_window = IntegerBounds::new(Vec2(0, 0), full);
+    }
+    image
+        .write()
+        .to_buffered(sink)
+        .map_err(|e| exr_err(path, e))
+}

@@ -1,0 +1,107 @@
+//! The render passes of one frame, ready to encode.
+//!
+//! [`FramePasses`] gathers, from a painted canvas and the shade pass, every per-pixel
+//! layer a frame file can carry. It holds values only; it neither shades (that is
+//! [`crate::shade`]) nor encodes (see [`super::png`] and [`super::exr`]).
+
+use std::path::Path;
+
+use ndarray::{Array2, Array3};
+
+use super::error::OutputError;
+use crate::canvas::Canvas;
+use crate::shade::{self, ShadeConfig, ShadeError};
+
+/// Every pass of one frame, in the canvas rectangle's local `[row, col]` layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FramePasses {
+    /// Absolute x of the rectangle's left column (the EXR data window origin).
+    pub x0: i32,
+    /// Absolute y of the rectangle's top row.
+    pub y0: i32,
+    /// Full frame width in pixels (the EXR display window).
+    pub full_width: u32,
+    /// Full frame height in pixels.
+    pub full_height: u32,
+    /// Shaded linear RGB of the canvas as seen (paint over ground), `[h, w, 3]`.
+    pub rgb: Array3<f32>,
+    /// Paint coverage in `[0, 1]`, `[h, w]`.
+    pub alpha: Array2<f32>,
+    /// Camera depth of the painted surface, `f32::INFINITY` where bare, `[h, w]`.
+    pub depth: Array2<f32>,
+    /// Paint height (height units, grain excluded), `[h, w]`.
+    pub height: Array2<f32>,
+    /// Unit impasto normals `(N.x, N.y, N.z)`, x right, y up, z to viewer, `[h, w, 3]`.
+    pub normal: Array3<f32>,
+    /// Optional motion to the next frame in pixels, `[h, w, 2]` holding
+    /// `(motion.x, motion.y)` with x to the right and y **up** (the normals' axes).
+    pub motion: Option<Array3<f32>>,
+}
+
+impl FramePasses {
+    /// Shades `canvas` and collects its passes (no motion).
+    pub fn from_canvas(canvas: &Canvas, cfg: &ShadeConfig) -> Result<FramePasses, ShadeError> {
+        let shaded = shade::shade(canvas, cfg)?;
+        Ok(FramePasses {
+            x0: canvas.x0,
+            y0: canvas.y0,
+            full_width: canvas.full_width,
+            full_height: canvas.full_height,
+            rgb: shaded.rgb,
+            alpha: canvas.coverage.clone(),
+            depth: canvas.depth.clone(),
+            height: canvas.height.clone(),
+            normal: shaded.normal,
+            motion: None,
+        })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> usize {
+        self.alpha.ncols()
+    }
+
+    /// Height in pixels.
+    pub fn height_px(&self) -> usize {
+        self.alpha.nrows()
+    }
+
+    /// Checks that every pass has the frame's shape; `path` names the output in errors.
+    pub fn check(&self, path: &Path) -> Result<(), OutputError> {
+        let (h, w) = self.alpha.dim();
+        let mut bad = Vec::new();
+        if self.rgb.dim() != (h, w, 3) {
+            bad.push(format!("rgb is {:?}", self.rgb.dim()));
+        }
+        if self.depth.dim() != (h, w) {
+            bad.push(format!("depth is {:?}", self.depth.dim()));
+        }
+        if self.height.dim() != (h, w) {
+            bad.push(format!("height is {:?}", self.height.dim()));
+        }
+        if self.normal.dim() != (h, w, 3) {
+            bad.push(format!("normal is {:?}", self.normal.dim()));
+        }
+        if let Some(m) = &self.motion {
+            if m.dim() != (h, w, 2) {
+                bad.push(format!("motion is {:?}", m.dim()));
+            }
+        }
+        if !bad.is_empty() {
+            return Err(OutputError::invalid(
+                path,
+                format!(
+                    "render passes disagree on size: expected {h}×{w} (rgb/normal ×3, motion ×2), but {}",
+                    bad.join(", ")
+                ),
+            ));
+        }
+        if w == 0 || h == 0 {
+            return Err(OutputError::invalid(
+                path,
+                format!("empty frame {w}×{h}: expected at least 1×1 pixels"),
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,187 @@
+//! The `[impasto]` table: settings of the impasto lighting pass.
+//!
+//! This file only describes and validates the settings; it computes nothing. Every
+//! field is public, has a default, and names its unit. The scene file embeds
+//! [`ShadeConfig`] as its `[impasto]` table, so unknown keys are errors.
+
+use serde::{Deserialize, Serialize};
+
+/// How the height field is differentiated into normals.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalKernel {
+    /// Central differences over the 4-neighbourhood (one-sided at the canvas edge).
+    #[default]
+    Central,
+    /// The 3×3 Sobel operator, scaled so its result is also a slope per pixel.
+    Sobel,
+}
+
+/// Impasto lighting settings (the scene's `[impasto]` table).
+///
+/// The shading model, per pixel, with `N` the surface normal, `L` the unit direction
+/// towards the light, `V = (0, 0, 1)` the view direction and `H = normalize(L + V)`:
+///
+/// ```text
+/// colour = albedo × light_color × (ambient + diffuse × max(N·L, 0) / f)
+///        + light_color × specular × coverage × max(N·H, 0)^gloss
+/// ```
+///
+/// where `f = sin(elevation)` when [`normalize_flat`](Self::normalize_flat) is on and
+/// `f = 1` otherwise. With the defaults a flat, unpainted patch keeps its colour
+/// (`ambient + diffuse = 1`) and relief brightens towards the light and darkens away
+/// from it. The specular term is weighted by paint coverage, so bare ground stays matte.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ShadeConfig {
+    /// Whether the lighting is applied. When `false` the shaded colour equals the
+    /// unshaded canvas colour exactly (normals are still computed for the `N` passes).
+    /// Default: `true`.
+    pub enabled: bool,
+    /// Relief strength: paint height units per pixel of surface rise. Slopes are
+    /// multiplied by this before normals are formed; 0 gives a flat surface.
+    /// Default: `2.0`.
+    pub strength: f32,
+    /// Height units added per unit of canvas grain (grain is in `[0, 1]`), so thin paint
+    /// shows the weave. Default: `0.15`.
+    pub grain_strength: f32,
+    /// Differentiation kernel, `"central"` or `"sobel"`. Default: `"central"`.
+    pub kernel: NormalKernel,
+    /// Direction the light comes from, in the image plane: degrees counter-clockwise
+    /// from image right, so 90 is from the top and 135 from the upper left.
+    /// Default: `135.0`.
+    pub azimuth_deg: f32,
+    /// Light height above the canvas plane in degrees, in `(0, 90]`; 90 shines straight
+    /// on, small values rake across the paint. Default: `40.0`.
+    pub elevation_deg: f32,
+    /// Light colour as linear RGB, each component ≥ 0. Default: `[1.0, 1.0, 1.0]`.
+    pub light_color: [f32; 3],
+    /// Ambient (unshadowed) light factor, ≥ 0. Default: `0.3`.
+    pub ambient: f32,
+    /// Lambertian diffuse factor, ≥ 0. Default: `0.7`.
+    pub diffuse: f32,
+    /// Blinn–Phong specular factor, ≥ 0, weighted by paint coverage. Default: `0.12`.
+    pub specular: f32,
+    /// Blinn–Phong exponent (shininess), ≥ 1; higher is a tighter highlight.
+    /// Default: `24.0`.
+    pub gloss: f32,
+    /// Divide the diffuse term by `sin(elevation)`, its value on a flat surface, so the
+    /// light's elevation changes the relief contrast but not the overall brightness.
+    /// Default: `true`.
+    pub normalize_flat: bool,
+}
+
+impl Default for ShadeConfig {
+    fn default() -> Self {
+        ShadeConfig {
+            enabled: true,
+            strength: 2.0,
+            grain_strength: 0.15,
+            kernel: NormalKernel::Central,
+            azimuth_deg: 135.0,
+            elevation_deg: 40.0,
+            light_color: [1.0, 1.0, 1.0],
+            ambient: 0.3,
+            diffuse: 0.7,
+            specular: 0.12,
+            gloss: 24.0,
+            normalize_flat: true,
+        }
+    }
+}
+
+/// A bad `[impasto]` setting.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShadeError {
+    /// A field holds a value outside its range.
+    #[error("impasto.{key} = {value}: expected {expected}")]
+    Invalid {
+        /// The key in the `[impasto]` table.
+        key: &'static str,
+        /// The offending value, as written.
+        value: String,
+        /// What the key accepts.
+        expected: &'static str,
+    },
+}
+
+fn check(
+    ok: bool,
+    key: &'static str,
+    value: f32,
+    expected: &'static str,
+) -> Result<(), ShadeError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ShadeError::Invalid {
+            key,
+            value: value.to_string(),
+            expected,
+        })
+    }
+}
+
+impl ShadeConfig {
+    /// Checks every field's range; the error names the key and what it accepts.
+    pub fn validate(&self) -> Result<(), ShadeError> {
+        let nonneg = "a finite number >= 0";
+        check(
+            self.strength.is_finite() && self.strength >= 0.0,
+            "strength",
+            self.strength,
+            nonneg,
+        )?;
+        check(
+            self.grain_strength.is_finite() && self.grain_strength >= 0.0,
+            "grain_strength",
+            self.grain_strength,
+            nonneg,
+        )?;
+        check(
+            self.azimuth_deg.is_finite(),
+            "azimuth_deg",
+            self.azimuth_deg,
+            "a finite angle in degrees",
+        )?;
+        check(
+            self.elevation_deg > 0.0 && self.elevation_deg <= 90.0,
+            "elevation_deg",
+            self.elevation_deg,
+            "degrees in (0, 90]",
+        )?;
+        for c in self.light_color {
+            check(
+                c.is_finite() && c >= 0.0,
+                "light_color",
+                c,
+                "three finite numbers >= 0",
+            )?;
+        }
+        check(
+            self.ambient.is_finite() && self.ambient >= 0.0,
+            "ambient",
+            self.ambient,
+            nonneg,
+        )?;
+        check(
+            self.diffuse.is_finite() && self.diffuse >= 0.0,
+            "diffuse",
+            self.diffuse,
+            nonneg,
+        )?;
+        check(
+            self.specular.is_finite() && self.specular >= 0.0,
+            "specular",
+            self.specular,
+            nonneg,
+        )?;
+        check(
+            self.gloss.is_finite() && self.gloss >= 1.0,
+            "gloss",
+            self.gloss,
+            "a finite exponent >= 1",
+        )?;
+        Ok(())
+    }
+}

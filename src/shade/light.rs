@@ -1,0 +1,70 @@
+//! The gallery light: one directional light, Blinn–Phong, view straight at the canvas.
+//!
+//! [`Light`] turns a validated [`ShadeConfig`] into the vectors and factors the per-pixel
+//! loop needs, so that loop does no trigonometry. It must stay a pure function of its
+//! inputs: the same normal, albedo and coverage always give the same colour.
+
+use super::config::ShadeConfig;
+
+/// Precomputed lighting terms (same axes as the normals: x right, y up, z to viewer).
+#[derive(Clone, Copy, Debug)]
+pub struct Light {
+    /// Unit vector towards the light.
+    pub l: [f32; 3],
+    /// Unit Blinn half vector between `l` and the view `(0, 0, 1)`.
+    pub h: [f32; 3],
+    colour: [f32; 3],
+    ambient: f32,
+    diffuse: f32,
+    specular: f32,
+    gloss: f32,
+    gloss_int: Option<i32>,
+}
+
+impl Light {
+    /// The light described by `cfg` (assumed valid, see [`ShadeConfig::validate`]).
+    pub fn new(cfg: &ShadeConfig) -> Light {
+        let az = cfg.azimuth_deg.to_radians();
+        let el = cfg.elevation_deg.to_radians();
+        let l = [el.cos() * az.cos(), el.cos() * az.sin(), el.sin()];
+        let hv = [l[0], l[1], l[2] + 1.0];
+        let hn = (hv[0] * hv[0] + hv[1] * hv[1] + hv[2] * hv[2]).sqrt();
+        let h = hv.map(|v| v / hn);
+        let flat = if cfg.normalize_flat {
+            l[2].max(1e-6)
+        } else {
+            1.0
+        };
+        let gloss_int =
+            (cfg.gloss.fract() == 0.0 && cfg.gloss <= 4096.0).then_some(cfg.gloss as i32);
+        Light {
+            l,
+            h,
+            colour: cfg.light_color,
+            ambient: cfg.ambient,
+            diffuse: cfg.diffuse / flat,
+            specular: cfg.specular,
+            gloss: cfg.gloss,
+            gloss_int,
+        }
+    }
+
+    /// Shaded linear RGB of a pixel with unit normal `n`, albedo `rgb` and paint
+    /// coverage `cov` (which weights the specular term).
+    #[inline]
+    pub fn shade(&self, n: [f32; 3], rgb: [f32; 3], cov: f32) -> [f32; 3] {
+        let ndl = (n[0] * self.l[0] + n[1] * self.l[1] + n[2] * self.l[2]).max(0.0);
+        let ndh = (n[0] * self.h[0] + n[1] * self.h[1] + n[2] * self.h[2]).max(0.0);
+        let k = self.ambient + self.diffuse * ndl;
+        let p = match self.gloss_int {
+            Some(e) => ndh.powi(e),
+            None => ndh.powf(self.gloss),
+        };
+        let s = self.specular * cov.clamp(0.0, 1.0) * p;
+        [
+            self.colour[0] * (rgb[0] * k + s),
+            self.colour[1] * (rgb[1] * k + s),
+            self.colour[2] * (rgb[2] * k + s),
+        ]
+    }
+}
