@@ -103,6 +103,16 @@ pub enum ShadeError {
         /// What the key accepts.
         expected: &'static str,
     },
+    /// A canvas field does not have the canvas's shape.
+    #[error("canvas.{field} is {found:?}: expected {expected:?} like canvas.volume")]
+    Shape {
+        /// The canvas field.
+        field: &'static str,
+        /// The canvas shape `(rows, cols)`.
+        expected: (usize, usize),
+        /// The field's shape.
+        found: (usize, usize),
+    },
 }
 
 fn check(

@@ -6,6 +6,20 @@
 
 use super::config::ShadeConfig;
 
+/// `x^e` for `e >= 0` by repeated squaring, inlined (the libm `powi` call is slow).
+#[inline]
+fn powi(mut x: f32, mut e: i32) -> f32 {
+    let mut acc = 1.0;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc *= x;
+        }
+        x *= x;
+        e >>= 1;
+    }
+    acc
+}
+
 /// Precomputed lighting terms (same axes as the normals: x right, y up, z to viewer).
 #[derive(Clone, Copy, Debug)]
 pub struct Light {
@@ -49,6 +63,60 @@ impl Light {
         }
     }
 
+    /// Shades one row: `n` and `albedo` interleaved (3 values a pixel), `cov` one a
+    /// pixel, into `out` (3 a pixel). `k`, `s` and `acc` are scratch rows of `cov.len()`
+    /// values.
+    /// Gives bit for bit what [`Light::shade`] gives per pixel; it is only laid out
+    /// so the compiler can vectorise it.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn shade_row(
+        &self,
+        n: &[f32],
+        albedo: &[f32],
+        cov: &[f32],
+        out: &mut [f32],
+        k: &mut [f32],
+        s: &mut [f32],
+        acc: &mut [f32],
+    ) {
+        let [l0, l1, l2] = self.l;
+        let [h0, h1, h2] = self.h;
+        for ((n, k), s) in n.chunks_exact(3).zip(k.iter_mut()).zip(s.iter_mut()) {
+            let ndl = (n[0] * l0 + n[1] * l1 + n[2] * l2).max(0.0);
+            *s = (n[0] * h0 + n[1] * h1 + n[2] * h2).max(0.0);
+            *k = self.ambient + self.diffuse * ndl;
+        }
+        match self.gloss_int {
+            Some(mut e) => {
+                // Repeated squaring across the row: the same products as `powi`.
+                acc.fill(1.0);
+                while e > 0 {
+                    if e & 1 == 1 {
+                        acc.iter_mut().zip(s.iter()).for_each(|(a, x)| *a *= x);
+                    }
+                    s.iter_mut().for_each(|x| *x *= *x);
+                    e >>= 1;
+                }
+                s.copy_from_slice(acc);
+            }
+            None => s.iter_mut().for_each(|x| *x = x.powf(self.gloss)),
+        }
+        for (s, c) in s.iter_mut().zip(cov) {
+            *s *= self.specular * c.clamp(0.0, 1.0);
+        }
+        let [c0, c1, c2] = self.colour;
+        for (((o, a), k), s) in out
+            .chunks_exact_mut(3)
+            .zip(albedo.chunks_exact(3))
+            .zip(k.iter())
+            .zip(s.iter())
+        {
+            o[0] = c0 * (a[0] * k + s);
+            o[1] = c1 * (a[1] * k + s);
+            o[2] = c2 * (a[2] * k + s);
+        }
+    }
+
     /// Shaded linear RGB of a pixel with unit normal `n`, albedo `rgb` and paint
     /// coverage `cov` (which weights the specular term).
     #[inline]
@@ -57,10 +125,10 @@ impl Light {
         let ndh = (n[0] * self.h[0] + n[1] * self.h[1] + n[2] * self.h[2]).max(0.0);
         let k = self.ambient + self.diffuse * ndl;
         let p = match self.gloss_int {
-            Some(e) => ndh.powi(e),
+            Some(e) => powi(ndh, e),
             None => ndh.powf(self.gloss),
         };
-        let s = self.specular * cov.clamp(0.0, 1.0) * p;
+        let s = p * (self.specular * cov.clamp(0.0, 1.0));
         [
             self.colour[0] * (rgb[0] * k + s),
             self.colour[1] * (rgb[1] * k + s),

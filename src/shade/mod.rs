@@ -20,6 +20,7 @@ use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
 use crate::canvas::Canvas;
+use crate::pigment::Pigment;
 
 pub use config::{NormalKernel, ShadeConfig, ShadeError};
 pub use light::Light;
@@ -37,59 +38,120 @@ pub struct Shaded {
 /// The lit surface: `height + grain_strength × grain`, in height units.
 pub fn surface(canvas: &Canvas, cfg: &ShadeConfig) -> Array2<f32> {
     let gs = cfg.grain_strength;
-    if gs == 0.0 {
-        return canvas.height.as_standard_layout().into_owned();
-    }
     let mut s = canvas.height.as_standard_layout().into_owned();
-    let grain = canvas.grain.as_standard_layout();
-    if let (Some(dst), Some(g)) = (s.as_slice_mut(), grain.as_slice()) {
-        let w = canvas.width().max(1);
-        dst.par_chunks_mut(w)
-            .zip(g.par_chunks(w))
-            .for_each(|(d, g)| d.iter_mut().zip(g).for_each(|(d, g)| *d += gs * g));
+    if gs != 0.0 {
+        s.zip_mut_with(&canvas.grain, |s, g| *s += gs * g);
     }
     s
+}
+
+/// Row `r` of the surface into `dst`.
+#[inline]
+fn surface_row(height: &[f32], grain: &[f32], gs: f32, w: usize, r: usize, dst: &mut [f32]) {
+    let (h, g) = (&height[r * w..(r + 1) * w], &grain[r * w..(r + 1) * w]);
+    if gs == 0.0 {
+        dst.copy_from_slice(h);
+    } else {
+        for ((d, h), g) in dst.iter_mut().zip(h).zip(g) {
+            *d = h + gs * g;
+        }
+    }
 }
 
 /// Shades `canvas` with `cfg`: normals always, lighting when `cfg.enabled`.
 ///
 /// The canvas colour comes from [`Canvas::pigment_at`] (bare pixels hold the ground).
 pub fn shade(canvas: &Canvas, cfg: &ShadeConfig) -> Result<Shaded, ShadeError> {
+    let mut out = Shaded {
+        rgb: Array3::zeros((0, 0, 3)),
+        normal: Array3::zeros((0, 0, 3)),
+    };
+    shade_into(canvas, cfg, &mut out)?;
+    Ok(out)
+}
+
+/// [`shade`] into `out`, reusing its buffers when they already have the canvas's shape
+/// (saves the allocation and page faults of two full-frame arrays per frame).
+pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Result<(), ShadeError> {
     cfg.validate()?;
     let (h, w) = (canvas.height_px(), canvas.width());
-    let surf = surface(canvas, cfg);
-    let surf = surf.as_slice().unwrap_or(&[]);
-    let cov = canvas.coverage.as_standard_layout();
-    let cov = cov.as_slice().unwrap_or(&[]);
-    let light = Light::new(cfg);
-    let mut rgb = Array3::<f32>::zeros((h, w, 3));
-    let mut normal = Array3::<f32>::zeros((h, w, 3));
-    if w == 0 || h == 0 {
-        return Ok(Shaded { rgb, normal });
+    for a in [&mut out.rgb, &mut out.normal] {
+        if a.dim() != (h, w, 3) || !a.is_standard_layout() {
+            *a = Array3::zeros((h, w, 3));
+        }
     }
-    // Freshly allocated arrays are contiguous, so both slices exist.
-    if let (Some(rgb_buf), Some(n_buf)) = (rgb.as_slice_mut(), normal.as_slice_mut()) {
-        rgb_buf
-            .par_chunks_mut(3 * w)
-            .zip(n_buf.par_chunks_mut(3 * w))
-            .enumerate()
-            .for_each(|(r, (rgb_row, n_row))| {
-                normals::normal_row(surf, w, h, r, cfg.strength, cfg.kernel, n_row);
-                let cov_row = &cov[r * w..(r + 1) * w];
-                for (c, (out, n)) in rgb_row
-                    .chunks_exact_mut(3)
-                    .zip(n_row.chunks_exact(3))
-                    .enumerate()
-                {
-                    let albedo = canvas.pigment_at(r, c).to_linear_rgb();
-                    let v = if cfg.enabled {
-                        light.shade([n[0], n[1], n[2]], albedo, cov_row[c])
-                    } else {
-                        albedo
-                    };
-                    out.copy_from_slice(&v);
-                }
+    for (field, a) in [
+        ("height", &canvas.height),
+        ("grain", &canvas.grain),
+        ("coverage", &canvas.coverage),
+    ] {
+        if a.dim() != (h, w) {
+            return Err(ShadeError::Shape {
+                field,
+                expected: (h, w),
+                found: a.dim(),
             });
+        }
     }
-    Ok(Shaded { rgb, normal })
+    if canvas.pigment.dim() != (h, w, 3) {
+        let (ph, pw, _) = canvas.pigment.dim();
+        return Err(ShadeError::Shape {
+            field: "pigment",
+            expected: (h, w),
+            found: (ph, pw),
+        });
+    }
+    if w == 0 || h == 0 {
+        return Ok(());
+    }
+    let height = canvas.height.as_standard_layout();
+    let grain = canvas.grain.as_standard_layout();
+    let cov = canvas.coverage.as_standard_layout();
+    let pigment = canvas.pigment.as_standard_layout();
+    let (Some(height), Some(grain), Some(cov), Some(pigment)) = (
+        height.as_slice(),
+        grain.as_slice(),
+        cov.as_slice(),
+        pigment.as_slice(),
+    ) else {
+        return Ok(());
+    };
+    let gs = cfg.grain_strength;
+    let light = Light::new(cfg);
+    let (Some(rgb_buf), Some(n_buf)) = (out.rgb.as_slice_mut(), out.normal.as_slice_mut()) else {
+        return Ok(());
+    };
+    rgb_buf
+        .par_chunks_mut(3 * w)
+        .zip(n_buf.par_chunks_mut(3 * w))
+        .enumerate()
+        .for_each_init(
+            || vec![0.0f32; 9 * w],
+            |scratch, (r, (rgb_row, n_row))| {
+                // Every scratch value is rewritten for this row before it is read.
+                let (ru, rd, inv_dy) = normals::row_span(r, h);
+                let (up, rest) = scratch.split_at_mut(w);
+                let (row, rest) = rest.split_at_mut(w);
+                let (down, rest) = rest.split_at_mut(w);
+                let (albedo, rest) = rest.split_at_mut(3 * w);
+                let (k, rest) = rest.split_at_mut(w);
+                let (s, acc) = rest.split_at_mut(w);
+                surface_row(height, grain, gs, w, ru, up);
+                surface_row(height, grain, gs, w, r, row);
+                surface_row(height, grain, gs, w, rd, down);
+                normals::normal_row(up, row, down, inv_dy, cfg.strength, cfg.kernel, n_row);
+                // What `Canvas::pigment_at` returns, read from the row without index checks.
+                let pig_row = &pigment[3 * r * w..3 * (r + 1) * w];
+                for (a, p) in albedo.chunks_exact_mut(3).zip(pig_row.chunks_exact(3)) {
+                    a.copy_from_slice(&Pigment([p[0], p[1], p[2]]).to_linear_rgb());
+                }
+                if cfg.enabled {
+                    let cov_row = &cov[r * w..(r + 1) * w];
+                    light.shade_row(n_row, albedo, cov_row, rgb_row, k, s, acc);
+                } else {
+                    rgb_row.copy_from_slice(albedo);
+                }
+            },
+        );
+    Ok(())
 }

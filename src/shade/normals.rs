@@ -25,45 +25,67 @@ fn span(i: usize, n: usize) -> (usize, usize, f32) {
     (lo, hi, if d == 0 { 0.0 } else { 1.0 / d as f32 })
 }
 
-/// Writes the unit normals of row `r` of the `w × h` row-major `surface` into `out`
-/// (`3 × w` values: N.x, N.y, N.z per pixel).
+/// The row above and below `r` in `0..h` and the reciprocal of their distance (rows
+/// clamp at the border, giving one-sided differences).
+#[inline]
+pub(crate) fn row_span(r: usize, h: usize) -> (usize, usize, f32) {
+    span(r, h)
+}
+
+/// Writes the unit normals of one row into `out` (`3 × w` values: N.x, N.y, N.z per
+/// pixel), given that row of the surface, the rows above and below it (`up`, `down`,
+/// possibly the row itself at the border) and `inv_dy`, the reciprocal of the row
+/// distance between `up` and `down` (0 for a one-row field).
 pub(crate) fn normal_row(
-    surface: &[f32],
-    w: usize,
-    h: usize,
-    r: usize,
+    up: &[f32],
+    row: &[f32],
+    down: &[f32],
+    inv_dy: f32,
     strength: f32,
     kernel: NormalKernel,
     out: &mut [f32],
 ) {
-    let (ru, rd, inv_dy) = span(r, h);
-    let row = &surface[r * w..(r + 1) * w];
-    let up = &surface[ru * w..(ru + 1) * w];
-    let down = &surface[rd * w..(rd + 1) * w];
-    let kx = strength;
-    let ky = strength;
-    let px = out.chunks_exact_mut(3).take(w);
+    let w = row.len();
+    if w == 0 {
+        return;
+    }
+    let k = strength;
+    let ky = strength * inv_dy;
+    let at = |c: usize, out: &mut [f32], gx: f32, gy: f32| {
+        write_normal(&mut out[3 * c..3 * c + 3], -k * gx, ky * gy)
+    };
     match kernel {
         NormalKernel::Central => {
-            for (c, n) in px.enumerate() {
+            let edge = |c: usize, out: &mut [f32]| {
                 let (cl, cr, inv_dx) = span(c, w);
-                let gx = (row[cr] - row[cl]) * inv_dx;
-                let gy = (down[c] - up[c]) * inv_dy;
-                write_normal(n, -kx * gx, ky * gy);
+                at(c, out, (row[cr] - row[cl]) * inv_dx, down[c] - up[c]);
+            };
+            edge(0, out);
+            if w > 2 {
+                let kx = 0.5 * k;
+                let inner = out[3..3 * (w - 1)].chunks_exact_mut(3);
+                for (((n, x), u), d) in inner
+                    .zip(row.windows(3))
+                    .zip(&up[1..w - 1])
+                    .zip(&down[1..w - 1])
+                {
+                    write_normal(n, -kx * (x[2] - x[0]), ky * (d - u));
+                }
+            }
+            if w > 1 {
+                edge(w - 1, out);
             }
         }
         NormalKernel::Sobel => {
-            for (c, n) in px.enumerate() {
+            // Weights 1-2-1 across, each sum divided by 4: a slope per pixel.
+            for c in 0..w {
                 let (cl, cr, inv_dx) = span(c, w);
-                // Weights 1-2-1 across, each sum divided by 4: a slope per pixel.
-                let gx = ((up[cr] + 2.0 * row[cr] + down[cr])
-                    - (up[cl] + 2.0 * row[cl] + down[cl]))
-                    * 0.25
-                    * inv_dx;
-                let gy = ((down[cl] + 2.0 * down[c] + down[cr]) - (up[cl] + 2.0 * up[c] + up[cr]))
-                    * 0.25
-                    * inv_dy;
-                write_normal(n, -kx * gx, ky * gy);
+                let right = up[cr] + 2.0 * row[cr] + down[cr];
+                let left = up[cl] + 2.0 * row[cl] + down[cl];
+                let below = down[cl] + 2.0 * down[c] + down[cr];
+                let above = up[cl] + 2.0 * up[c] + up[cr];
+                let (gx, gy) = ((right - left) * 0.25 * inv_dx, (below - above) * 0.25);
+                at(c, out, gx, gy);
             }
         }
     }
@@ -90,8 +112,10 @@ pub fn normals_from_height(
     let surface = surface.as_slice().unwrap_or(&[]);
     let mut out = Array3::zeros((h, w, 3));
     if let Some(buf) = out.as_slice_mut() {
-        for (r, row) in buf.chunks_exact_mut(3 * w.max(1)).enumerate().take(h) {
-            normal_row(surface, w, h, r, strength, kernel, row);
+        for (r, n) in buf.chunks_exact_mut(3 * w.max(1)).enumerate().take(h) {
+            let (ru, rd, inv_dy) = row_span(r, h);
+            let row = |i: usize| &surface[i * w..(i + 1) * w];
+            normal_row(row(ru), row(r), row(rd), inv_dy, strength, kernel, n);
         }
     }
     out
