@@ -10,7 +10,9 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use impasto::canvas::{Canvas, CanvasConfig};
-use impasto::output::{exr::encode_exr, png::encode_png, FramePasses, OutputOptions};
+use impasto::output::{
+    exr::encode_exr, png::encode_png, ExrCompression, FramePasses, OutputOptions,
+};
 use impasto::shade::{self, ShadeConfig};
 use ndarray::Array2;
 
@@ -60,13 +62,24 @@ fn bench(c: &mut Criterion) {
             black_box(buf.len())
         })
     });
-    g.bench_function("exr/1920x1080", |b| {
-        b.iter(|| {
-            let mut buf = Cursor::new(Vec::with_capacity(32 << 20));
-            encode_exr(&passes, &opts, &mut buf, Path::new("bench.exr")).unwrap();
-            black_box(buf.into_inner().len())
-        })
-    });
+    for comp in [
+        ExrCompression::None,
+        ExrCompression::Rle,
+        ExrCompression::Zip,
+        ExrCompression::Piz,
+    ] {
+        let opts = OutputOptions {
+            exr_compression: comp,
+            ..OutputOptions::default()
+        };
+        g.bench_function(format!("exr-{comp:?}/1920x1080"), |b| {
+            b.iter(|| {
+                let mut buf = Cursor::new(Vec::with_capacity(32 << 20));
+                encode_exr(&passes, &opts, &mut buf, Path::new("bench.exr")).unwrap();
+                black_box(buf.into_inner().len())
+            })
+        });
+    }
     g.finish();
 }
 

@@ -2,6 +2,8 @@
 //! and no temporary file; an existing complete frame survives a failed overwrite.
 //! Also: which files a path and `--format` stand for.
 
+#![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
+
 use std::path::{Path, PathBuf};
 
 use impasto::output::{

@@ -1,6 +1,8 @@
 //! EXR output: round trip of every pass through the `exr` reader, precision per pass,
 //! windows, premultiplication, bare depth and byte-identical files across thread counts.
 
+#![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
+
 use std::collections::HashMap;
 use std::path::Path;
 

@@ -4,6 +4,8 @@
 //! Needs `oiiotool` (Debian package `openimageio-tools`). When it is missing the test
 //! FAILS if `CI=true` and is skipped with a note otherwise.
 
+#![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
+
 use std::path::Path;
 use std::process::Command;
 

@@ -1,5 +1,7 @@
 //! PNG output: sRGB code values at known linear values, 8 and 16 bit, RGB and RGBA.
 
+#![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
+
 use std::fs::File;
 use std::path::Path;
 

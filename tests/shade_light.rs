@@ -1,5 +1,7 @@
 //! The gallery light: known answers, on/off, relief contrast, determinism, config.
 
+#![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
+
 use impasto::canvas::{Canvas, CanvasConfig, Deposit};
 use impasto::pigment::Pigment;
 use impasto::shade::{self, Light, ShadeConfig};
@@ -236,4 +238,51 @@ fn out_of_range_settings_name_the_key() {
         .unwrap_err()
         .to_string()
         .contains("impasto.strength"));
+}
+
+#[test]
+fn frame_pass_equals_the_per_pixel_light_model() {
+    let canvas = random_canvas(33, 21, 3);
+    for gloss in [24.0, 7.5] {
+        let cfg = ShadeConfig {
+            gloss,
+            ..ShadeConfig::default()
+        };
+        let s = shade::shade(&canvas, &cfg).unwrap();
+        let light = Light::new(&cfg);
+        for r in 0..21 {
+            for c in 0..33 {
+                let n = [
+                    s.normal[[r, c, 0]],
+                    s.normal[[r, c, 1]],
+                    s.normal[[r, c, 2]],
+                ];
+                let v = light.shade(
+                    n,
+                    canvas.pigment_at(r, c).to_linear_rgb(),
+                    canvas.coverage[[r, c]],
+                );
+                for k in 0..3 {
+                    assert_eq!(
+                        s.rgb[[r, c, k]].to_bits(),
+                        v[k].to_bits(),
+                        "gloss {gloss} pixel ({r},{c})"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn mis_shaped_canvas_field_is_an_error_not_a_panic() {
+    let mut canvas = Canvas::new(&CanvasConfig::default(), 8, 6);
+    canvas.grain = Array2::zeros((6, 7));
+    let err = shade::shade(&canvas, &ShadeConfig::default())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        err,
+        "canvas.grain is (6, 7): expected (6, 8) like canvas.volume"
+    );
 }

@@ -1,6 +1,8 @@
 //! Height → normal known answers: a ramp (one exact tilted normal everywhere) and a
 //! bump (mirror-symmetric normals, flat apex). Axes: x right, y up, z to viewer.
 
+#![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
+
 use impasto::canvas::{Canvas, CanvasConfig};
 use impasto::shade::{self, normals_from_height, NormalKernel, ShadeConfig};
 use ndarray::Array2;

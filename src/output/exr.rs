@@ -11,7 +11,7 @@ use std::io::{Seek, Write};
 use std::path::Path;
 
 use exr::prelude::*;
-use ndarray::{ArrayView2, Axis};
+use rayon::prelude::*;
 
 use super::error::OutputError;
 use super::options::{ExrColor, ExrCompression, ExrPrecision, OutputOptions, Precision};
@@ -22,15 +22,26 @@ pub const CHANNEL_NAMES: [&str; 11] = [
     "R", "G", "B", "A", "Z", "height", "N.x", "N.y", "N.z", "motion.x", "motion.y",
 ];
 
-fn samples(values: impl Iterator<Item = f32>, p: Precision) -> FlatSamples {
+/// Channel `k` of an interleaved `stride`-channel buffer, mapped by `f(pixel, value)`
+/// and stored at precision `p`. Parallel, order-preserving (deterministic).
+fn gather(
+    src: &[f32],
+    stride: usize,
+    k: usize,
+    p: Precision,
+    f: impl Fn(usize, f32) -> f32 + Sync,
+) -> FlatSamples {
+    let n = src.len() / stride;
+    let value = |i: usize| f(i, src[i * stride + k]);
     match p {
-        Precision::Half => FlatSamples::F16(values.map(f16::from_f32).collect()),
-        Precision::Float => FlatSamples::F32(values.collect()),
+        Precision::Half => FlatSamples::F16(
+            (0..n)
+                .into_par_iter()
+                .map(|i| f16::from_f32(value(i)))
+                .collect(),
+        ),
+        Precision::Float => FlatSamples::F32((0..n).into_par_iter().map(value).collect()),
     }
-}
-
-fn plane(a: ArrayView2<'_, f32>) -> impl Iterator<Item = f32> + '_ {
-    a.into_iter().copied()
 }
 
 /// The named channel values of `passes` (row-major, x fastest) with their precision,
@@ -39,30 +50,50 @@ fn plane(a: ArrayView2<'_, f32>) -> impl Iterator<Item = f32> + '_ {
 pub fn channels(passes: &FramePasses, opts: &OutputOptions) -> Vec<(&'static str, FlatSamples)> {
     let pr: ExrPrecision = opts.exr_precision;
     let premul = opts.exr_color == ExrColor::Premultiplied;
-    let alpha = passes.alpha.view();
+    let rgb = passes.rgb.as_standard_layout();
+    let alpha = passes.alpha.as_standard_layout();
+    let depth = passes.depth.as_standard_layout();
+    let height = passes.height.as_standard_layout();
+    let normal = passes.normal.as_standard_layout();
+    let (rgb, alpha, depth, height, normal) = (
+        rgb.as_slice().unwrap_or(&[]),
+        alpha.as_slice().unwrap_or(&[]),
+        depth.as_slice().unwrap_or(&[]),
+        height.as_slice().unwrap_or(&[]),
+        normal.as_slice().unwrap_or(&[]),
+    );
     let mut out = Vec::with_capacity(11);
     for (k, name) in ["R", "G", "B"].into_iter().enumerate() {
-        let c = passes.rgb.index_axis(Axis(2), k);
-        let v = c
-            .into_iter()
-            .zip(alpha.iter())
-            .map(|(&v, &a)| if premul { v * a } else { v });
-        out.push((name, samples(v, pr.color)));
+        let c = gather(
+            rgb,
+            3,
+            k,
+            pr.color,
+            |i, v| if premul { v * alpha[i] } else { v },
+        );
+        out.push((name, c));
     }
-    out.push(("A", samples(plane(alpha), pr.alpha)));
+    out.push(("A", gather(alpha, 1, 0, pr.alpha, |_, v| v)));
     let bare = opts.bare_depth;
-    let z = plane(passes.depth.view()).map(|d| if d.is_finite() { d } else { bare });
-    out.push(("Z", samples(z, pr.depth)));
-    out.push(("height", samples(plane(passes.height.view()), pr.height)));
+    out.push((
+        "Z",
+        gather(
+            depth,
+            1,
+            0,
+            pr.depth,
+            |_, d| if d.is_finite() { d } else { bare },
+        ),
+    ));
+    out.push(("height", gather(height, 1, 0, pr.height, |_, v| v)));
     for (k, name) in ["N.x", "N.y", "N.z"].into_iter().enumerate() {
-        out.push((
-            name,
-            samples(plane(passes.normal.index_axis(Axis(2), k)), pr.normal),
-        ));
+        out.push((name, gather(normal, 3, k, pr.normal, |_, v| v)));
     }
     if let Some(m) = &passes.motion {
+        let m = m.as_standard_layout();
+        let m = m.as_slice().unwrap_or(&[]);
         for (k, name) in ["motion.x", "motion.y"].into_iter().enumerate() {
-            out.push((name, samples(plane(m.index_axis(Axis(2), k)), pr.motion)));
+            out.push((name, gather(m, 2, k, pr.motion, |_, v| v)));
         }
     }
     out
