@@ -1,0 +1,157 @@
+//! Impasto lighting from the paint height field.
+//!
+//! Thick oil paint catches the light: ridges facing the lamp brighten, those facing
+//! away darken, wet crests glint. This module derives a surface from the canvas's paint
+//! height plus its grain, differentiates it into normals ([`normals`]) and lights it with
+//! one configurable gallery light ([`light`]). Thin paint has little height and so little
+//! relief; thick impasto strokes have strong relief. Nothing here is artistic fakery
+//! beyond that: the relief comes only from the height field.
+//!
+//! The pass runs on rayon over rows. Each pixel is a pure function of its 3×3
+//! neighbourhood, so the result is bit-identical for any thread count. It reads the
+//! canvas and never modifies it, and it does not encode or write files (see
+//! [`crate::output`]).
+
+pub mod config;
+pub mod light;
+pub mod normals;
+
+use ndarray::{Array2, Array3};
+use rayon::prelude::*;
+
+use crate::canvas::Canvas;
+use crate::pigment::Pigment;
+
+pub use config::{NormalKernel, ShadeConfig, ShadeError};
+pub use light::Light;
+pub use normals::normals_from_height;
+
+/// The result of the shade pass, in the canvas rectangle's local `[row, col]` layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shaded {
+    /// Shaded linear RGB, shape `[h, w, 3]`; equals the canvas colour when shading is off.
+    pub rgb: Array3<f32>,
+    /// Unit surface normals `(N.x, N.y, N.z)`, shape `[h, w, 3]`, x right, y up, z to viewer.
+    pub normal: Array3<f32>,
+}
+
+/// The lit surface: `height + grain_strength × grain`, in height units.
+pub fn surface(canvas: &Canvas, cfg: &ShadeConfig) -> Array2<f32> {
+    let gs = cfg.grain_strength;
+    let mut s = canvas.height.as_standard_layout().into_owned();
+    if gs != 0.0 {
+        s.zip_mut_with(&canvas.grain, |s, g| *s += gs * g);
+    }
+    s
+}
+
+/// Row `r` of the surface into `dst`.
+#[inline]
+fn surface_row(height: &[f32], grain: &[f32], gs: f32, w: usize, r: usize, dst: &mut [f32]) {
+    let (h, g) = (&height[r * w..(r + 1) * w], &grain[r * w..(r + 1) * w]);
+    if gs == 0.0 {
+        dst.copy_from_slice(h);
+    } else {
+        for ((d, h), g) in dst.iter_mut().zip(h).zip(g) {
+            *d = h + gs * g;
+        }
+    }
+}
+
+/// Shades `canvas` with `cfg`: normals always, lighting when `cfg.enabled`.
+///
+/// The canvas colour comes from [`Canvas::pigment_at`] (bare pixels hold the ground).
+pub fn shade(canvas: &Canvas, cfg: &ShadeConfig) -> Result<Shaded, ShadeError> {
+    let mut out = Shaded {
+        rgb: Array3::zeros((0, 0, 3)),
+        normal: Array3::zeros((0, 0, 3)),
+    };
+    shade_into(canvas, cfg, &mut out)?;
+    Ok(out)
+}
+
+/// [`shade`] into `out`, reusing its buffers when they already have the canvas's shape
+/// (saves the allocation and page faults of two full-frame arrays per frame).
+pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Result<(), ShadeError> {
+    cfg.validate()?;
+    let (h, w) = (canvas.height_px(), canvas.width());
+    for a in [&mut out.rgb, &mut out.normal] {
+        if a.dim() != (h, w, 3) || !a.is_standard_layout() {
+            *a = Array3::zeros((h, w, 3));
+        }
+    }
+    for (field, a) in [
+        ("height", &canvas.height),
+        ("grain", &canvas.grain),
+        ("coverage", &canvas.coverage),
+    ] {
+        if a.dim() != (h, w) {
+            return Err(ShadeError::Shape {
+                field,
+                expected: (h, w),
+                found: a.dim(),
+            });
+        }
+    }
+    if canvas.pigment.dim() != (h, w, 3) {
+        let (ph, pw, _) = canvas.pigment.dim();
+        return Err(ShadeError::Shape {
+            field: "pigment",
+            expected: (h, w),
+            found: (ph, pw),
+        });
+    }
+    if w == 0 || h == 0 {
+        return Ok(());
+    }
+    let height = canvas.height.as_standard_layout();
+    let grain = canvas.grain.as_standard_layout();
+    let cov = canvas.coverage.as_standard_layout();
+    let pigment = canvas.pigment.as_standard_layout();
+    let (Some(height), Some(grain), Some(cov), Some(pigment)) = (
+        height.as_slice(),
+        grain.as_slice(),
+        cov.as_slice(),
+        pigment.as_slice(),
+    ) else {
+        return Ok(());
+    };
+    let gs = cfg.grain_strength;
+    let light = Light::new(cfg);
+    let (Some(rgb_buf), Some(n_buf)) = (out.rgb.as_slice_mut(), out.normal.as_slice_mut()) else {
+        return Ok(());
+    };
+    rgb_buf
+        .par_chunks_mut(3 * w)
+        .zip(n_buf.par_chunks_mut(3 * w))
+        .enumerate()
+        .for_each_init(
+            || vec![0.0f32; 9 * w],
+            |scratch, (r, (rgb_row, n_row))| {
+                // Every scratch value is rewritten for this row before it is read.
+                let (ru, rd, inv_dy) = normals::row_span(r, h);
+                let (up, rest) = scratch.split_at_mut(w);
+                let (row, rest) = rest.split_at_mut(w);
+                let (down, rest) = rest.split_at_mut(w);
+                let (albedo, rest) = rest.split_at_mut(3 * w);
+                let (k, rest) = rest.split_at_mut(w);
+                let (s, acc) = rest.split_at_mut(w);
+                surface_row(height, grain, gs, w, ru, up);
+                surface_row(height, grain, gs, w, r, row);
+                surface_row(height, grain, gs, w, rd, down);
+                normals::normal_row(up, row, down, inv_dy, cfg.strength, cfg.kernel, n_row);
+                // What `Canvas::pigment_at` returns, read from the row without index checks.
+                let pig_row = &pigment[3 * r * w..3 * (r + 1) * w];
+                for (a, p) in albedo.chunks_exact_mut(3).zip(pig_row.chunks_exact(3)) {
+                    a.copy_from_slice(&Pigment([p[0], p[1], p[2]]).to_linear_rgb());
+                }
+                if cfg.enabled {
+                    let cov_row = &cov[r * w..(r + 1) * w];
+                    light.shade_row(n_row, albedo, cov_row, rgb_row, k, s, acc);
+                } else {
+                    rgb_row.copy_from_slice(albedo);
+                }
+            },
+        );
+    Ok(())
+}
