@@ -346,6 +346,77 @@ impl Renderer {
         Ok(DepthBuffer::render(&self.camera(frame), &refs))
     }
 
+    /// Screen-space motion of every pixel's surface point from `frame` to `frame + 1`, in
+    /// pixels (x right, y down), shape `[h, w, 2]`.
+    ///
+    /// It is exact: each pixel's surface point (object, face, barycentrics) is looked up
+    /// in the frame's visibility buffer, moved to the next frame's vertices and projected
+    /// with the next frame's camera. Pixels off every surface (paint that overhangs a
+    /// silhouette) take the motion of the nearest surface pixel, found by growing the
+    /// field outwards a few pixels at a time. An object whose next-frame mesh does not
+    /// exist (the end of a sequence) is treated as still.
+    pub fn motion(&self, frame: i64) -> Result<ndarray::Array3<f32>> {
+        let zbuf = self.depth_buffer(frame)?;
+        let mut cache = HashMap::new();
+        let next: Vec<Mesh> = (0..self.objects.len())
+            .map(|i| {
+                self.mesh_at(i, frame + 1, &mut cache)
+                    .or_else(|_| self.mesh_at(i, frame, &mut cache))
+            })
+            .collect::<Result<_>>()?;
+        let cam = self.camera(frame + 1);
+        let (w, h) = (zbuf.width as usize, zbuf.height as usize);
+        let mut m = ndarray::Array3::<f32>::zeros((h, w, 2));
+        let mut known = ndarray::Array2::<bool>::from_elem((h, w), false);
+        for y in 0..h {
+            for x in 0..w {
+                let Some(hit) = zbuf.hit(x as u32, y as u32) else {
+                    continue;
+                };
+                let mesh = &next[hit.object as usize];
+                let [a, b, c] = mesh.corners(hit.face as usize);
+                let p = a * hit.bary[0] + b * hit.bary[1] + c * hit.bary[2];
+                if let Some(pr) = cam.project(p) {
+                    m[[y, x, 0]] = pr.pixel.x - (x as f32 + 0.5);
+                    m[[y, x, 1]] = pr.pixel.y - (y as f32 + 0.5);
+                    known[[y, x]] = true;
+                }
+            }
+        }
+        // Grow into uncovered pixels, 4-neighbours in a fixed order, 16 rings.
+        for _ in 0..16 {
+            let prev = known.clone();
+            let prev_m = m.clone();
+            let mut grew = false;
+            for y in 0..h {
+                for x in 0..w {
+                    if prev[[y, x]] {
+                        continue;
+                    }
+                    let nbrs = [
+                        (x.wrapping_sub(1), y),
+                        (x + 1, y),
+                        (x, y.wrapping_sub(1)),
+                        (x, y + 1),
+                    ];
+                    if let Some(&(nx, ny)) = nbrs
+                        .iter()
+                        .find(|&&(nx, ny)| nx < w && ny < h && prev[[ny, nx]])
+                    {
+                        m[[y, x, 0]] = prev_m[[ny, nx, 0]];
+                        m[[y, x, 1]] = prev_m[[ny, nx, 1]];
+                        known[[y, x]] = true;
+                        grew = true;
+                    }
+                }
+            }
+            if !grew {
+                break;
+            }
+        }
+        Ok(m)
+    }
+
     fn lights(&self) -> Vec<Light> {
         self.scene
             .file

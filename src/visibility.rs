@@ -225,13 +225,20 @@ mod tests {
     #[test]
     fn near_clipping_keeps_the_visible_part() {
         let mut n = 0;
-        let v = [Vec3::new(0.0, 0.0, -1.0), Vec3::new(1.0, 0.0, 1.0), Vec3::new(0.0, 1.0, -1.0)];
+        let v = [
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, 1.0),
+            Vec3::new(0.0, 1.0, -1.0),
+        ];
         clip_near(v, 0.1, &mut |t, bary| {
             n += 1;
             assert!(t.iter().all(|p| -p.z >= 0.1 - 1e-6));
             for (p, b) in t.iter().zip(bary) {
                 let back = v[0] * b.x + v[1] * b.y + v[2] * b.z;
-                assert!((back - *p).length() < 1e-5, "barycentrics map back to the corner");
+                assert!(
+                    (back - *p).length() < 1e-5,
+                    "barycentrics map back to the corner"
+                );
             }
         });
         assert_eq!(n, 2);

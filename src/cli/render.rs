@@ -8,7 +8,7 @@ use clap::Args;
 
 use super::{CmdResult, Failure};
 use crate::frames::{expand_pattern, FrameSpec};
-use crate::output::{write_frame, OutputOptions};
+use crate::output::{write_passes, FramePasses, OutputOptions};
 use crate::render::{FrameStats, RenderOptions, Renderer};
 use crate::scene::Scene;
 
@@ -57,6 +57,12 @@ pub struct RenderArgs {
     /// Paint every stroke with this brush model instead of its preset's (e.g. `stamp`).
     #[arg(long)]
     pub brush_model: Option<String>,
+    /// Output format; default from the output pattern's extension (`.png`, `.exr`).
+    #[arg(long, value_enum)]
+    pub format: Option<crate::output::OutputFormat>,
+    /// PNG bit depth: 8 or 16 (sRGB either way).
+    #[arg(long, default_value = "8")]
+    pub png_depth: crate::output::PngDepth,
     /// Compositor tile side in pixels. Output does not depend on it.
     #[arg(long, default_value_t = 64)]
     pub tile_size: u32,
@@ -96,6 +102,8 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         threads: a.threads,
         brush_model: None,
         tile_size: 64,
+        format: None,
+        png_depth: crate::output::PngDepth::Eight,
         stats: None,
         resume: false,
         baseline: crate::render::Baseline::None,
@@ -134,6 +142,11 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
             tile_size: a.tile_size,
         },
     };
+    let out_opts = OutputOptions {
+        format: a.format,
+        png_depth: a.png_depth,
+        ..Default::default()
+    };
     let mut all_stats: Vec<FrameStats> = Vec::new();
     let progress = Progress::new(frames.len(), a.quiet);
     for &frame in &frames {
@@ -147,8 +160,16 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
             .render(frame, &opts)
             .map_err(|e| Failure::runtime(anyhow!("frame {frame} failed: {e}")))?;
         ensure_parent(&path)?;
-        write_frame(&canvas, &shade, &path, &OutputOptions::default())
-            .map_err(|e| Failure::runtime(anyhow!("frame {frame} failed: {e}")))?;
+        let fail = |e: crate::Error| Failure::runtime(anyhow!("frame {frame} failed: {e}"));
+        let mut passes = FramePasses::from_canvas(&canvas, &shade).map_err(|e| fail(e.into()))?;
+        let wants_exr = crate::output::targets(&path, out_opts.format)
+            .map_err(|e| Failure::input(anyhow!("{e}")))?
+            .iter()
+            .any(|(_, k)| *k == crate::output::FileKind::Exr);
+        if wants_exr {
+            passes.motion = Some(renderer.motion(frame).map_err(fail)?);
+        }
+        write_passes(&passes, &path, &out_opts).map_err(|e| fail(e.into()))?;
         progress.done(&stats, t.elapsed().as_secs_f64(), &path);
         all_stats.push(stats);
     }

@@ -34,7 +34,8 @@ pub struct FramePasses {
     /// Unit impasto normals `(N.x, N.y, N.z)`, x right, y up, z to viewer, `[h, w, 3]`.
     pub normal: Array3<f32>,
     /// Optional motion to the next frame in pixels, `[h, w, 2]` holding
-    /// `(motion.x, motion.y)` with x to the right and y **up** (the normals' axes).
+    /// `(motion.x, motion.y)` with x to the right and y **down** (image rows, the
+    /// convention `impasto coherence` reads).
     pub motion: Option<Array3<f32>>,
 }
 
