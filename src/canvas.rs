@@ -4,26 +4,49 @@
 //! single-threaded reference path, or one tile for the parallel compositor. Every field
 //! is an `ndarray` indexed `[row, column]` in the rectangle's local coordinates; brushes
 //! address pixels by absolute canvas coordinates through [`Canvas::index`], so a brush
-//! paints the same values whichever tile it lands in.
+//! paints the same values whichever tile it lands in. The grain is a procedural function
+//! of absolute coordinates ([`grain`]), so it too agrees between tiles.
+//!
+//! Pigment is stored as Kubelka–Munk `K/S` per spectral band (see [`crate::pigment`]),
+//! so that mixing is a linear interpolation per band. [`Canvas::lay`] is the one place
+//! paint meets paint: the brush's paint is first contaminated by the wet paint under it
+//! (pickup), then mixed into the pixel in proportion to the new volume against the wet
+//! volume already there; dry paint and bare ground are simply covered in proportion to
+//! the new paint's coverage.
 //!
 //! The canvas does not know about strokes or brushes. It stores paint and mixes it; it
-//! must never read a pixel outside its own rectangle.
+//! must never read a pixel outside its own rectangle, and a pixel's update depends only
+//! on that pixel's prior state and the values handed in.
 
-use ndarray::{Array2, Array3};
+pub mod grain;
 
-use crate::pigment::Pigment;
+use ndarray::{s, Array2, Array3};
+use serde::{Deserialize, Serialize};
+
+pub use grain::{grain_at, GrainConfig, GrainKind};
+
+use crate::pigment::{rgb_of_ks, Pigment, BANDS};
+
+/// Volume (height units) that stands in for the brush's own paint when weighing it
+/// against wet paint, so that thin films still mix a little into wet paint.
+const MIX_FILM: f32 = 0.05;
 
 /// Canvas appearance before any paint lands.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct CanvasConfig {
-    /// Ground colour as linear RGB reflectance. Default: a warm off-white primer.
+    /// Ground colour as linear RGB reflectance in `[0, 1]`. Default: a warm off-white
+    /// primer `[0.80, 0.76, 0.68]`.
     pub ground: [f32; 3],
+    /// The canvas or paper grain. Default: a 4 px weave of strength 0.6.
+    pub grain: GrainConfig,
 }
 
 impl Default for CanvasConfig {
     fn default() -> Self {
         CanvasConfig {
             ground: [0.80, 0.76, 0.68],
+            grain: GrainConfig::default(),
         }
     }
 }
@@ -41,6 +64,27 @@ pub struct Deposit {
     pub depth: f32,
 }
 
+/// A full description of what a brush does to one pixel; see [`Canvas::lay`].
+#[derive(Clone, Copy, Debug)]
+pub struct Lay<'a> {
+    /// `K/S` of the paint the brush carries (its load colour).
+    pub ks: &'a [f32; BANDS],
+    /// Coverage (opacity) of the brush's contact at this pixel, `[0, 1]`.
+    pub coverage: f32,
+    /// Paint volume added, in height units.
+    pub volume: f32,
+    /// Share of the wet paint under the brush that contaminates the brush's paint before
+    /// it is laid, `[0, 1]` (scaled by the pixel's wetness).
+    pub pickup: f32,
+    /// Share of the wet paint volume under the brush that the brush lifts away, `[0, 1]`
+    /// (scaled by pickup, wetness and coverage).
+    pub lift: f32,
+    /// Wetness of the freshly laid paint, `[0, 1]`.
+    pub wetness: f32,
+    /// Camera depth of the stroke.
+    pub depth: f32,
+}
+
 /// A rectangle of paint state.
 #[derive(Clone, Debug)]
 pub struct Canvas {
@@ -52,15 +96,16 @@ pub struct Canvas {
     pub full_width: u32,
     /// Full frame canvas height in pixels.
     pub full_height: u32,
-    /// Wet paint colour per pixel, linear RGB reflectance, shape `[h, w, 3]`.
+    /// Wet paint colour per pixel as Kubelka–Munk `K/S` per spectral band, shape
+    /// `[h, w, BANDS]` (standard layout). Use [`Canvas::pigment_at`] to read a colour.
     pub pigment: Array3<f32>,
     /// Paint volume per pixel (height units).
     pub volume: Array2<f32>,
     /// Workable fraction of the paint, `[0, 1]`.
     pub wetness: Array2<f32>,
-    /// Paint height, for impasto lighting (height units).
+    /// Paint height, for impasto lighting (height units, without the grain).
     pub height: Array2<f32>,
-    /// Canvas grain height in `[0, 1]`.
+    /// Canvas grain height in `[0, 1]`, peaks at 1 (see [`grain`]).
     pub grain: Array2<f32>,
     /// Paint coverage (alpha), `[0, 1]`.
     pub coverage: Array2<f32>,
@@ -69,20 +114,24 @@ pub struct Canvas {
 }
 
 impl Canvas {
-    /// A fresh rectangle `(x0, y0, w, h)` of a `full_width × full_height` canvas.
+    /// A fresh rectangle `(x0, y0, w, h)` of a `full_width × full_height` canvas: the
+    /// ground colour everywhere, the grain evaluated at absolute coordinates.
     pub fn new_region(
         config: &CanvasConfig,
         (x0, y0, w, h): (i32, i32, usize, usize),
         full_width: u32,
         full_height: u32,
     ) -> Canvas {
-        let ground = Pigment::from_linear_rgb(config.ground).to_linear_rgb();
-        let mut pigment = Array3::zeros((h, w, 3));
-        for mut px in pigment.rows_mut() {
-            px[0] = ground[0];
-            px[1] = ground[1];
-            px[2] = ground[2];
+        let ground = *Pigment::from_linear_rgb(config.ground).ks();
+        let mut pigment = Array3::zeros((h, w, BANDS));
+        if let Some(px) = pigment.as_slice_mut() {
+            for cell in px.chunks_exact_mut(BANDS) {
+                cell.copy_from_slice(&ground);
+            }
         }
+        let grain = Array2::from_shape_fn((h, w), |(r, c)| {
+            grain_at(&config.grain, x0 + c as i32, y0 + r as i32)
+        });
         Canvas {
             x0,
             y0,
@@ -92,7 +141,7 @@ impl Canvas {
             volume: Array2::zeros((h, w)),
             wetness: Array2::zeros((h, w)),
             height: Array2::zeros((h, w)),
-            grain: Array2::zeros((h, w)),
+            grain,
             coverage: Array2::zeros((h, w)),
             depth: Array2::from_elem((h, w), f32::INFINITY),
         }
@@ -131,7 +180,7 @@ impl Canvas {
     /// Local `[row, col]` of absolute pixel `(x, y)`, or `None` outside the rectangle.
     #[inline]
     pub fn index(&self, x: i32, y: i32) -> Option<(usize, usize)> {
-        let (lx, ly) = (x - self.x0, y - self.y0);
+        let (lx, ly) = (x as i64 - self.x0 as i64, y as i64 - self.y0 as i64);
         if lx < 0 || ly < 0 || lx as usize >= self.width() || ly as usize >= self.height_px() {
             None
         } else {
@@ -139,56 +188,179 @@ impl Canvas {
         }
     }
 
-    /// The paint colour at local `(row, col)`.
-    pub fn pigment_at(&self, r: usize, c: usize) -> Pigment {
-        Pigment([
-            self.pigment[[r, c, 0]],
-            self.pigment[[r, c, 1]],
-            self.pigment[[r, c, 2]],
-        ])
+    /// The `K/S` spectrum at local `(row, col)`.
+    #[inline]
+    pub fn ks_at(&self, r: usize, c: usize) -> [f32; BANDS] {
+        let i = (r * self.width() + c) * BANDS;
+        let px = self.pigment.as_slice().expect("standard layout");
+        let mut out = [0.0; BANDS];
+        out.copy_from_slice(&px[i..i + BANDS]);
+        out
     }
 
-    /// Lays `d` onto absolute pixel `(x, y)`; ignored outside the rectangle.
+    /// The paint colour at local `(row, col)`.
+    pub fn pigment_at(&self, r: usize, c: usize) -> Pigment {
+        Pigment::from_ks(self.ks_at(r, c))
+    }
+
+    /// Linear RGB of the paint (or ground) at local `(row, col)`.
+    pub fn rgb_at(&self, r: usize, c: usize) -> [f32; 3] {
+        rgb_of_ks(&self.ks_at(r, c))
+    }
+
+    /// Lays `d` onto absolute pixel `(x, y)` as fresh, fully wet paint with no pickup;
+    /// ignored outside the rectangle.
     pub fn deposit(&mut self, x: i32, y: i32, d: &Deposit) {
         let Some((r, c)) = self.index(x, y) else {
             return;
         };
-        let cov = d.coverage.clamp(0.0, 1.0);
-        if !(cov > 0.0) {
-            return;
+        self.lay(
+            r,
+            c,
+            &Lay {
+                ks: d.pigment.ks(),
+                coverage: d.coverage,
+                volume: d.volume,
+                pickup: 0.0,
+                lift: 0.0,
+                wetness: 1.0,
+                depth: d.depth,
+            },
+        );
+    }
+
+    /// The paint model for one pixel at local `(r, c)` (which must be inside):
+    ///
+    /// 1. pickup: the brush's paint becomes `load + (under - load) · pickup · wetness`;
+    /// 2. mix: its share of the pixel's colour is
+    ///    `coverage · (v + F) / (v + V·W + F)` (`v` new volume, `V·W` wet volume there,
+    ///    `F` a thin-film constant), so it covers ground and dry paint by its coverage
+    ///    and blends into wet paint by volume;
+    /// 3. lift: the brush removes `lift · pickup · wetness · coverage` of the volume and
+    ///    height there, then adds `v` to both;
+    /// 4. wetness moves toward the new paint's wetness, coverage accumulates as
+    ///    `a + (1 - a) · coverage`, and depth is replaced where the new film is at
+    ///    least half opaque (or the pixel was bare).
+    #[inline]
+    pub fn lay(&mut self, r: usize, c: usize, l: &Lay) {
+        let a = if l.coverage > 0.0 { l.coverage.min(1.0) } else { return };
+        let v = l.volume.max(0.0).min(1e6);
+        let w = self.width();
+        let wet = self.wetness[[r, c]];
+        let vol = self.volume[[r, c]];
+        let pk = l.pickup.clamp(0.0, 1.0) * wet;
+        let wet_vol = vol * wet;
+        let share = a * (v + MIX_FILM) / (v + wet_vol + MIX_FILM);
+        let i = (r * w + c) * BANDS;
+        let px = self
+            .pigment
+            .as_slice_mut()
+            .expect("canvas pigment is in standard layout");
+        let cell = &mut px[i..i + BANDS];
+        for (k, load) in cell.iter_mut().zip(l.ks) {
+            let under = *k;
+            let carried = load + (under - load) * pk;
+            *k = under + (carried - under) * share;
         }
-        let mixed = self.pigment_at(r, c).mix(d.pigment, cov).to_linear_rgb();
-        for (k, v) in mixed.iter().enumerate() {
-            self.pigment[[r, c, k]] = *v;
-        }
-        self.volume[[r, c]] += d.volume.max(0.0);
-        self.height[[r, c]] += d.volume.max(0.0);
-        self.wetness[[r, c]] = self.wetness[[r, c]].max(cov);
-        let a = self.coverage[[r, c]];
-        self.coverage[[r, c]] = a + (1.0 - a) * cov;
-        if cov >= 0.5 {
-            self.depth[[r, c]] = d.depth;
+        let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
+        self.volume[[r, c]] = (vol - lifted).max(0.0) + v;
+        let h = self.height[[r, c]];
+        self.height[[r, c]] = (h - lifted).max(0.0) + v;
+        self.wetness[[r, c]] = wet + (l.wetness.clamp(0.0, 1.0) - wet) * a;
+        let cov = self.coverage[[r, c]];
+        self.coverage[[r, c]] = cov + (1.0 - cov) * a;
+        let d = &mut self.depth[[r, c]];
+        if (a >= 0.5 || *d == f32::INFINITY) && l.depth.is_finite() {
+            *d = l.depth;
         }
     }
 
-    /// Copies `tile`'s pixels into this canvas at the tile's position.
+    /// Copies `tile`'s pixels into this canvas at the tile's position (the overlap only).
     pub fn blit(&mut self, tile: &Canvas) {
-        let (tx0, ty0, tx1, ty1) = tile.bounds();
-        for y in ty0..ty1 {
-            for x in tx0..tx1 {
-                let (Some((r, c)), Some((tr, tc))) = (self.index(x, y), tile.index(x, y)) else {
-                    continue;
-                };
-                for k in 0..3 {
-                    self.pigment[[r, c, k]] = tile.pigment[[tr, tc, k]];
-                }
-                self.volume[[r, c]] = tile.volume[[tr, tc]];
-                self.wetness[[r, c]] = tile.wetness[[tr, tc]];
-                self.height[[r, c]] = tile.height[[tr, tc]];
-                self.grain[[r, c]] = tile.grain[[tr, tc]];
-                self.coverage[[r, c]] = tile.coverage[[tr, tc]];
-                self.depth[[r, c]] = tile.depth[[tr, tc]];
+        let (ax0, ay0, ax1, ay1) = self.bounds();
+        let (bx0, by0, bx1, by1) = tile.bounds();
+        let (x0, y0, x1, y1) = (ax0.max(bx0), ay0.max(by0), ax1.min(bx1), ay1.min(by1));
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        let dst = s![
+            (y0 - ay0) as usize..(y1 - ay0) as usize,
+            (x0 - ax0) as usize..(x1 - ax0) as usize
+        ];
+        let src = s![
+            (y0 - by0) as usize..(y1 - by0) as usize,
+            (x0 - bx0) as usize..(x1 - bx0) as usize
+        ];
+        self.volume.slice_mut(dst).assign(&tile.volume.slice(src));
+        self.wetness.slice_mut(dst).assign(&tile.wetness.slice(src));
+        self.height.slice_mut(dst).assign(&tile.height.slice(src));
+        self.grain.slice_mut(dst).assign(&tile.grain.slice(src));
+        self.coverage.slice_mut(dst).assign(&tile.coverage.slice(src));
+        self.depth.slice_mut(dst).assign(&tile.depth.slice(src));
+        let dst3 = s![
+            (y0 - ay0) as usize..(y1 - ay0) as usize,
+            (x0 - ax0) as usize..(x1 - ax0) as usize,
+            ..
+        ];
+        let src3 = s![
+            (y0 - by0) as usize..(y1 - by0) as usize,
+            (x0 - bx0) as usize..(x1 - bx0) as usize,
+            ..
+        ];
+        self.pigment.slice_mut(dst3).assign(&tile.pigment.slice(src3));
+    }
+
+    /// The unshaded paint colour as an 8-bit sRGB image (a preview; impasto lighting
+    /// lives in [`crate::shade`]).
+    pub fn to_srgb8(&self) -> image::RgbImage {
+        let (w, h) = (self.width(), self.height_px());
+        let mut img = image::RgbImage::new(w as u32, h as u32);
+        for (x, y, px) in img.enumerate_pixels_mut() {
+            let rgb = self.rgb_at(y as usize, x as usize);
+            *px = image::Rgb(rgb.map(crate::color::linear_to_srgb8));
+        }
+        img
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ground_and_grain_agree_between_region_and_whole() {
+        let cfg = CanvasConfig::default();
+        let whole = Canvas::new(&cfg, 40, 30);
+        let tile = Canvas::new_region(&cfg, (13, 7, 10, 9), 40, 30);
+        for r in 0..9 {
+            for c in 0..10 {
+                assert_eq!(tile.grain[[r, c]], whole.grain[[r + 7, c + 13]]);
             }
         }
+        let g = whole.rgb_at(3, 3);
+        assert!(g.iter().zip(cfg.ground).all(|(a, b)| (a - b).abs() < 1e-3), "{g:?}");
+    }
+
+    #[test]
+    fn wet_paint_mixes_dry_paint_is_covered() {
+        let cfg = CanvasConfig::default();
+        let mut cv = Canvas::new(&cfg, 2, 1);
+        let yellow = Pigment::from_linear_rgb([0.8, 0.65, 0.02]);
+        let blue = Pigment::from_linear_rgb([0.02, 0.05, 0.6]);
+        for c in 0..2 {
+            cv.lay(0, c, &Lay { ks: yellow.ks(), coverage: 1.0, volume: 0.5, pickup: 0.0, lift: 0.0, wetness: 1.0, depth: 1.0 });
+        }
+        cv.wetness[[0, 1]] = 0.0;
+        for c in 0..2 {
+            cv.lay(0, c, &Lay { ks: blue.ks(), coverage: 1.0, volume: 0.5, pickup: 0.0, lift: 0.0, wetness: 1.0, depth: 0.5 });
+        }
+        let wet = cv.rgb_at(0, 0);
+        let dry = cv.rgb_at(0, 1);
+        let h = crate::pigment::hue_degrees(wet);
+        assert!((80.0..=160.0).contains(&h), "wet mix {wet:?} hue {h}");
+        let b = blue.to_linear_rgb();
+        assert!(dry.iter().zip(b).all(|(a, b)| (a - b).abs() < 1e-3), "{dry:?}");
+        assert_eq!(cv.volume[[0, 0]], 1.0);
+        assert_eq!(cv.depth[[0, 0]], 0.5);
     }
 }

@@ -1,36 +1,262 @@
-//! Pigment mixing.
+//! Pigment mixing: a small spectral Kubelka–Munk model.
 //!
-//! Paint mixes subtractively: blue into yellow gives green, not grey. This module holds
-//! the mixing space and the conversion from and to linear RGB. Canvas pixels keep their
-//! colour in [`Pigment`] form; RGB appears only at output.
+//! Paint mixes subtractively: blue into yellow gives green, not grey. A [`Pigment`] is
+//! stored as the Kubelka–Munk absorption/scattering ratio `K/S` in [`BANDS`] spectral
+//! bands across the visible range, because in that form mixing is linear: the `K/S` of a
+//! mixture is the concentration-weighted mean of its parts' `K/S`. Canvas pixels keep
+//! their colour in this form (see [`crate::canvas`]), and brushes mix by plain
+//! interpolation of `K/S`; RGB appears only on the way in ([`Pigment::from_linear_rgb`])
+//! and on the way out ([`Pigment::to_linear_rgb`]).
 //!
-//! (Placeholder implementation: a weighted geometric mean over RGB reflectance. The
-//! paint-simulator work replaces it with a spectral Kubelka–Munk model.)
+//! RGB to spectrum: three smooth, non-negative basis reflectances (a blue, a green and a
+//! red bump, built from logistic curves of wavelength) that sum to one in every band, so
+//! white is a flat reflectance of 1 and black of 0. The blue and the red-plus-green
+//! ("yellow") bases cross at 520 nm, so a blue and a yellow each reflect a little of the
+//! green that the other reflects strongly: their mixture keeps the green, as real
+//! ultramarine and cadmium yellow do. Spectrum to RGB is the least-squares inverse of
+//! that basis, so any RGB in `[0, 1]³` round-trips (to float precision), and a colour
+//! mixed with itself is unchanged.
+//!
+//! Reflectance is single-constant Kubelka–Munk for an opaque layer:
+//! `K/S = (1 - R)² / 2R` and back `R = 1 + K/S - sqrt((K/S)² + 2 K/S)`. Reflectances are
+//! kept in `[R_MIN, 1]` so `K/S` stays finite.
+//!
+//! This module knows nothing of canvases or strokes; it must stay cheap: brushes convert
+//! a stroke's colour once per stroke and mix `K/S` arrays per pixel.
 
-/// A paint colour in the mixing space.
+use std::sync::OnceLock;
+
+/// Number of spectral bands.
+pub const BANDS: usize = 8;
+
+/// Band centre wavelengths in nanometres.
+pub const WAVELENGTHS: [f32; BANDS] = [410.0, 450.0, 490.0, 530.0, 570.0, 610.0, 650.0, 690.0];
+
+/// Smallest reflectance kept (black), so that `K/S` stays finite.
+const R_MIN: f32 = 1e-3;
+
+/// A paint colour as Kubelka–Munk `K/S` per spectral band.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pigment(pub [f32; 3]);
+pub struct Pigment {
+    ks: [f32; BANDS],
+}
 
-const MIN_REFLECTANCE: f32 = 1e-4;
+struct Spectral {
+    /// Basis reflectance of each RGB primary per band.
+    basis: [[f32; BANDS]; 3],
+    /// Least-squares inverse: RGB = proj · R.
+    proj: [[f32; BANDS]; 3],
+}
+
+fn logistic(x: f32) -> f32 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+fn spectral() -> &'static Spectral {
+    static S: OnceLock<Spectral> = OnceLock::new();
+    S.get_or_init(|| {
+        let mut basis = [[0.0f32; BANDS]; 3];
+        for (i, &l) in WAVELENGTHS.iter().enumerate() {
+            let blue = logistic((520.0 - l) / 22.0);
+            let red = logistic((l - 600.0) / 22.0);
+            basis[2][i] = blue;
+            basis[0][i] = red;
+            basis[1][i] = (1.0 - blue - red).max(0.0);
+        }
+        // Gram matrix G = Bᵀ B (3×3), then proj = G⁻¹ Bᵀ.
+        let mut g = [[0.0f64; 3]; 3];
+        for a in 0..3 {
+            for b in 0..3 {
+                g[a][b] = (0..BANDS)
+                    .map(|i| basis[a][i] as f64 * basis[b][i] as f64)
+                    .sum();
+            }
+        }
+        let gi = invert3(g);
+        let mut proj = [[0.0f32; BANDS]; 3];
+        for (c, row) in proj.iter_mut().enumerate() {
+            for (i, v) in row.iter_mut().enumerate() {
+                *v = (0..3).map(|k| gi[c][k] * basis[k][i] as f64).sum::<f64>() as f32;
+            }
+        }
+        Spectral { basis, proj }
+    })
+}
+
+fn invert3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let c = |r: usize, k: usize| {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        let (k1, k2) = ((k + 1) % 3, (k + 2) % 3);
+        m[r1][k1] * m[r2][k2] - m[r1][k2] * m[r2][k1]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    let mut out = [[0.0; 3]; 3];
+    for (r, row) in out.iter_mut().enumerate() {
+        for (k, v) in row.iter_mut().enumerate() {
+            *v = c(k, r) / det;
+        }
+    }
+    out
+}
+
+/// `K/S` of reflectance `r`.
+#[inline]
+pub fn ks_of_reflectance(r: f32) -> f32 {
+    let r = r.clamp(R_MIN, 1.0);
+    (1.0 - r) * (1.0 - r) / (2.0 * r)
+}
+
+/// Reflectance of `K/S` value `ks` (≥ 0).
+#[inline]
+pub fn reflectance_of_ks(ks: f32) -> f32 {
+    let ks = ks.max(0.0);
+    1.0 + ks - (ks * ks + 2.0 * ks).sqrt()
+}
 
 impl Pigment {
-    /// From linear RGB reflectance in `[0, 1]`.
+    /// From linear RGB reflectance in `[0, 1]` (values outside, and NaN, are clamped).
     pub fn from_linear_rgb(rgb: [f32; 3]) -> Pigment {
-        Pigment(rgb.map(|c| c.clamp(MIN_REFLECTANCE, 1.0)))
-    }
-
-    /// Back to linear RGB reflectance.
-    pub fn to_linear_rgb(self) -> [f32; 3] {
-        self.0
-    }
-
-    /// Mixes `self` with `other`, `t` being `other`'s share in `[0, 1]`.
-    pub fn mix(self, other: Pigment, t: f32) -> Pigment {
-        let t = t.clamp(0.0, 1.0);
-        let mut out = [0.0; 3];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = (self.0[i].ln() * (1.0 - t) + other.0[i].ln() * t).exp();
+        let sp = spectral();
+        let rgb = rgb.map(|c| if c.is_nan() { 0.0 } else { c.clamp(0.0, 1.0) });
+        let mut ks = [0.0; BANDS];
+        for (i, k) in ks.iter_mut().enumerate() {
+            let r = rgb[0] * sp.basis[0][i] + rgb[1] * sp.basis[1][i] + rgb[2] * sp.basis[2][i];
+            *k = ks_of_reflectance(R_MIN + (1.0 - R_MIN) * r);
         }
-        Pigment(out)
+        Pigment { ks }
+    }
+
+    /// Back to linear RGB reflectance, clamped to `[0, 1]`.
+    pub fn to_linear_rgb(self) -> [f32; 3] {
+        rgb_of_ks(&self.ks)
+    }
+
+    /// Mixes `self` with `other`, `t` being `other`'s share (concentration) in `[0, 1]`.
+    pub fn mix(self, other: Pigment, t: f32) -> Pigment {
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+        let mut ks = self.ks;
+        for (k, o) in ks.iter_mut().zip(other.ks) {
+            *k += (o - *k) * t;
+        }
+        Pigment { ks }
+    }
+
+    /// The `K/S` per band.
+    pub fn ks(&self) -> &[f32; BANDS] {
+        &self.ks
+    }
+
+    /// A pigment from `K/S` values (negative and NaN values become 0, i.e. white).
+    pub fn from_ks(ks: [f32; BANDS]) -> Pigment {
+        Pigment {
+            ks: ks.map(|k| if k > 0.0 { k.min(1e6) } else { 0.0 }),
+        }
+    }
+
+    /// Reflectance per band.
+    pub fn reflectance(&self) -> [f32; BANDS] {
+        self.ks.map(reflectance_of_ks)
+    }
+}
+
+/// Linear RGB of a `K/S` spectrum (as stored in canvas pixels), clamped to `[0, 1]`.
+pub fn rgb_of_ks(ks: &[f32; BANDS]) -> [f32; 3] {
+    let sp = spectral();
+    let r = ks.map(reflectance_of_ks);
+    let mut out = [0.0; 3];
+    for (c, o) in out.iter_mut().enumerate() {
+        let v: f32 = (0..BANDS).map(|i| sp.proj[c][i] * r[i]).sum();
+        *o = ((v - R_MIN) / (1.0 - R_MIN)).clamp(0.0, 1.0);
+    }
+    out
+}
+
+/// Hue in degrees `[0, 360)` of a linear RGB colour (HSV hue; 0 for greys).
+pub fn hue_degrees(rgb: [f32; 3]) -> f32 {
+    let [r, g, b] = rgb;
+    let max = r.max(g).max(b);
+    let min = r.min(g).min(b);
+    let d = max - min;
+    if d <= 1e-6 {
+        return 0.0;
+    }
+    let h = if max == r {
+        ((g - b) / d).rem_euclid(6.0)
+    } else if max == g {
+        (b - r) / d + 2.0
+    } else {
+        (r - g) / d + 4.0
+    };
+    h * 60.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: [f32; 3], b: [f32; 3], tol: f32) -> bool {
+        a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
+    }
+
+    #[test]
+    fn basis_is_a_partition_of_unity() {
+        let sp = spectral();
+        for i in 0..BANDS {
+            let s: f32 = (0..3).map(|c| sp.basis[c][i]).sum();
+            assert!((s - 1.0).abs() < 1e-5, "band {i}: {s}");
+        }
+    }
+
+    #[test]
+    fn rgb_round_trips() {
+        for rgb in [
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [0.5, 0.2, 0.9],
+            [0.02, 0.7, 0.1],
+            [0.18, 0.18, 0.18],
+            [1.0, 0.0, 0.0],
+        ] {
+            let back = Pigment::from_linear_rgb(rgb).to_linear_rgb();
+            assert!(close(rgb, back, 2e-4), "{rgb:?} -> {back:?}");
+        }
+    }
+
+    #[test]
+    fn self_mix_is_identity_and_white_black_behave() {
+        let p = Pigment::from_linear_rgb([0.3, 0.6, 0.1]);
+        assert_eq!(p.mix(p, 0.37), p);
+        let white = Pigment::from_linear_rgb([1.0; 3]);
+        let black = Pigment::from_linear_rgb([0.0; 3]);
+        assert!(close(white.mix(white, 0.5).to_linear_rgb(), [1.0; 3], 1e-5));
+        assert!(close(black.mix(black, 0.5).to_linear_rgb(), [0.0; 3], 1e-5));
+        // White and black mix to a neutral grey, darker than the mean (subtractive).
+        let grey = white.mix(black, 0.5).to_linear_rgb();
+        assert!((grey[0] - grey[1]).abs() < 1e-3 && (grey[1] - grey[2]).abs() < 1e-3);
+        assert!(grey[0] > 0.0 && grey[0] < 0.5, "{grey:?}");
+        // Mixing with white lightens, with black darkens.
+        let t = p.mix(white, 0.5).to_linear_rgb();
+        let d = p.mix(black, 0.5).to_linear_rgb();
+        let base = p.to_linear_rgb();
+        assert!(t[1] > base[1] && d[1] < base[1]);
+    }
+
+    #[test]
+    fn blue_and_yellow_make_green() {
+        let blue = Pigment::from_linear_rgb([0.02, 0.05, 0.6]);
+        let yellow = Pigment::from_linear_rgb([0.8, 0.65, 0.02]);
+        for t in [0.3, 0.5, 0.7] {
+            let rgb = yellow.mix(blue, t).to_linear_rgb();
+            let h = hue_degrees(rgb);
+            assert!((80.0..=160.0).contains(&h), "t={t}: {rgb:?} hue {h}");
+        }
+    }
+
+    #[test]
+    fn hue_known_values() {
+        assert_eq!(hue_degrees([1.0, 0.0, 0.0]), 0.0);
+        assert_eq!(hue_degrees([0.0, 1.0, 0.0]), 120.0);
+        assert_eq!(hue_degrees([0.0, 0.0, 1.0]), 240.0);
+        assert_eq!(hue_degrees([1.0, 1.0, 0.0]), 60.0);
     }
 }
