@@ -15,6 +15,8 @@
 //!    other pixels the rectangle holds: that is what makes tiled output bit-identical to
 //!    the single-canvas reference.
 
+pub mod bristle;
+pub mod gallery;
 pub mod params;
 pub mod path;
 pub mod preset;
@@ -50,7 +52,7 @@ pub trait BrushModel: Send + Sync {
 }
 
 /// Every registered brush model.
-pub static MODELS: &[&dyn BrushModel] = &[&stamp::Stamp];
+pub static MODELS: &[&dyn BrushModel] = &[&stamp::Stamp, &bristle::Bristle];
 
 /// The model called `name`.
 pub fn model_by_name(name: &str) -> Option<&'static dyn BrushModel> {

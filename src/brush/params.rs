@@ -74,7 +74,7 @@ brush_params! {
     thickness: "height units", [0.0, 4.0], 0.3;
     /// Number of bristles across the brush (bristle model).
     bristles: "count", [1.0, 256.0], 24.0;
-    /// Bristle radius as a fraction of the spacing between neighbouring bristles.
+    /// Bristle contact radius as a fraction of the spacing between neighbouring bristles (above 1 they overlap).
     bristle_radius: "fraction of spacing", [0.1, 4.0], 1.1;
     /// Mean paint load per bristle at the start of a stroke.
     load: "fraction", [0.0, 1.0], 0.8;
@@ -96,8 +96,26 @@ brush_params! {
     wetness: "fraction", [0.0, 1.0], 0.8;
     /// Extra paint piled where the brush lifts, as a share of `thickness` (Painter's plow).
     plow: "fraction", [0.0, 2.0], 0.3;
-    /// Depth of the grooves the bristles comb into the paint, as a share of `thickness`.
+    /// How strongly the deposited volume follows the individual bristles (ridges and grooves along the stroke): 0 is a flat film, 1 follows each bristle's profile.
     ridges: "fraction", [0.0, 1.0], 0.4;
+    /// Random lateral offset of each bristle from its even spacing, as a share of the spacing.
+    bristle_jitter: "fraction of spacing", [0.0, 0.45], 0.3;
+    /// Random variation of bristle radius, as a share of `bristle_radius`.
+    radius_jitter: "fraction", [0.0, 0.9], 0.3;
+    /// Random variation of each bristle's depletion rate, as a share of `depletion` (bristles run dry at different points: broken ends).
+    depletion_jitter: "fraction", [0.0, 1.0], 0.4;
+    /// How far a fully limp bristle trails behind the handle, as a share of the brush width; scaled by `1 - stiffness`. Lagging bristles cut in on the inside of curves.
+    lag: "fraction of width", [0.0, 2.0], 0.5;
+    /// How far full tilt shifts the contact sideways, as a share of the half-width; tilted bristles on the low side also press harder.
+    tilt_shift: "fraction of half-width", [0.0, 1.0], 0.4;
+    /// How deep into the grain a fully loaded bristle reaches at full pressure, in grain height units (the deepest valley of a strength-s grain is s deep). Lower pressure and load reach less deep, so only the peaks take paint.
+    grain_fill: "grain height", [0.0, 2.0], 1.0;
+    /// How quickly a bristle's coverage saturates with its load: coverage is `min(1, flow × load)`.
+    flow: "1/load", [0.5, 50.0], 5.0;
+    /// Share of the wet paint picked up under the brush that is lifted off the canvas (flattens wet paint; smear).
+    lift: "fraction", [0.0, 1.0], 0.3;
+    /// Extra coverage near the stroke's edges where wet paint or ink pools (Lee's wet edge), as a share of the coverage.
+    wet_edge: "fraction", [0.0, 1.0], 0.0;
 }
 
 impl BrushParams {

@@ -91,16 +91,37 @@ impl PathFrame {
 
     /// Stroke-space position of point `q` (a pixel centre), from the nearest segment.
     pub fn locate(&self, q: Vec2) -> PathPoint {
-        let mut best = (f32::INFINITY, 0usize, 0.0f32);
-        for (i, seg) in self.segs.iter().enumerate() {
+        self.locate_among(q, 0..self.segs.len())
+            .expect("a path frame has at least one segment")
+    }
+
+    /// Number of segments (at least one).
+    pub fn segment_count(&self) -> usize {
+        self.segs.len()
+    }
+
+    /// Like [`PathFrame::locate`] but searching only the segments `candidates` (in
+    /// increasing index order); `None` if there are none. When the candidates include
+    /// every segment within some distance of `q` and the nearest point of the whole path
+    /// lies within that distance, the answer equals [`PathFrame::locate`]'s exactly
+    /// (ties go to the lowest index in both).
+    #[inline]
+    pub fn locate_among(
+        &self,
+        q: Vec2,
+        candidates: impl IntoIterator<Item = usize>,
+    ) -> Option<PathPoint> {
+        let mut best = (f32::INFINITY, usize::MAX, 0.0f32);
+        for i in candidates {
+            let seg = &self.segs[i];
             let u = (q - seg.a).dot(seg.dir).clamp(0.0, seg.len);
             let d2 = (seg.a + seg.dir * u).distance_squared(q);
-            if d2 < best.0 {
+            if d2 < best.0 || best.1 == usize::MAX {
                 best = (d2, i, u);
             }
         }
         let (_, i, u) = best;
-        let seg = &self.segs[i];
+        let seg = self.segs.get(i)?;
         let rel = q - seg.a;
         let along = rel.dot(seg.dir);
         let t = seg.dir.perp_dot(rel);
@@ -112,15 +133,80 @@ impl PathFrame {
             0.0
         };
         let f = if seg.len > 0.0 { u / seg.len } else { 0.0 };
-        PathPoint {
+        Some(PathPoint {
             s: seg.s0 + u,
             t,
             beyond,
             pressure: seg.p0 + (seg.p1 - seg.p0) * f,
             tilt: seg.tilt0 + (seg.tilt1 - seg.tilt0) * f,
             dir: seg.dir,
+        })
+    }
+
+    /// For the pixel row whose centres lie at `y = yc`, the x ranges `[lo, hi]` outside
+    /// which no point of each segment's `reach`-capsule lies, as `(lo, hi, segment)` in
+    /// segment order. A pixel whose centre x is in no range is farther than `reach` from
+    /// the whole path. The ranges are conservative (they may be a little wide).
+    pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
+        out.clear();
+        for (i, seg) in self.segs.iter().enumerate() {
+            let (ylo, yhi) = (yc - reach, yc + reach);
+            let (mut u0, mut u1) = (0.0f32, seg.len);
+            if seg.dir.y.abs() < 1e-6 {
+                if seg.a.y < ylo || seg.a.y > yhi {
+                    continue;
+                }
+            } else {
+                let ua = (ylo - seg.a.y) / seg.dir.y;
+                let ub = (yhi - seg.a.y) / seg.dir.y;
+                u0 = u0.max(ua.min(ub));
+                u1 = u1.min(ua.max(ub));
+                if u0 > u1 {
+                    continue;
+                }
+            }
+            let xa = seg.a.x + seg.dir.x * u0;
+            let xb = seg.a.x + seg.dir.x * u1;
+            out.push(RowSpan {
+                lo: xa.min(xb) - reach,
+                hi: xa.max(xb) + reach,
+                seg: i,
+            });
         }
     }
+
+    /// Direction of travel at arc length `s` (of the segment holding it).
+    pub fn dir_at(&self, s: f32) -> Vec2 {
+        let i = self.segs.partition_point(|g| g.s0 + g.len < s);
+        self.segs[i.min(self.segs.len() - 1)].dir
+    }
+
+    /// Interpolated `(pressure, tilt)` at arc length `s`.
+    pub fn pressure_tilt_at(&self, s: f32) -> (f32, f32) {
+        let i = self.segs.partition_point(|g| g.s0 + g.len < s);
+        let seg = &self.segs[i.min(self.segs.len() - 1)];
+        let f = if seg.len > 0.0 {
+            ((s - seg.s0) / seg.len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (
+            seg.p0 + (seg.p1 - seg.p0) * f,
+            seg.tilt0 + (seg.tilt1 - seg.tilt0) * f,
+        )
+    }
+}
+
+/// A conservative x range of one segment's capsule on one pixel row; see
+/// [`PathFrame::row_spans`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowSpan {
+    /// Smallest x that may lie within reach.
+    pub lo: f32,
+    /// Largest x that may lie within reach.
+    pub hi: f32,
+    /// Segment index.
+    pub seg: usize,
 }
 
 /// Hermite smoothstep of `x` between `e0` and `e1`.

@@ -98,6 +98,33 @@ impl BrushPreset {
         toml::to_string(self).expect("a brush preset always serialises")
     }
 
+    /// The preset as TOML with every parameter written out (defaults included) and
+    /// annotated with its unit, range and meaning from the parameter table. It parses
+    /// back to the same preset.
+    pub fn to_documented_toml(&self) -> String {
+        use std::fmt::Write;
+        let q = |s: &str| toml::Value::String(s.to_string()).to_string();
+        let mut out = String::new();
+        let _ = writeln!(out, "name = {}", q(&self.name));
+        let _ = writeln!(out, "description = {}", q(&self.description));
+        let _ = writeln!(out, "model = {}", q(&self.model));
+        for v in &self.painter {
+            let _ = writeln!(out, "\n[[painter]]");
+            let _ = writeln!(out, "category = {}", q(&v.category));
+            let _ = writeln!(out, "variant = {}", q(&v.variant));
+        }
+        let _ = writeln!(out, "\n[params]");
+        for ((name, value), spec) in self.params.values().into_iter().zip(super::PARAMS) {
+            let _ = writeln!(
+                out,
+                "# {} [{}, {}], default {}: {}",
+                spec.unit, spec.min, spec.max, spec.default, spec.doc
+            );
+            let _ = writeln!(out, "{name} = {value:?}");
+        }
+        out
+    }
+
     fn validate(&self, path: &str) -> Result<(), PresetError> {
         let invalid = |message: String| PresetError::Invalid {
             path: path.to_string(),
@@ -120,10 +147,36 @@ impl BrushPreset {
 }
 
 /// The preset files shipped in `brushes/`, compiled in.
-const BUILTIN: &[(&str, &str)] = &[(
-    "brushes/stamp.toml",
-    include_str!("../../brushes/stamp.toml"),
-)];
+const BUILTIN: &[(&str, &str)] = &[
+    (
+        "brushes/blender.toml",
+        include_str!("../../brushes/blender.toml"),
+    ),
+    (
+        "brushes/dry-brush.toml",
+        include_str!("../../brushes/dry-brush.toml"),
+    ),
+    (
+        "brushes/flat-oil.toml",
+        include_str!("../../brushes/flat-oil.toml"),
+    ),
+    (
+        "brushes/impasto.toml",
+        include_str!("../../brushes/impasto.toml"),
+    ),
+    (
+        "brushes/round-oil.toml",
+        include_str!("../../brushes/round-oil.toml"),
+    ),
+    (
+        "brushes/stamp.toml",
+        include_str!("../../brushes/stamp.toml"),
+    ),
+    (
+        "brushes/sumi.toml",
+        include_str!("../../brushes/sumi.toml"),
+    ),
+];
 
 /// A set of presets by name.
 #[derive(Clone, Debug, Default)]

@@ -1,17 +1,105 @@
-//! `impasto brushes …` (under construction).
+//! `impasto brushes list | show NAME | gallery -o FILE`: inspect the brush presets.
+//!
+//! Argument parsing and printing only; the presets, their documented TOML form and the
+//! gallery all come from [`crate::brush`].
 
-use clap::Subcommand;
+use std::path::PathBuf;
 
-use super::CmdResult;
+use clap::{Args, Subcommand};
+
+use super::{CmdResult, Failure};
+use crate::brush::{gallery, model_by_name, PresetLibrary, PARAMS};
 
 /// Brush preset subcommands.
 #[derive(Debug, Subcommand)]
 pub enum BrushesCommand {
-    /// List the presets.
-    List,
+    /// List the presets (in gallery row order) with their models and descriptions.
+    List(LibArgs),
+    /// Print one preset as TOML, every parameter annotated from the parameter table.
+    Show(ShowArgs),
+    /// Render a swatch sheet, one row per preset, as a PNG.
+    Gallery(GalleryArgs),
+}
+
+/// Where presets come from.
+#[derive(Debug, Args)]
+pub struct LibArgs {
+    /// A folder of extra preset `*.toml` files, added on top of the built-ins.
+    #[arg(long)]
+    pub presets: Option<PathBuf>,
+}
+
+/// Arguments of `brushes show`.
+#[derive(Debug, Args)]
+pub struct ShowArgs {
+    /// The preset name.
+    pub name: String,
+    /// Presets source.
+    #[command(flatten)]
+    pub lib: LibArgs,
+}
+
+/// Arguments of `brushes gallery`.
+#[derive(Debug, Args)]
+pub struct GalleryArgs {
+    /// Output PNG file.
+    #[arg(short, long)]
+    pub out: PathBuf,
+    /// Presets source.
+    #[command(flatten)]
+    pub lib: LibArgs,
+}
+
+fn library(a: &LibArgs) -> Result<PresetLibrary, Failure> {
+    let mut lib = PresetLibrary::builtin();
+    if let Some(dir) = &a.presets {
+        lib.load_dir(dir).map_err(Failure::input)?;
+    }
+    Ok(lib)
 }
 
 /// Runs a brushes subcommand.
-pub fn run(_cmd: BrushesCommand) -> CmdResult {
-    Ok(())
+pub fn run(cmd: BrushesCommand) -> CmdResult {
+    match cmd {
+        BrushesCommand::List(a) => {
+            let lib = library(&a)?;
+            for (i, p) in lib.iter().enumerate() {
+                let painter = p
+                    .painter
+                    .first()
+                    .map(|v| format!("  [Painter: {} / {}]", v.category, v.variant))
+                    .unwrap_or_default();
+                println!(
+                    "{:>2}  {:<12} {:<8} {}{}",
+                    i + 1,
+                    p.name,
+                    p.model,
+                    p.description,
+                    painter
+                );
+            }
+            Ok(())
+        }
+        BrushesCommand::Show(a) => {
+            let lib = library(&a.lib)?;
+            let p = lib.get(&a.name).map_err(Failure::input)?;
+            let model = model_by_name(&p.model)
+                .map(|m| m.description())
+                .unwrap_or("unknown");
+            println!("# model `{}`: {model}", p.model);
+            println!("# {} parameters; see `docs/brushes.md`.", PARAMS.len());
+            print!("{}", p.to_documented_toml());
+            Ok(())
+        }
+        BrushesCommand::Gallery(a) => {
+            let lib = library(&a.lib)?;
+            let img = gallery::render_gallery(&lib).map_err(Failure::runtime)?;
+            gallery::write_png(&img, &a.out).map_err(Failure::runtime)?;
+            for (i, p) in lib.iter().enumerate() {
+                println!("row {:>2}: {}", i + 1, p.name);
+            }
+            println!("wrote {}", a.out.display());
+            Ok(())
+        }
+    }
 }

@@ -1,0 +1,473 @@
+//! The `bristle` model: a hairy brush after Strassmann (1986) and Lee (1999).
+//!
+//! A brush is a row of bristles across its width. Each bristle has a rest lateral
+//! position, a contact radius, a paint load, a depletion rate and a stiffness, all drawn
+//! in [`Bristle::prepare`] from a `ChaCha8Rng` seeded by the stroke's seed.
+//!
+//! **Prepare (per stroke, never touches a canvas).** Everything that depends on the path
+//! is tabulated over arc length `s` at about one sample per pixel: the pressure after
+//! the taper, the footprint half-width (which widens with pressure as the bristles
+//! bend, Lee), the splay (bristles fan out at touch-down and in curves), the sideways
+//! shift of lagging bristles in curves (a bristle trailing `lag` behind the handle cuts
+//! in toward the inside of a curve by about `κ·lag²/2`), the tilt shift, the running
+//! integral of contact (for depletion), and the plow pile near the end. A bristle's
+//! load at `s` is its initial load minus its depletion rate times that contact
+//! integral (Strassmann's linear depletion): bristles with less paint or faster
+//! depletion run dry first, which breaks up the end of a stroke.
+//!
+//! **Paint (per pixel, in any order).** Rows are clipped to the path's capsule with
+//! [`PathFrame::row_spans`], so only pixels near the path are visited, each once. A
+//! pixel centre is mapped to stroke space `(s, t)`; the tables are interpolated at `s`;
+//! only the few bristles whose positions can reach `t` are examined (their order across
+//! the brush is preserved by construction, so a small index window suffices). Each
+//! contributes a smooth bump profile, prefiltered by the pixel size so sub-pixel
+//! bristles do not alias, weighted by contact and by its remaining load. The grain then
+//! gates the result: the brush reaches `grain_fill` deep into the tooth at full
+//! pressure and load, less when light or dry, so dry passes catch only the peaks.
+//!
+//! **Pickup and smear (local by design).** The compositor paints tiles in parallel, so
+//! a pixel's result may depend only on the prepared stroke and that pixel's prior
+//! state. What a bristle "carries" is therefore modelled locally: at each pixel the
+//! brush's paint is its prepared load colour mixed with the wet paint under that pixel,
+//! weighted by `pickup` and the pixel's wetness, and then blended into the pixel by
+//! volume against the wet paint there; `lift` removes part of the wet paint picked up.
+//! The smear this gives is a blend and flattening of wet paint along the brush's
+//! streaks, not a transport of colour from one pixel to the next: the canvas result is
+//! the same whatever the tile boundaries.
+
+use glam::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::path::{smoothstep, taper, PathFrame, RowSpan};
+use super::{BrushModel, BrushParams, PreparedStroke};
+use crate::canvas::{Canvas, Lay};
+use crate::pigment::{Pigment, BANDS};
+use crate::strokes::{Stroke, StrokePoint};
+
+/// The bristle model.
+pub struct Bristle;
+
+/// Most samples in a stroke's arc-length tables.
+const MAX_SAMPLES: usize = 128;
+/// Largest coordinate magnitude kept (pixels); farther points are clamped.
+const MAX_COORD: f32 = 1.0e6;
+/// Largest brush width (pixels).
+const MAX_WIDTH: f32 = 4096.0;
+/// Smallest footprint half-width (pixels), so the brush never collapses to nothing.
+const MIN_HALF: f32 = 0.25;
+/// Half the pixel size: the prefilter radius added to every bristle.
+const PIXEL_R2: f32 = 0.25;
+
+/// One bristle, in units of the brush's rest half-width.
+#[derive(Clone, Copy, Debug)]
+struct Hair {
+    /// Rest lateral position in `[-1, 1]`, increasing with the index.
+    u: f32,
+    /// Splay direction and amount in `[-1, 1]`.
+    zeta: f32,
+    /// `1 - stiffness` of this bristle: how much it lags.
+    limp: f32,
+    /// Contact radius as a share of the footprint half-width.
+    r: f32,
+    /// Initial load.
+    load: f32,
+    /// Load lost per unit of contact integral.
+    dep: f32,
+    /// Contact weight (outer bristles of a soft brush touch less).
+    weight: f32,
+}
+
+/// Path-dependent quantities at one arc length.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sample {
+    /// Pressure after the taper, `[0, 1]`.
+    p: f32,
+    /// Footprint half-width in pixels.
+    h: f32,
+    /// Splay factor.
+    sp: f32,
+    /// Lateral offset of a fully limp bristle from lag in curves (pixels).
+    off: f32,
+    /// Lateral offset from tilt (pixels).
+    tilt_off: f32,
+    /// Tilt in `[-1, 1]`.
+    tilt: f32,
+    /// Integral of contact from the start (pixels).
+    cum: f32,
+    /// Plow pile factor.
+    pile: f32,
+}
+
+impl Sample {
+    #[inline]
+    fn lerp(&self, o: &Sample, f: f32) -> Sample {
+        let l = |a: f32, b: f32| a + (b - a) * f;
+        Sample {
+            p: l(self.p, o.p),
+            h: l(self.h, o.h),
+            sp: l(self.sp, o.sp),
+            off: l(self.off, o.off),
+            tilt_off: l(self.tilt_off, o.tilt_off),
+            tilt: l(self.tilt, o.tilt),
+            cum: l(self.cum, o.cum),
+            pile: l(self.pile, o.pile),
+        }
+    }
+}
+
+struct PreparedBristle {
+    frame: PathFrame,
+    bounds: (i32, i32, i32, i32),
+    reach: f32,
+    ds: f32,
+    samples: Vec<Sample>,
+    hairs: Vec<Hair>,
+    /// `2 / n`: rest spacing in units of the half-width.
+    spacing: f32,
+    /// Largest `|limp - mean limp|`.
+    limp_var: f32,
+    mean_limp: f32,
+    /// Largest hair radius share.
+    r_max: f32,
+    ks: [f32; BANDS],
+    opacity: f32,
+    thickness: f32,
+    ridges: f32,
+    grain_fill: f32,
+    grain_response: f32,
+    flow: f32,
+    pickup: f32,
+    lift: f32,
+    wetness: f32,
+    wet_edge: f32,
+    depth: f32,
+}
+
+fn finite_or(v: f32, d: f32) -> f32 {
+    if v.is_finite() {
+        v
+    } else {
+        d
+    }
+}
+
+/// A copy of `stroke`'s points with every value made finite and in range.
+pub(crate) fn sanitized_points(stroke: &Stroke) -> Vec<StrokePoint> {
+    stroke
+        .points
+        .iter()
+        .filter(|p| p.pos.is_finite())
+        .map(|p| StrokePoint {
+            pos: p.pos.clamp(Vec2::splat(-MAX_COORD), Vec2::splat(MAX_COORD)),
+            pressure: finite_or(p.pressure, 0.0).clamp(0.0, 1.0),
+            tilt: finite_or(p.tilt, 0.0).clamp(-1.0, 1.0),
+        })
+        .collect()
+}
+
+/// Pixel bounds of a box around `[lo, hi]`, widened by `reach`, in a safe i32 range.
+pub(crate) fn safe_bounds(lo: Vec2, hi: Vec2, reach: f32) -> (i32, i32, i32, i32) {
+    let lim = 1.0e9_f32;
+    let f = |v: f32| v.clamp(-lim, lim) as i32;
+    (
+        f((lo.x - reach).floor()),
+        f((lo.y - reach).floor()),
+        f((hi.x + reach).ceil()) + 1,
+        f((hi.y + reach).ceil()) + 1,
+    )
+}
+
+impl BrushModel for Bristle {
+    fn name(&self) -> &'static str {
+        "bristle"
+    }
+
+    fn description(&self) -> &'static str {
+        "hairy brush: per-bristle load and depletion, pressure spread, lag and splay, grain"
+    }
+
+    fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke> {
+        let points = sanitized_points(stroke);
+        let clean = Stroke {
+            points,
+            ..stroke.clone()
+        };
+        let frame = PathFrame::new(&clean);
+        let len = frame.length;
+        let width = (finite_or(stroke.width, 0.0) * params.width_scale).clamp(0.0, MAX_WIDTH);
+        let half = (width * 0.5).max(0.5);
+        let mut rng = ChaCha8Rng::seed_from_u64(stroke.seed);
+
+        // Bristles.
+        let n = (params.bristles.round() as usize).clamp(1, 256);
+        let spacing = 2.0 / n as f32;
+        let normal = Normal::new(0.0f32, 1.0).expect("unit normal");
+        let mut hairs = Vec::with_capacity(n);
+        for i in 0..n {
+            let u = -1.0 + spacing * (i as f32 + 0.5)
+                + params.bristle_jitter * spacing * rng.random_range(-1.0f32..1.0);
+            let zeta = rng.random_range(-1.0f32..1.0);
+            let k = (params.stiffness + 0.15 * rng.random_range(-1.0f32..1.0)).clamp(0.0, 1.0);
+            let r = params.bristle_radius
+                * spacing
+                * (1.0 + params.radius_jitter * rng.random_range(-1.0f32..1.0));
+            let load = (params.load + params.load_jitter * normal.sample(&mut rng)).clamp(0.0, 1.0);
+            let weight = (1.0 - (1.0 - params.hardness) * 0.8 * u * u).max(0.05);
+            let dep = params.depletion
+                * (1.0 + params.depletion_jitter * rng.random_range(-1.0f32..1.0))
+                * weight;
+            hairs.push(Hair {
+                u,
+                zeta,
+                limp: 1.0 - k,
+                r,
+                load,
+                dep,
+                weight,
+            });
+        }
+        let mean_limp = hairs.iter().map(|h| h.limp).sum::<f32>() / n as f32;
+        let limp_var = hairs
+            .iter()
+            .map(|h| (h.limp - mean_limp).abs())
+            .fold(0.0, f32::max);
+        let r_max = hairs.iter().map(|h| h.r).fold(0.0, f32::max);
+
+        // Tables over arc length.
+        let m = ((len.ceil() as usize) + 1).clamp(2, MAX_SAMPLES);
+        let ds = if len > 0.0 { len / (m - 1) as f32 } else { 1.0 };
+        let lag_len = params.lag * width;
+        let probe = (0.5 * half).max(ds);
+        let mut samples = Vec::with_capacity(m);
+        let mut cum = 0.0f32;
+        let mut prev_c = 0.0f32;
+        for j in 0..m {
+            let s = j as f32 * ds;
+            let (p_raw, tilt) = frame.pressure_tilt_at(s);
+            let p = p_raw.clamp(0.0, 1.0) * taper(s, len, params.taper);
+            let h = (half * (1.0 - params.pressure_spread + params.pressure_spread * p))
+                .max(MIN_HALF);
+            let kappa = if len > 0.0 {
+                let a = frame.dir_at((s - probe).max(0.0));
+                let b = frame.dir_at((s + probe).min(len));
+                (a.perp_dot(b) / (2.0 * probe)).clamp(-1.0 / half, 1.0 / half)
+            } else {
+                0.0
+            };
+            let off = (0.5 * kappa * lag_len * lag_len).clamp(-half, half);
+            let fan = (-s / (half + 1.0)).exp() + (kappa.abs() * half * 2.0).min(1.0);
+            let sp = params.splay * fan;
+            let c = 0.15 + 0.85 * p;
+            if j > 0 {
+                cum += 0.5 * (c + prev_c) * ds;
+            }
+            prev_c = c;
+            let end = len - s;
+            let pile = params.plow * (-(((end - 0.4 * half) / (0.6 * half)).powi(2))).exp();
+            samples.push(Sample {
+                p,
+                h,
+                sp,
+                off,
+                tilt_off: tilt * params.tilt_shift * h,
+                tilt,
+                cum,
+                pile,
+            });
+        }
+
+        let mut reach: f32 = 0.0;
+        for smp in &samples {
+            let lateral = smp.h * (1.0 + 2.0 * smp.sp)
+                + smp.off.abs() * (mean_limp + limp_var)
+                + smp.tilt_off.abs()
+                + r_max * smp.h;
+            reach = reach.max(lateral);
+        }
+        let reach = reach + 1.0;
+        let mut lo = Vec2::splat(f32::INFINITY);
+        let mut hi = Vec2::splat(f32::NEG_INFINITY);
+        for p in &clean.points {
+            lo = lo.min(p.pos);
+            hi = hi.max(p.pos);
+        }
+        if clean.points.is_empty() {
+            lo = Vec2::ZERO;
+            hi = Vec2::ZERO;
+        }
+        let bounds = safe_bounds(lo, hi, reach);
+        Box::new(PreparedBristle {
+            frame,
+            bounds,
+            reach,
+            ds,
+            samples,
+            hairs,
+            spacing,
+            limp_var,
+            mean_limp,
+            r_max,
+            ks: *Pigment::from_linear_rgb(stroke.color).ks(),
+            opacity: (params.opacity * finite_or(stroke.opacity, 0.0)).clamp(0.0, 1.0),
+            thickness: params.thickness,
+            ridges: params.ridges,
+            grain_fill: params.grain_fill,
+            grain_response: params.grain_response,
+            flow: params.flow,
+            pickup: params.pickup,
+            lift: params.lift,
+            wetness: params.wetness,
+            wet_edge: params.wet_edge,
+            depth: finite_or(stroke.depth, f32::MAX),
+        })
+    }
+}
+
+impl PreparedBristle {
+    #[inline]
+    fn sample_at(&self, s: f32) -> Sample {
+        let f = (s / self.ds).max(0.0);
+        let last = self.samples.len() - 1;
+        let j = (f as usize).min(last.saturating_sub(1));
+        if last == 0 {
+            return self.samples[0];
+        }
+        let fr = (f - j as f32).clamp(0.0, 1.0);
+        self.samples[j].lerp(&self.samples[j + 1], fr)
+    }
+
+    /// What the brush does at one pixel centre; `None` where it leaves no paint.
+    #[inline]
+    fn evaluate(&self, q: Vec2, spans: &[RowSpan], grain: f32) -> Option<(f32, f32)> {
+        let cands = spans
+            .iter()
+            .filter(|sp| q.x >= sp.lo && q.x <= sp.hi)
+            .map(|sp| sp.seg);
+        let pp = self.frame.locate_among(q, cands)?;
+        if pp.t.abs() > self.reach || pp.beyond > self.reach {
+            return None;
+        }
+        let smp = self.sample_at(pp.s);
+        let h = smp.h;
+        let scale = h * (1.0 + smp.sp);
+        let common = smp.off * self.mean_limp + smp.tilt_off;
+        // Nominal hair coordinate and the index window that can reach it.
+        let ub = (pp.t - common) / scale;
+        let rho_max = (self.r_max * h).hypot(0.5);
+        let slack = (rho_max
+            + 2.0 * h * smp.sp * self.spacing
+            + smp.off.abs() * self.limp_var
+            + 0.45 * self.spacing * scale)
+            / (scale * self.spacing)
+            + 1.0;
+        let fi = (ub + 1.0) / self.spacing - 0.5;
+        let n = self.hairs.len() as f32;
+        let lo = (fi - slack).floor().max(0.0);
+        let hi = (fi + slack).ceil().min(n - 1.0);
+        if lo > hi {
+            return None;
+        }
+        let c = 0.15 + 0.85 * smp.p;
+        let b2 = pp.beyond * pp.beyond;
+        let (mut a, mut vsum, mut lw, mut pw) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+        for hair in &self.hairs[lo as usize..=hi as usize] {
+            let load = hair.load - hair.dep * smp.cum;
+            if load <= 0.0 {
+                continue;
+            }
+            let ti = h * (hair.u + smp.sp * (hair.u + hair.zeta * self.spacing))
+                + smp.off * hair.limp
+                + smp.tilt_off;
+            let dt = pp.t - ti;
+            let rho = hair.r * h;
+            let rho2 = rho * rho + PIXEL_R2;
+            let d2 = dt * dt + b2;
+            if d2 >= rho2 {
+                continue;
+            }
+            let amp = rho / rho2.sqrt();
+            let qd = 1.0 - d2 / rho2;
+            let prof = qd * qd * amp;
+            let side = (1.0 + 0.5 * smp.tilt * hair.u).max(0.0);
+            let k = prof * c * hair.weight * side;
+            a += k * (self.flow * load).min(1.0);
+            vsum += k * load;
+            lw += prof * load;
+            pw += prof;
+        }
+        if !(a > 0.0) {
+            return None;
+        }
+        let lmean = lw / pw;
+        // How deep into the tooth the brush reaches, and how deep this pixel lies.
+        let reach_depth = self.grain_fill * (0.2 + 0.8 * smp.p) * (0.25 + 0.75 * (1.5 * lmean).min(1.0));
+        let valley = (1.0 - grain) * self.grain_response;
+        let gf = 1.0 - smoothstep(reach_depth - 0.04, reach_depth + 0.04, valley);
+        if gf <= 0.0 {
+            return None;
+        }
+        let mut alpha = a.min(1.0) * gf * self.opacity;
+        if self.wet_edge > 0.0 {
+            let e = ((pp.t - common).abs().max(pp.beyond)) / scale;
+            let edge = smoothstep(0.55, 0.9, e) * (1.0 - smoothstep(0.9, 1.15, e));
+            alpha = (alpha * (1.0 + self.wet_edge * edge)).min(1.0);
+        }
+        let flat = pw.min(1.0) * c * lmean;
+        let film = flat + (vsum - flat) * self.ridges;
+        let volume = self.thickness
+            * gf
+            * self.opacity
+            * (film + smp.pile * lmean.min(1.0) * pw.min(1.0));
+        Some((alpha, volume))
+    }
+}
+
+impl PreparedStroke for PreparedBristle {
+    fn bounds(&self) -> (i32, i32, i32, i32) {
+        self.bounds
+    }
+
+    fn paint(&self, canvas: &mut Canvas) {
+        if self.opacity <= 0.0 {
+            return;
+        }
+        let (bx0, by0, bx1, by1) = self.bounds;
+        let (cx0, cy0, cx1, cy1) = canvas.bounds();
+        let (x0, y0, x1, y1) = (bx0.max(cx0), by0.max(cy0), bx1.min(cx1), by1.min(cy1));
+        let mut spans = Vec::with_capacity(self.frame.segment_count());
+        for y in y0..y1 {
+            let yc = y as f32 + 0.5;
+            self.frame.row_spans(yc, self.reach, &mut spans);
+            if spans.is_empty() {
+                continue;
+            }
+            let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
+            let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
+            let rx0 = ((lo - 0.5).floor().max(x0 as f32) as i32).max(x0);
+            let rx1 = ((hi + 0.5).ceil().min(x1 as f32) as i32).min(x1);
+            let r = (y - canvas.y0) as usize;
+            for x in rx0..rx1 {
+                let c = (x - canvas.x0) as usize;
+                let q = Vec2::new(x as f32 + 0.5, yc);
+                let grain = canvas.grain[[r, c]];
+                if let Some((alpha, volume)) = self.evaluate(q, &spans, grain) {
+                    canvas.lay(
+                        r,
+                        c,
+                        &Lay {
+                            ks: &self.ks,
+                            coverage: alpha,
+                            volume,
+                            pickup: self.pickup,
+                            lift: self.lift,
+                            wetness: self.wetness,
+                            depth: self.depth,
+                        },
+                    );
+                }
+            }
+        }
+    }
+}
