@@ -245,33 +245,33 @@ impl Canvas {
     pub fn lay(&mut self, r: usize, c: usize, l: &Lay) {
         let a = if l.coverage > 0.0 { l.coverage.min(1.0) } else { return };
         let v = l.volume.max(0.0).min(1e6);
-        let w = self.width();
-        let wet = self.wetness[[r, c]];
-        let vol = self.volume[[r, c]];
+        let i = r * self.width() + c;
+        let wetness = self.wetness.as_slice_mut().expect("standard layout");
+        let wet = wetness[i];
+        wetness[i] = wet + (l.wetness.clamp(0.0, 1.0) - wet) * a;
+        let volume = self.volume.as_slice_mut().expect("standard layout");
+        let vol = volume[i];
         let pk = l.pickup.clamp(0.0, 1.0) * wet;
-        let wet_vol = vol * wet;
-        let share = a * (v + MIX_FILM) / (v + wet_vol + MIX_FILM);
-        let i = (r * w + c) * BANDS;
-        let px = self
-            .pigment
-            .as_slice_mut()
-            .expect("canvas pigment is in standard layout");
-        let cell = &mut px[i..i + BANDS];
-        for (k, load) in cell.iter_mut().zip(l.ks) {
-            let under = *k;
-            let carried = load + (under - load) * pk;
-            *k = under + (carried - under) * share;
-        }
+        let share = a * (v + MIX_FILM) / (v + vol * wet + MIX_FILM);
         let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
-        self.volume[[r, c]] = (vol - lifted).max(0.0) + v;
-        let h = self.height[[r, c]];
-        self.height[[r, c]] = (h - lifted).max(0.0) + v;
-        self.wetness[[r, c]] = wet + (l.wetness.clamp(0.0, 1.0) - wet) * a;
-        let cov = self.coverage[[r, c]];
-        self.coverage[[r, c]] = cov + (1.0 - cov) * a;
-        let d = &mut self.depth[[r, c]];
-        if (a >= 0.5 || *d == f32::INFINITY) && l.depth.is_finite() {
-            *d = l.depth;
+        volume[i] = (vol - lifted).max(0.0) + v;
+        let height = self.height.as_slice_mut().expect("standard layout");
+        height[i] = (height[i] - lifted).max(0.0) + v;
+        let px = self.pigment.as_slice_mut().expect("standard layout");
+        let cell: &mut [f32; BANDS] = (&mut px[i * BANDS..i * BANDS + BANDS])
+            .try_into()
+            .expect("BANDS values per pixel");
+        for k in 0..BANDS {
+            let under = cell[k];
+            let load = l.ks[k];
+            let carried = load + (under - load) * pk;
+            cell[k] = under + (carried - under) * share;
+        }
+        let coverage = self.coverage.as_slice_mut().expect("standard layout");
+        coverage[i] += (1.0 - coverage[i]) * a;
+        let depth = self.depth.as_slice_mut().expect("standard layout");
+        if (a >= 0.5 || depth[i] == f32::INFINITY) && l.depth.is_finite() {
+            depth[i] = l.depth;
         }
     }
 

@@ -40,7 +40,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{smoothstep, taper, PathFrame, RowSpan};
+use super::path::{fast_floor, smoothstep, taper, PathFrame, RowSpan};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -121,7 +121,9 @@ struct PreparedBristle {
     frame: PathFrame,
     bounds: (i32, i32, i32, i32),
     reach: f32,
-    ds: f32,
+    /// Reach of each path segment, for row clipping.
+    seg_reach: Vec<f32>,
+    inv_ds: f32,
     samples: Vec<Sample>,
     hairs: Vec<Hair>,
     /// `2 / n`: rest spacing in units of the half-width.
@@ -278,15 +280,27 @@ impl BrushModel for Bristle {
             });
         }
 
-        let mut reach: f32 = 0.0;
-        for smp in &samples {
-            let lateral = smp.h * (1.0 + 2.0 * smp.sp)
+        let lateral = |smp: &Sample| {
+            smp.h * (1.0 + smp.sp * (1.0 + spacing))
                 + smp.off.abs() * (mean_limp + limp_var)
                 + smp.tilt_off.abs()
-                + r_max * smp.h;
-            reach = reach.max(lateral);
-        }
-        let reach = reach + 1.0;
+                + r_max * smp.h
+                + 0.5
+        };
+        let reach = samples.iter().map(lateral).fold(0.0, f32::max) * 1.05 + 1.0;
+        let seg_reach: Vec<f32> = (0..frame.segment_count())
+            .map(|i| {
+                let (s0, s1) = frame.segment_range(i);
+                let j0 = ((s0 / ds) as usize).saturating_sub(1);
+                let j1 = ((s1 / ds) as usize + 2).min(samples.len());
+                samples[j0.min(j1.saturating_sub(1))..j1]
+                    .iter()
+                    .map(lateral)
+                    .fold(0.0, f32::max)
+                    * 1.05
+                    + 1.0
+            })
+            .collect();
         let mut lo = Vec2::splat(f32::INFINITY);
         let mut hi = Vec2::splat(f32::NEG_INFINITY);
         for p in &clean.points {
@@ -302,7 +316,8 @@ impl BrushModel for Bristle {
             frame,
             bounds,
             reach,
-            ds,
+            seg_reach,
+            inv_ds: 1.0 / ds,
             samples,
             hairs,
             spacing,
@@ -328,7 +343,7 @@ impl BrushModel for Bristle {
 impl PreparedBristle {
     #[inline]
     fn sample_at(&self, s: f32) -> Sample {
-        let f = (s / self.ds).max(0.0);
+        let f = (s * self.inv_ds).max(0.0);
         let last = self.samples.len() - 1;
         let j = (f as usize).min(last.saturating_sub(1));
         if last == 0 {
@@ -353,19 +368,24 @@ impl PreparedBristle {
         let h = smp.h;
         let scale = h * (1.0 + smp.sp);
         let common = smp.off * self.mean_limp + smp.tilt_off;
+        // No bristle reaches beyond this lateral distance here.
+        let rho_max = self.r_max * h + 0.5;
+        let local = h * (1.0 + smp.sp * (1.0 + self.spacing))
+            + smp.off.abs() * (self.mean_limp + self.limp_var)
+            + smp.tilt_off.abs()
+            + rho_max;
+        if pp.t.abs() >= local || pp.beyond >= rho_max {
+            return None;
+        }
         // Nominal hair coordinate and the index window that can reach it.
         let ub = (pp.t - common) / scale;
-        let rho_max = (self.r_max * h).hypot(0.5);
-        let slack = (rho_max
-            + 2.0 * h * smp.sp * self.spacing
-            + smp.off.abs() * self.limp_var
-            + 0.45 * self.spacing * scale)
+        let slack = (rho_max + 2.0 * h * smp.sp * self.spacing + smp.off.abs() * self.limp_var)
             / (scale * self.spacing)
-            + 1.0;
+            + 0.95;
         let fi = (ub + 1.0) / self.spacing - 0.5;
         let n = self.hairs.len() as f32;
-        let lo = (fi - slack).floor().max(0.0);
-        let hi = (fi + slack).ceil().min(n - 1.0);
+        let lo = fast_floor(fi - slack).max(0.0);
+        let hi = (fast_floor(fi + slack) + 1.0).min(n - 1.0);
         if lo > hi {
             return None;
         }
@@ -373,10 +393,6 @@ impl PreparedBristle {
         let b2 = pp.beyond * pp.beyond;
         let (mut a, mut vsum, mut lw, mut pw) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
         for hair in &self.hairs[lo as usize..=hi as usize] {
-            let load = hair.load - hair.dep * smp.cum;
-            if load <= 0.0 {
-                continue;
-            }
             let ti = h * (hair.u + smp.sp * (hair.u + hair.zeta * self.spacing))
                 + smp.off * hair.limp
                 + smp.tilt_off;
@@ -387,9 +403,16 @@ impl PreparedBristle {
             if d2 >= rho2 {
                 continue;
             }
-            let amp = rho / rho2.sqrt();
-            let qd = 1.0 - d2 / rho2;
-            let prof = qd * qd * amp;
+            let load = hair.load - hair.dep * smp.cum;
+            if load <= 0.0 {
+                continue;
+            }
+            let inv = 1.0 / rho2;
+            // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
+            // share of the widened area.
+            let amp = rho * rho * inv;
+            let qd = 1.0 - d2 * inv;
+            let prof = qd * qd * amp.sqrt();
             let side = (1.0 + 0.5 * smp.tilt * hair.u).max(0.0);
             let k = prof * c * hair.weight * side;
             a += k * (self.flow * load).min(1.0);
@@ -439,7 +462,8 @@ impl PreparedStroke for PreparedBristle {
         let mut spans = Vec::with_capacity(self.frame.segment_count());
         for y in y0..y1 {
             let yc = y as f32 + 0.5;
-            self.frame.row_spans(yc, self.reach, &mut spans);
+            self.frame
+                .row_spans_by(yc, |i| self.seg_reach[i], &mut spans);
             if spans.is_empty() {
                 continue;
             }

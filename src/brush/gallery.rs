@@ -5,12 +5,13 @@
 //!
 //! 1. an S-curve whose pressure ramps from almost nothing to full;
 //! 2. a long wave that runs dry (its depletion is raised, if needed, so the load runs
-//!    out before the end: `depletion ≥ 1.3 · load / length`);
+//!    out before the end: `depletion ≥ 1.8 · load / length`);
 //! 3. a blue stroke dragged across a wet yellow stripe laid just before it by a stamp
 //!    brush, to show mixing, pickup and smear.
 //!
-//! Rows follow the library's order (sorted by name). The sheet is unshaded: it shows the
-//! paint colour only (impasto lighting is [`crate::shade`]'s job). This module builds
+//! Rows follow the library's order (sorted by name). The sheet uses a crude fixed-light
+//! relief ([`relief_preview`]) so that paint thickness shows; real impasto lighting is
+//! [`crate::shade`]'s job. This module builds
 //! strokes and images; it adds no painting of its own.
 
 use std::io::Write;
@@ -67,13 +68,13 @@ pub fn row_stream(preset: &BrushPreset) -> StrokeStream {
             pt(x, y, 0.05 + 0.95 * f)
         })
         .collect();
-    // 2. A long wave that runs dry: two and a half periods across the panel.
+    // 2. A long wave that runs dry: one and a half periods across the panel.
     let n = 24;
     let wave: Vec<StrokePoint> = (0..n)
         .map(|i| {
             let f = i as f32 / (n - 1) as f32;
             let x = PANEL + 14.0 + f * (PANEL - 28.0);
-            let y = mid - 30.0 * (f * 5.0 * std::f32::consts::PI).sin();
+            let y = mid - 24.0 * (f * 3.0 * std::f32::consts::PI).sin();
             pt(x, y, 0.8)
         })
         .collect();
@@ -82,7 +83,7 @@ pub fn row_stream(preset: &BrushPreset) -> StrokeStream {
     dry.params.depletion = dry
         .params
         .depletion
-        .max(1.3 * dry.params.load / wave_len)
+        .max(1.8 * dry.params.load / wave_len)
         .min(1.0);
     // 3. A wet yellow stripe, then a blue drag across it.
     let sx = 2.0 * PANEL + PANEL * 0.5;
@@ -136,10 +137,30 @@ pub fn render_gallery(lib: &PresetLibrary) -> Result<image::RgbImage> {
     let ground = CanvasConfig::default().ground.map(crate::color::linear_to_srgb8);
     let mut img = image::RgbImage::from_pixel(ROW_W, height.max(1), image::Rgb(ground));
     for (i, p) in presets.iter().enumerate() {
-        let row = render_row(p)?.to_srgb8();
+        let row = relief_preview(&render_row(p)?);
         image::imageops::replace(&mut img, &row, 0, (i as u32 * (ROW_H + ROW_GAP)) as i64);
     }
     Ok(img)
+}
+
+/// A quick relief preview of `canvas`: the paint colour lit by a fixed light from the
+/// top left over the paint height (plus a little of the grain), so thickness and ridges
+/// show. A stand-in for [`crate::shade`], for swatches only.
+pub fn relief_preview(canvas: &Canvas) -> image::RgbImage {
+    let (w, h) = (canvas.width(), canvas.height_px());
+    let z = |r: usize, c: usize| canvas.height[[r, c]] + 0.15 * canvas.grain[[r, c]];
+    let light = glam::Vec3::new(-0.6, -0.6, 1.0).normalize();
+    let mut img = image::RgbImage::new(w as u32, h as u32);
+    for (x, y, px) in img.enumerate_pixels_mut() {
+        let (r, c) = (y as usize, x as usize);
+        let hx = z(r, (c + 1).min(w - 1)) - z(r, c.saturating_sub(1));
+        let hy = z((r + 1).min(h - 1), c) - z(r.saturating_sub(1), c);
+        let n = glam::Vec3::new(-hx, -hy, 1.0).normalize();
+        let shade = (n.dot(light) / light.z).clamp(0.35, 1.6);
+        let rgb = canvas.rgb_at(r, c);
+        *px = image::Rgb(rgb.map(|v| crate::color::linear_to_srgb8(v * shade)));
+    }
+    img
 }
 
 /// Writes `img` as PNG to `path` atomically (a temporary file beside it, then a rename),

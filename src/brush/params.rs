@@ -139,6 +139,18 @@ impl BrushParams {
     }
 }
 
+/// The parameter table as a Markdown table (for `docs/brushes.md`).
+pub fn markdown_table() -> String {
+    let mut out = String::from("| parameter | unit | range | default | meaning |\n|---|---|---|---|---|\n");
+    for p in PARAMS {
+        out.push_str(&format!(
+            "| `{}` | {} | [{}, {}] | {} | {} |\n",
+            p.name, p.unit, p.min, p.max, p.default, p.doc
+        ));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -39,7 +39,9 @@ pub struct PathPoint {
     /// Signed lateral offset in pixels (positive to the right of the direction of travel,
     /// in canvas coordinates with y down).
     pub t: f32,
-    /// Distance to the path beyond its ends (0 along the body of the stroke).
+    /// Distance to the path beyond its ends (0 along the body of the stroke). In the
+    /// outer wedge of a bend, `t` is the signed radial distance from the joint and
+    /// `beyond` is 0, so `sqrt(t² + beyond²)` is always the distance to the path.
     pub beyond: f32,
     /// Interpolated pressure at `s`.
     pub pressure: f32,
@@ -124,12 +126,21 @@ impl PathFrame {
         let seg = self.segs.get(i)?;
         let rel = q - seg.a;
         let along = rel.dot(seg.dir);
-        let t = seg.dir.perp_dot(rel);
-        let beyond = if i == 0 && along < 0.0 {
-            -along
-        } else if i + 1 == self.segs.len() && along > seg.len {
-            along - seg.len
+        let mut t = seg.dir.perp_dot(rel);
+        let last = i + 1 == self.segs.len();
+        let beyond = if (i == 0 && along < 0.0) || (last && along > seg.len) {
+            if along < 0.0 {
+                -along
+            } else {
+                along - seg.len
+            }
         } else {
+            if along < 0.0 || along > seg.len {
+                // The outer wedge of a bend: the path turns about the joint, so the
+                // lateral offset is the radial distance from it (a round join).
+                let r = (seg.a + seg.dir * u).distance(q);
+                t = if t < 0.0 { -r } else { r };
+            }
             0.0
         };
         let f = if seg.len > 0.0 { u / seg.len } else { 0.0 };
@@ -148,8 +159,14 @@ impl PathFrame {
     /// segment order. A pixel whose centre x is in no range is farther than `reach` from
     /// the whole path. The ranges are conservative (they may be a little wide).
     pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
+        self.row_spans_by(yc, |_| reach, out)
+    }
+
+    /// [`PathFrame::row_spans`] with a reach per segment: `reach(i)` for segment `i`.
+    pub fn row_spans_by(&self, yc: f32, reach: impl Fn(usize) -> f32, out: &mut Vec<RowSpan>) {
         out.clear();
         for (i, seg) in self.segs.iter().enumerate() {
+            let reach = reach(i);
             let (ylo, yhi) = (yc - reach, yc + reach);
             let (mut u0, mut u1) = (0.0f32, seg.len);
             if seg.dir.y.abs() < 1e-6 {
@@ -173,6 +190,12 @@ impl PathFrame {
                 seg: i,
             });
         }
+    }
+
+    /// Arc-length range `(s0, s1)` of segment `i`.
+    pub fn segment_range(&self, i: usize) -> (f32, f32) {
+        let g = &self.segs[i];
+        (g.s0, g.s0 + g.len)
     }
 
     /// Direction of travel at arc length `s` (of the segment holding it).
@@ -207,6 +230,17 @@ pub struct RowSpan {
     pub hi: f32,
     /// Segment index.
     pub seg: usize,
+}
+
+/// `x.floor()` for finite `x` well inside the i32 range, without a libm call.
+#[inline]
+pub fn fast_floor(x: f32) -> f32 {
+    let i = x as i32 as f32;
+    if i > x {
+        i - 1.0
+    } else {
+        i
+    }
 }
 
 /// Hermite smoothstep of `x` between `e0` and `e1`.

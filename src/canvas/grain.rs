@@ -63,7 +63,7 @@ fn hash01(x: i32, y: i32, seed: u64) -> f32 {
 
 /// Smoothly interpolated lattice noise in `[0, 1]`.
 fn value_noise(x: f32, y: f32, seed: u64) -> f32 {
-    let (xi, yi) = (x.floor(), y.floor());
+    let (xi, yi) = (ffloor(x), ffloor(y));
     let (fx, fy) = (x - xi, y - yi);
     let (i, j) = (xi as i32, yi as i32);
     let sx = fx * fx * (3.0 - 2.0 * fx);
@@ -77,12 +77,26 @@ fn value_noise(x: f32, y: f32, seed: u64) -> f32 {
     top + (bot - top) * sy
 }
 
+/// `x.floor()` without a libm call (finite `x` inside the i32 range).
+#[inline]
+fn ffloor(x: f32) -> f32 {
+    let i = x as i32 as f32;
+    if i > x {
+        i - 1.0
+    } else {
+        i
+    }
+}
+
 fn weave(x: f32, y: f32, seed: u64) -> f32 {
-    let (i, j) = (x.floor(), y.floor());
+    let (i, j) = (ffloor(x), ffloor(y));
     let (fu, fv) = (x - i, y - j);
     let (i, j) = (i as i32, j as i32);
     // Thread cross-section: 0 between threads, 1 at a thread's crown.
-    let prof = |f: f32| (std::f32::consts::PI * f).sin();
+    let prof = |f: f32| {
+        let p = 4.0 * f * (1.0 - f);
+        p * (2.0 - p)
+    };
     // Slightly uneven threads.
     let warp_w = 0.85 + 0.15 * hash01(i, 0x5151, seed);
     let weft_w = 0.85 + 0.15 * hash01(0x7373, j, seed);
@@ -94,7 +108,7 @@ fn weave(x: f32, y: f32, seed: u64) -> f32 {
     } else {
         weft.max(0.55 * warp)
     };
-    (0.9 * v + 0.1 * hash01(x as i32 * 7, y as i32 * 13, seed)).clamp(0.0, 1.0)
+    (0.9 * v + 0.1 * hash01((x * 7.0) as i32, (y * 13.0) as i32, seed)).clamp(0.0, 1.0)
 }
 
 /// The grain height at the centre of absolute pixel `(x, y)`, in `[1 - strength, 1]`.
