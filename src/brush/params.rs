@@ -145,7 +145,7 @@ pub fn markdown_table() -> String {
     for p in PARAMS {
         out.push_str(&format!(
             "| `{}` | {} | [{}, {}] | {} | {} |\n",
-            p.name, p.unit, p.min, p.max, p.default, p.doc
+            p.name, p.unit, p.min, p.max, p.default, p.doc.trim()
         ));
     }
     out

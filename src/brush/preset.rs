@@ -118,7 +118,7 @@ impl BrushPreset {
             let _ = writeln!(
                 out,
                 "# {} [{}, {}], default {}: {}",
-                spec.unit, spec.min, spec.max, spec.default, spec.doc
+                spec.unit, spec.min, spec.max, spec.default, spec.doc.trim()
             );
             let _ = writeln!(out, "{name} = {value:?}");
         }

@@ -1,4 +1,4 @@
-//! `impasto brushes list | show NAME | gallery -o FILE`: inspect the brush presets.
+//! `impasto brushes list | show NAME | gallery -o FILE | params`: inspect the brush presets.
 //!
 //! Argument parsing and printing only; the presets, their documented TOML form and the
 //! gallery all come from [`crate::brush`].
@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::{CmdResult, Failure};
-use crate::brush::{gallery, model_by_name, PresetLibrary, PARAMS};
+use crate::brush::{gallery, model_by_name, params, PresetLibrary, PARAMS};
 
 /// Brush preset subcommands.
 #[derive(Debug, Subcommand)]
@@ -19,6 +19,8 @@ pub enum BrushesCommand {
     Show(ShowArgs),
     /// Render a swatch sheet, one row per preset, as a PNG.
     Gallery(GalleryArgs),
+    /// Print the brush parameter table (Markdown), as in `docs/brushes.md`.
+    Params,
 }
 
 /// Where presets come from.
@@ -89,6 +91,10 @@ pub fn run(cmd: BrushesCommand) -> CmdResult {
             println!("# model `{}`: {model}", p.model);
             println!("# {} parameters; see `docs/brushes.md`.", PARAMS.len());
             print!("{}", p.to_documented_toml());
+            Ok(())
+        }
+        BrushesCommand::Params => {
+            print!("{}", params::markdown_table());
             Ok(())
         }
         BrushesCommand::Gallery(a) => {

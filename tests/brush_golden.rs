@@ -1,0 +1,50 @@
+//! One golden image per preset: the preset's gallery row, unshaded sRGB.
+//!
+//! Tolerance: a row passes if at least 99.5 % of its channel values are within 2 codes
+//! of the golden and none is more than 48 codes off. Bit-exact output is expected on one
+//! machine (the tests for determinism check that); the slack absorbs floating-point
+//! differences between compilers and CPUs (fused multiply-add, libm) that can flip a
+//! few pixels across a grain or load threshold.
+//!
+//! Regenerate after an intended change with `IMPASTO_BLESS=1 cargo test --release --test
+//! brush_golden`, and look at the images before committing them.
+
+use impasto::brush::{gallery, PresetLibrary};
+
+#[test]
+fn gallery_rows_match_goldens() {
+    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden"));
+    let bless = std::env::var("IMPASTO_BLESS").is_ok_and(|v| v == "1");
+    let mut failures = Vec::new();
+    for p in PresetLibrary::builtin().iter() {
+        let img = gallery::render_row(p).unwrap().to_srgb8();
+        let path = dir.join(format!("{}.png", p.name));
+        if bless {
+            gallery::write_png(&img, &path).unwrap();
+            continue;
+        }
+        let golden = match image::open(&path) {
+            Ok(g) => g.to_rgb8(),
+            Err(e) => {
+                failures.push(format!("{}: {e} (bless with IMPASTO_BLESS=1)", path.display()));
+                continue;
+            }
+        };
+        if golden.dimensions() != img.dimensions() {
+            failures.push(format!("{}: size {:?} vs {:?}", p.name, golden.dimensions(), img.dimensions()));
+            continue;
+        }
+        let diffs: Vec<u8> = img
+            .as_raw()
+            .iter()
+            .zip(golden.as_raw())
+            .map(|(a, b)| a.abs_diff(*b))
+            .collect();
+        let off = diffs.iter().filter(|&&d| d > 2).count();
+        let max = diffs.iter().copied().max().unwrap_or(0);
+        if off as f64 > 0.005 * diffs.len() as f64 || max > 48 {
+            failures.push(format!("{}: {off} of {} values off by more than 2, max {max}", p.name, diffs.len()));
+        }
+    }
+    assert!(failures.is_empty(), "golden mismatch:\n{}", failures.join("\n"));
+}
