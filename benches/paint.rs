@@ -25,7 +25,10 @@ fn workload(preset: &str) -> StrokeStream {
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let strokes = (0..N)
         .map(|i| {
-            let start = Vec2::new(rng.random_range(0.0..W as f32), rng.random_range(0.0..H as f32));
+            let start = Vec2::new(
+                rng.random_range(0.0..W as f32),
+                rng.random_range(0.0..H as f32),
+            );
             let len = rng.random_range(20.0f32..60.0);
             let a0 = rng.random_range(0.0..std::f32::consts::TAU);
             let bend = rng.random_range(-0.8f32..0.8);
@@ -38,7 +41,11 @@ fn workload(preset: &str) -> StrokeStream {
                         let a = a0 + bend * f;
                         p += Vec2::new(a.cos(), a.sin()) * step;
                     }
-                    StrokePoint { pos: p, pressure: 0.5 + 0.5 * (f * 3.1).sin(), tilt: 0.0 }
+                    StrokePoint {
+                        pos: p,
+                        pressure: 0.5 + 0.5 * (f * 3.1).sin(),
+                        tilt: 0.0,
+                    }
                 })
                 .collect();
             Stroke {
@@ -129,7 +136,9 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(4));
-    g.bench_function("bristle_round_oil", |b| b.iter(|| paint_reference(&bristle).unwrap()));
+    g.bench_function("bristle_round_oil", |b| {
+        b.iter(|| paint_reference(&bristle).unwrap())
+    });
     g.bench_function("stamp", |b| b.iter(|| paint_reference(&stamp).unwrap()));
     g.finish();
 }

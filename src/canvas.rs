@@ -243,8 +243,12 @@ impl Canvas {
     ///    least half opaque (or the pixel was bare).
     #[inline]
     pub fn lay(&mut self, r: usize, c: usize, l: &Lay) {
-        let a = if l.coverage > 0.0 { l.coverage.min(1.0) } else { return };
-        let v = l.volume.max(0.0).min(1e6);
+        let a = if l.coverage > 0.0 {
+            l.coverage.min(1.0)
+        } else {
+            return;
+        };
+        let v = if l.volume > 0.0 { l.volume.min(1e6) } else { 0.0 };
         let i = r * self.width() + c;
         let wetness = self.wetness.as_slice_mut().expect("standard layout");
         let wet = wetness[i];
@@ -261,11 +265,10 @@ impl Canvas {
         let cell: &mut [f32; BANDS] = (&mut px[i * BANDS..i * BANDS + BANDS])
             .try_into()
             .expect("BANDS values per pixel");
-        for k in 0..BANDS {
-            let under = cell[k];
-            let load = l.ks[k];
+        for (px, &load) in cell.iter_mut().zip(l.ks) {
+            let under = *px;
             let carried = load + (under - load) * pk;
-            cell[k] = under + (carried - under) * share;
+            *px = under + (carried - under) * share;
         }
         let coverage = self.coverage.as_slice_mut().expect("standard layout");
         coverage[i] += (1.0 - coverage[i]) * a;
@@ -295,7 +298,9 @@ impl Canvas {
         self.wetness.slice_mut(dst).assign(&tile.wetness.slice(src));
         self.height.slice_mut(dst).assign(&tile.height.slice(src));
         self.grain.slice_mut(dst).assign(&tile.grain.slice(src));
-        self.coverage.slice_mut(dst).assign(&tile.coverage.slice(src));
+        self.coverage
+            .slice_mut(dst)
+            .assign(&tile.coverage.slice(src));
         self.depth.slice_mut(dst).assign(&tile.depth.slice(src));
         let dst3 = s![
             (y0 - ay0) as usize..(y1 - ay0) as usize,
@@ -307,7 +312,9 @@ impl Canvas {
             (x0 - bx0) as usize..(x1 - bx0) as usize,
             ..
         ];
-        self.pigment.slice_mut(dst3).assign(&tile.pigment.slice(src3));
+        self.pigment
+            .slice_mut(dst3)
+            .assign(&tile.pigment.slice(src3));
     }
 
     /// The unshaded paint colour as an 8-bit sRGB image (a preview; impasto lighting
@@ -338,7 +345,10 @@ mod tests {
             }
         }
         let g = whole.rgb_at(3, 3);
-        assert!(g.iter().zip(cfg.ground).all(|(a, b)| (a - b).abs() < 1e-3), "{g:?}");
+        assert!(
+            g.iter().zip(cfg.ground).all(|(a, b)| (a - b).abs() < 1e-3),
+            "{g:?}"
+        );
     }
 
     #[test]
@@ -348,18 +358,45 @@ mod tests {
         let yellow = Pigment::from_linear_rgb([0.8, 0.65, 0.02]);
         let blue = Pigment::from_linear_rgb([0.02, 0.05, 0.6]);
         for c in 0..2 {
-            cv.lay(0, c, &Lay { ks: yellow.ks(), coverage: 1.0, volume: 0.5, pickup: 0.0, lift: 0.0, wetness: 1.0, depth: 1.0 });
+            cv.lay(
+                0,
+                c,
+                &Lay {
+                    ks: yellow.ks(),
+                    coverage: 1.0,
+                    volume: 0.5,
+                    pickup: 0.0,
+                    lift: 0.0,
+                    wetness: 1.0,
+                    depth: 1.0,
+                },
+            );
         }
         cv.wetness[[0, 1]] = 0.0;
         for c in 0..2 {
-            cv.lay(0, c, &Lay { ks: blue.ks(), coverage: 1.0, volume: 0.5, pickup: 0.0, lift: 0.0, wetness: 1.0, depth: 0.5 });
+            cv.lay(
+                0,
+                c,
+                &Lay {
+                    ks: blue.ks(),
+                    coverage: 1.0,
+                    volume: 0.5,
+                    pickup: 0.0,
+                    lift: 0.0,
+                    wetness: 1.0,
+                    depth: 0.5,
+                },
+            );
         }
         let wet = cv.rgb_at(0, 0);
         let dry = cv.rgb_at(0, 1);
         let h = crate::pigment::hue_degrees(wet);
         assert!((80.0..=160.0).contains(&h), "wet mix {wet:?} hue {h}");
         let b = blue.to_linear_rgb();
-        assert!(dry.iter().zip(b).all(|(a, b)| (a - b).abs() < 1e-3), "{dry:?}");
+        assert!(
+            dry.iter().zip(b).all(|(a, b)| (a - b).abs() < 1e-3),
+            "{dry:?}"
+        );
         assert_eq!(cv.volume[[0, 0]], 1.0);
         assert_eq!(cv.depth[[0, 0]], 0.5);
     }

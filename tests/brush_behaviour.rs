@@ -2,7 +2,7 @@
 //! tile independence.
 
 use glam::Vec2;
-use impasto::brush::{gallery, model_by_name, BrushPreset, PresetLibrary, PreparedStroke};
+use impasto::brush::{gallery, model_by_name, BrushPreset, PreparedStroke, PresetLibrary};
 use impasto::canvas::{Canvas, CanvasConfig};
 use impasto::composite::{paint_reference, prepare};
 use impasto::pigment::hue_degrees;
@@ -44,7 +44,9 @@ fn stream(w: u32, h: u32, brushes: Vec<BrushPreset>, strokes: Vec<Stroke>) -> St
 }
 
 fn painted_rows_at(c: &Canvas, x: usize) -> usize {
-    (0..c.height_px()).filter(|&r| c.coverage[[r, x]] > 0.05).count()
+    (0..c.height_px())
+        .filter(|&r| c.coverage[[r, x]] > 0.05)
+        .count()
 }
 
 #[test]
@@ -52,7 +54,15 @@ fn width_grows_with_pressure() {
     for name in ["round-oil", "sumi", "stamp"] {
         let mut widths = Vec::new();
         for p in [0.1, 0.5, 1.0] {
-            let s = line(1, Vec2::new(10.0, 40.0), Vec2::new(190.0, 40.0), 8, p, 30.0, [0.1, 0.1, 0.5]);
+            let s = line(
+                1,
+                Vec2::new(10.0, 40.0),
+                Vec2::new(190.0, 40.0),
+                8,
+                p,
+                30.0,
+                [0.1, 0.1, 0.5],
+            );
             let c = paint_reference(&stream(200, 80, vec![preset(name)], vec![s])).unwrap();
             // Median of the painted height over the middle of the stroke.
             let mut ws: Vec<usize> = (80..120).map(|x| painted_rows_at(&c, x)).collect();
@@ -72,7 +82,15 @@ fn small_load_depletes_along_the_stroke_and_breaks_up_at_the_end() {
     p.params.load = 0.35;
     p.params.depletion = 0.002;
     p.params.taper = 0.0;
-    let s = line(1, Vec2::new(10.0, 30.0), Vec2::new(610.0, 30.0), 8, 1.0, 20.0, [0.4, 0.1, 0.1]);
+    let s = line(
+        1,
+        Vec2::new(10.0, 30.0),
+        Vec2::new(610.0, 30.0),
+        8,
+        1.0,
+        20.0,
+        [0.4, 0.1, 0.1],
+    );
     let c = paint_reference(&stream(620, 60, vec![p], vec![s])).unwrap();
     // Deposited volume per 50-px bin along the stroke.
     let bins: Vec<f32> = (0..12)
@@ -85,7 +103,10 @@ fn small_load_depletes_along_the_stroke_and_breaks_up_at_the_end() {
         .collect();
     assert!(bins[0] > 0.0);
     for w in bins.windows(2) {
-        assert!(w[1] <= w[0] * 1.02 + 1e-3, "volume rises along the stroke: {bins:?}");
+        assert!(
+            w[1] <= w[0] * 1.02 + 1e-3,
+            "volume rises along the stroke: {bins:?}"
+        );
     }
     assert!(bins[11] < 0.5 * bins[0], "not depleted: {bins:?}");
     // Gaps: share of unpainted pixels inside the nominal footprint (rows 24..36).
@@ -99,7 +120,10 @@ fn small_load_depletes_along_the_stroke_and_breaks_up_at_the_end() {
     let start = gap_share(30, 130);
     let end = gap_share(490, 600);
     assert!(start < 0.12, "start already broken up: {start}");
-    assert!(end > 0.3 && end > 3.0 * start, "end has too few gaps: {end} (start {start})");
+    assert!(
+        end > 0.3 && end > 3.0 * start,
+        "end has too few gaps: {end} (start {start})"
+    );
 }
 
 #[test]
@@ -109,21 +133,48 @@ fn blue_over_wet_yellow_is_green() {
         model: "stamp".into(),
         ..preset("stamp")
     };
-    let mut yellow = line(1, Vec2::new(60.0, 5.0), Vec2::new(60.0, 75.0), 2, 1.0, 30.0, [0.85, 0.62, 0.02]);
+    let mut yellow = line(
+        1,
+        Vec2::new(60.0, 5.0),
+        Vec2::new(60.0, 75.0),
+        2,
+        1.0,
+        30.0,
+        [0.85, 0.62, 0.02],
+    );
     yellow.brush = 1;
     for name in ["round-oil", "flat-oil", "impasto"] {
         let mut stripe_p = stripe.clone();
         stripe_p.params.thickness = 0.5;
         stripe_p.params.wetness = 1.0;
-        let blue = line(2, Vec2::new(10.0, 40.0), Vec2::new(110.0, 40.0), 8, 1.0, 20.0, [0.02, 0.05, 0.55]);
-        let c = paint_reference(&stream(120, 80, vec![preset(name), stripe_p], vec![yellow.clone(), blue]))
-            .unwrap();
+        let blue = line(
+            2,
+            Vec2::new(10.0, 40.0),
+            Vec2::new(110.0, 40.0),
+            8,
+            1.0,
+            20.0,
+            [0.02, 0.05, 0.55],
+        );
+        let c = paint_reference(&stream(
+            120,
+            80,
+            vec![preset(name), stripe_p],
+            vec![yellow.clone(), blue],
+        ))
+        .unwrap();
         let mixed = c.rgb_at(40, 60);
         let h = hue_degrees(mixed);
-        assert!((80.0..=160.0).contains(&h), "{name}: blue over wet yellow {mixed:?} hue {h}");
+        assert!(
+            (80.0..=160.0).contains(&h),
+            "{name}: blue over wet yellow {mixed:?} hue {h}"
+        );
         let pure = c.rgb_at(40, 20);
         let hb = hue_degrees(pure);
-        assert!((200.0..=260.0).contains(&hb), "{name}: blue alone {pure:?} hue {hb}");
+        assert!(
+            (200.0..=260.0).contains(&hb),
+            "{name}: blue alone {pure:?} hue {hb}"
+        );
     }
 }
 
@@ -132,16 +183,36 @@ fn height_rises_where_paint_lands_and_nowhere_else() {
     let lib = PresetLibrary::builtin();
     let mut maxes = std::collections::BTreeMap::new();
     for p in lib.iter() {
-        let s = line(1, Vec2::new(20.0, 30.0), Vec2::new(150.0, 45.0), 8, 0.8, 18.0, [0.5, 0.3, 0.1]);
+        let s = line(
+            1,
+            Vec2::new(20.0, 30.0),
+            Vec2::new(150.0, 45.0),
+            8,
+            0.8,
+            18.0,
+            [0.5, 0.3, 0.1],
+        );
         let c = paint_reference(&stream(170, 80, vec![p.clone()], vec![s])).unwrap();
         let mut landed = 0;
         for ((&h, &a), &v) in c.height.iter().zip(c.coverage.iter()).zip(c.volume.iter()) {
-            assert_eq!(h > 0.0, a > 0.0, "{}: height {h} where coverage {a}", p.name);
-            assert_eq!(h, v, "{}: height differs from volume on fresh canvas", p.name);
+            assert_eq!(
+                h > 0.0,
+                a > 0.0,
+                "{}: height {h} where coverage {a}",
+                p.name
+            );
+            assert_eq!(
+                h, v,
+                "{}: height differs from volume on fresh canvas",
+                p.name
+            );
             landed += (a > 0.0) as usize;
         }
         assert!(landed > 500, "{}: only {landed} pixels painted", p.name);
-        maxes.insert(p.name.clone(), c.height.iter().cloned().fold(0.0f32, f32::max));
+        maxes.insert(
+            p.name.clone(),
+            c.height.iter().cloned().fold(0.0f32, f32::max),
+        );
     }
     assert!(maxes["impasto"] > 3.0 * maxes["round-oil"], "{maxes:?}");
     assert!(maxes["round-oil"] > 3.0 * maxes["sumi"], "{maxes:?}");
@@ -158,7 +229,10 @@ fn deterministic_for_a_seed_and_seed_matters() {
     let mut st = gallery::row_stream(&p);
     st.strokes[0].seed ^= 0xdead_beef;
     let c = paint_reference(&st).unwrap();
-    assert_ne!(a.height, c.height, "the stroke seed does not change the bristles");
+    assert_ne!(
+        a.height, c.height,
+        "the stroke seed does not change the bristles"
+    );
 }
 
 #[test]
@@ -170,11 +244,15 @@ fn tiles_match_the_whole_canvas_bit_for_bit() {
         let f = i as f32;
         let a = Vec2::new((f * 37.0) % 190.0, (f * 23.0) % 140.0);
         let b = a + Vec2::new(60.0 * (f * 0.7).cos(), 50.0 * (f * 1.3).sin());
-        let mut s = line(i, a, b, 8, 0.3 + 0.7 * ((f * 0.37) % 1.0), 8.0 + (f * 3.0) % 20.0, [
-            (f * 0.13) % 1.0,
-            (f * 0.29) % 1.0,
-            (f * 0.61) % 1.0,
-        ]);
+        let mut s = line(
+            i,
+            a,
+            b,
+            8,
+            0.3 + 0.7 * ((f * 0.37) % 1.0),
+            8.0 + (f * 3.0) % 20.0,
+            [(f * 0.13) % 1.0, (f * 0.29) % 1.0, (f * 0.61) % 1.0],
+        );
         s.brush = i as usize % brushes.len();
         s.points[3].pos = s.points[2].pos; // a zero-length segment
         strokes.push(s);
@@ -187,7 +265,8 @@ fn tiles_match_the_whole_canvas_bit_for_bit() {
         for ty in (0..150).step_by(th) {
             for tx in (0..200).step_by(tw) {
                 let (w, h) = (tw.min(200 - tx), th.min(150 - ty));
-                let mut tile = Canvas::new_region(&st.canvas, (tx as i32, ty as i32, w, h), 200, 150);
+                let mut tile =
+                    Canvas::new_region(&st.canvas, (tx as i32, ty as i32, w, h), 200, 150);
                 for p in &prepared {
                     p.paint(&mut tile);
                 }

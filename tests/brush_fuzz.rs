@@ -17,9 +17,17 @@ fn coord() -> impl Strategy<Value = f32> {
 }
 
 fn point() -> impl Strategy<Value = StrokePoint> {
-    (coord(), coord(), prop_oneof![0.0f32..1.0, Just(0.0), -5.0f32..5.0], -3.0f32..3.0).prop_map(
-        |(x, y, pressure, tilt)| StrokePoint { pos: Vec2::new(x, y), pressure, tilt },
+    (
+        coord(),
+        coord(),
+        prop_oneof![0.0f32..1.0, Just(0.0), -5.0f32..5.0],
+        -3.0f32..3.0,
     )
+        .prop_map(|(x, y, pressure, tilt)| StrokePoint {
+            pos: Vec2::new(x, y),
+            pressure,
+            tilt,
+        })
 }
 
 fn stroke() -> impl Strategy<Value = Stroke> {
@@ -35,7 +43,16 @@ fn stroke() -> impl Strategy<Value = Stroke> {
             if repeat && points.len() > 1 {
                 points[1] = points[0]; // repeated point
             }
-            Stroke { id: seed, points, width, color, opacity, depth: 3.0, brush: 0, seed }
+            Stroke {
+                id: seed,
+                points,
+                width,
+                color,
+                opacity,
+                depth: 3.0,
+                brush: 0,
+                seed,
+            }
         })
 }
 

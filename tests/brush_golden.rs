@@ -26,12 +26,20 @@ fn gallery_rows_match_goldens() {
         let golden = match image::open(&path) {
             Ok(g) => g.to_rgb8(),
             Err(e) => {
-                failures.push(format!("{}: {e} (bless with IMPASTO_BLESS=1)", path.display()));
+                failures.push(format!(
+                    "{}: {e} (bless with IMPASTO_BLESS=1)",
+                    path.display()
+                ));
                 continue;
             }
         };
         if golden.dimensions() != img.dimensions() {
-            failures.push(format!("{}: size {:?} vs {:?}", p.name, golden.dimensions(), img.dimensions()));
+            failures.push(format!(
+                "{}: size {:?} vs {:?}",
+                p.name,
+                golden.dimensions(),
+                img.dimensions()
+            ));
             continue;
         }
         let diffs: Vec<u8> = img
@@ -43,8 +51,16 @@ fn gallery_rows_match_goldens() {
         let off = diffs.iter().filter(|&&d| d > 2).count();
         let max = diffs.iter().copied().max().unwrap_or(0);
         if off as f64 > 0.005 * diffs.len() as f64 || max > 48 {
-            failures.push(format!("{}: {off} of {} values off by more than 2, max {max}", p.name, diffs.len()));
+            failures.push(format!(
+                "{}: {off} of {} values off by more than 2, max {max}",
+                p.name,
+                diffs.len()
+            ));
         }
     }
-    assert!(failures.is_empty(), "golden mismatch:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "golden mismatch:\n{}",
+        failures.join("\n")
+    );
 }

@@ -18,7 +18,15 @@ fn builtins_round_trip_through_toml() {
 #[test]
 fn the_six_looks_are_there() {
     let lib = PresetLibrary::builtin();
-    for name in ["round-oil", "flat-oil", "dry-brush", "impasto", "blender", "sumi", "stamp"] {
+    for name in [
+        "round-oil",
+        "flat-oil",
+        "dry-brush",
+        "impasto",
+        "blender",
+        "sumi",
+        "stamp",
+    ] {
         lib.get(name).unwrap();
     }
     assert_eq!(lib.get("impasto").unwrap().model, "bristle");
@@ -34,11 +42,20 @@ fn err(text: &str) -> String {
 #[test]
 fn invalid_presets_name_the_file_and_key() {
     let e = err("name = \"x\"\nmodel = \"bristle\"\n[params]\nbristels = 3\n");
-    assert!(e.contains("brushes/bad.toml") && e.contains("bristels"), "{e}");
+    assert!(
+        e.contains("brushes/bad.toml") && e.contains("bristels"),
+        "{e}"
+    );
     let e = err("name = \"x\"\nmodel = \"bristle\"\n[params]\nload = 1.5\n");
-    assert!(e.contains("brushes/bad.toml") && e.contains("`load`") && e.contains("[0, 1]"), "{e}");
+    assert!(
+        e.contains("brushes/bad.toml") && e.contains("`load`") && e.contains("[0, 1]"),
+        "{e}"
+    );
     let e = err("name = \"x\"\nmodel = \"hairy\"\n");
-    assert!(e.contains("hairy") && e.contains("bristle") && e.contains("stamp"), "{e}");
+    assert!(
+        e.contains("hairy") && e.contains("bristle") && e.contains("stamp"),
+        "{e}"
+    );
     let e = err("name = \"x\"\nmodel = \"stamp\"\ncolour = 3\n");
     assert!(e.contains("colour"), "{e}");
     let e = err("name = \"x\"\nmodel = \"stamp\"\n[params]\nopacity = \"high\"\n");

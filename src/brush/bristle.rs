@@ -208,7 +208,8 @@ impl BrushModel for Bristle {
         let normal = Normal::new(0.0f32, 1.0).expect("unit normal");
         let mut hairs = Vec::with_capacity(n);
         for i in 0..n {
-            let u = -1.0 + spacing * (i as f32 + 0.5)
+            let u = -1.0
+                + spacing * (i as f32 + 0.5)
                 + params.bristle_jitter * spacing * rng.random_range(-1.0f32..1.0);
             let zeta = rng.random_range(-1.0f32..1.0);
             let k = (params.stiffness + 0.15 * rng.random_range(-1.0f32..1.0)).clamp(0.0, 1.0);
@@ -249,8 +250,8 @@ impl BrushModel for Bristle {
             let s = j as f32 * ds;
             let (p_raw, tilt) = frame.pressure_tilt_at(s);
             let p = p_raw.clamp(0.0, 1.0) * taper(s, len, params.taper);
-            let h = (half * (1.0 - params.pressure_spread + params.pressure_spread * p))
-                .max(MIN_HALF);
+            let h =
+                (half * (1.0 - params.pressure_spread + params.pressure_spread * p)).max(MIN_HALF);
             let kappa = if len > 0.0 {
                 let a = frame.dir_at((s - probe).max(0.0));
                 let b = frame.dir_at((s + probe).min(len));
@@ -420,12 +421,13 @@ impl PreparedBristle {
             lw += prof * load;
             pw += prof;
         }
-        if !(a > 0.0) {
+        if a.is_nan() || a <= 0.0 {
             return None;
         }
         let lmean = lw / pw;
         // How deep into the tooth the brush reaches, and how deep this pixel lies.
-        let reach_depth = self.grain_fill * (0.2 + 0.8 * smp.p) * (0.25 + 0.75 * (1.5 * lmean).min(1.0));
+        let reach_depth =
+            self.grain_fill * (0.2 + 0.8 * smp.p) * (0.25 + 0.75 * (1.5 * lmean).min(1.0));
         let valley = (1.0 - grain) * self.grain_response;
         let gf = 1.0 - smoothstep(reach_depth - 0.04, reach_depth + 0.04, valley);
         if gf <= 0.0 {
@@ -439,10 +441,8 @@ impl PreparedBristle {
         }
         let flat = pw.min(1.0) * c * lmean;
         let film = flat + (vsum - flat) * self.ridges;
-        let volume = self.thickness
-            * gf
-            * self.opacity
-            * (film + smp.pile * lmean.min(1.0) * pw.min(1.0));
+        let volume =
+            self.thickness * gf * self.opacity * (film + smp.pile * lmean.min(1.0) * pw.min(1.0));
         Some((alpha, volume))
     }
 }

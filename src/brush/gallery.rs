@@ -91,7 +91,11 @@ pub fn row_stream(preset: &BrushPreset) -> StrokeStream {
     let drag: Vec<StrokePoint> = (0..8)
         .map(|i| {
             let f = i as f32 / 7.0;
-            pt(2.0 * PANEL + 20.0 + f * (PANEL - 40.0), mid + 4.0 * (f * 3.0).sin(), 0.85)
+            pt(
+                2.0 * PANEL + 20.0 + f * (PANEL - 40.0),
+                mid + 4.0 * (f * 3.0).sin(),
+                0.85,
+            )
         })
         .collect();
     let stripe_brush = BrushPreset {
@@ -134,7 +138,9 @@ pub fn render_gallery(lib: &PresetLibrary) -> Result<image::RgbImage> {
     let presets: Vec<&BrushPreset> = lib.iter().collect();
     let rows = presets.len() as u32;
     let height = rows * ROW_H + rows.saturating_sub(1) * ROW_GAP;
-    let ground = CanvasConfig::default().ground.map(crate::color::linear_to_srgb8);
+    let ground = CanvasConfig::default()
+        .ground
+        .map(crate::color::linear_to_srgb8);
     let mut img = image::RgbImage::from_pixel(ROW_W, height.max(1), image::Rgb(ground));
     for (i, p) in presets.iter().enumerate() {
         let row = relief_preview(&render_row(p)?);
@@ -171,8 +177,11 @@ pub fn write_png(img: &image::RgbImage, path: &Path) -> Result<()> {
         source,
     };
     let mut bytes = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| Error::Invalid(format!("{}: cannot encode PNG: {e}", path.display())))?;
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| Error::Invalid(format!("{}: cannot encode PNG: {e}", path.display())))?;
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())

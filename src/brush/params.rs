@@ -1,6 +1,6 @@
 //! The brush parameter table.
 //!
-//! Every brush parameter is declared exactly once, in the [`brush_params!`] invocation
+//! Every brush parameter is declared exactly once, in the `brush_params!` invocation
 //! below, with its name, unit, range, default and meaning (the libmypaint approach). The
 //! [`BrushParams`] struct, its `Default`, the TOML field names, range validation and the
 //! generated documentation all come from that one declaration. No brush model may keep
@@ -141,11 +141,17 @@ impl BrushParams {
 
 /// The parameter table as a Markdown table (for `docs/brushes.md`).
 pub fn markdown_table() -> String {
-    let mut out = String::from("| parameter | unit | range | default | meaning |\n|---|---|---|---|---|\n");
+    let mut out =
+        String::from("| parameter | unit | range | default | meaning |\n|---|---|---|---|---|\n");
     for p in PARAMS {
         out.push_str(&format!(
             "| `{}` | {} | [{}, {}] | {} | {} |\n",
-            p.name, p.unit, p.min, p.max, p.default, p.doc.trim()
+            p.name,
+            p.unit,
+            p.min,
+            p.max,
+            p.default,
+            p.doc.trim()
         ));
     }
     out

@@ -60,7 +60,7 @@ impl PathFrame {
         for w in stroke.points.windows(2) {
             let d = w[1].pos - w[0].pos;
             let len = d.length();
-            if !(len > 1e-4) || !len.is_finite() {
+            if len.is_nan() || len <= 1e-4 || !len.is_finite() {
                 continue;
             }
             segs.push(Segment {

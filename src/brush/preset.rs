@@ -118,7 +118,11 @@ impl BrushPreset {
             let _ = writeln!(
                 out,
                 "# {} [{}, {}], default {}: {}",
-                spec.unit, spec.min, spec.max, spec.default, spec.doc.trim()
+                spec.unit,
+                spec.min,
+                spec.max,
+                spec.default,
+                spec.doc.trim()
             );
             let _ = writeln!(out, "{name} = {value:?}");
         }
@@ -172,10 +176,7 @@ const BUILTIN: &[(&str, &str)] = &[
         "brushes/stamp.toml",
         include_str!("../../brushes/stamp.toml"),
     ),
-    (
-        "brushes/sumi.toml",
-        include_str!("../../brushes/sumi.toml"),
-    ),
+    ("brushes/sumi.toml", include_str!("../../brushes/sumi.toml")),
 ];
 
 /// A set of presets by name.

@@ -46,7 +46,11 @@ impl BrushModel for Stamp {
             points: sanitized_points(stroke),
             ..stroke.clone()
         };
-        let w = if stroke.width.is_finite() { stroke.width } else { 0.0 };
+        let w = if stroke.width.is_finite() {
+            stroke.width
+        } else {
+            0.0
+        };
         let width = (w * params.width_scale).clamp(0.0, 4096.0);
         let half_width = (width * 0.5).max(0.5);
         // Feather: at hardness 1 a one-pixel anti-aliasing ramp; at 0 half the width.
@@ -61,7 +65,11 @@ impl BrushModel for Stamp {
         if clean.points.is_empty() {
             (lo, hi) = (Vec2::ZERO, Vec2::ZERO);
         }
-        let op = if stroke.opacity.is_finite() { stroke.opacity } else { 0.0 };
+        let op = if stroke.opacity.is_finite() {
+            stroke.opacity
+        } else {
+            0.0
+        };
         Box::new(PreparedStamp {
             frame: PathFrame::new(&clean),
             bounds: safe_bounds(lo, hi, reach),
@@ -74,7 +82,11 @@ impl BrushModel for Stamp {
             thickness: params.thickness,
             wetness: params.wetness,
             ks: *Pigment::from_linear_rgb(stroke.color).ks(),
-            depth: if stroke.depth.is_finite() { stroke.depth } else { f32::MAX },
+            depth: if stroke.depth.is_finite() {
+                stroke.depth
+            } else {
+                f32::MAX
+            },
         })
     }
 }

@@ -93,10 +93,7 @@ fn weave(x: f32, y: f32, seed: u64) -> f32 {
     let (fu, fv) = (x - i, y - j);
     let (i, j) = (i as i32, j as i32);
     // Thread cross-section: 0 between threads, 1 at a thread's crown.
-    let prof = |f: f32| {
-        let p = 4.0 * f * (1.0 - f);
-        p * (2.0 - p)
-    };
+    let prof = |f: f32| 4.0 * f * (1.0 - f);
     // Slightly uneven threads.
     let warp_w = 0.85 + 0.15 * hash01(i, 0x5151, seed);
     let weft_w = 0.85 + 0.15 * hash01(0x7373, j, seed);
@@ -104,9 +101,9 @@ fn weave(x: f32, y: f32, seed: u64) -> f32 {
     let weft = prof(fv) * weft_w;
     // Over-under: alternate which thread is on top per cell.
     let v = if (i + j) & 1 == 0 {
-        warp.max(0.55 * weft)
+        warp.max(0.45 * weft)
     } else {
-        weft.max(0.55 * warp)
+        weft.max(0.45 * warp)
     };
     (0.9 * v + 0.1 * hash01((x * 7.0) as i32, (y * 13.0) as i32, seed)).clamp(0.0, 1.0)
 }
@@ -154,7 +151,10 @@ mod tests {
                 .collect();
             let lo = vals.iter().cloned().fold(f32::INFINITY, f32::min);
             let hi = vals.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-            assert!(lo >= 1.0 - cfg.strength - 1e-6 && hi <= 1.0, "{kind:?} {lo} {hi}");
+            assert!(
+                lo >= 1.0 - cfg.strength - 1e-6 && hi <= 1.0,
+                "{kind:?} {lo} {hi}"
+            );
             assert!(hi - lo > 0.3, "{kind:?} has too little relief: {lo}..{hi}");
         }
     }
