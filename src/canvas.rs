@@ -248,7 +248,11 @@ impl Canvas {
         } else {
             return;
         };
-        let v = if l.volume > 0.0 { l.volume.min(1e6) } else { 0.0 };
+        let v = if l.volume > 0.0 {
+            l.volume.min(1e6)
+        } else {
+            0.0
+        };
         let i = r * self.width() + c;
         let wetness = self.wetness.as_slice_mut().expect("standard layout");
         let wet = wetness[i];
