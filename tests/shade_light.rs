@@ -56,7 +56,9 @@ fn disabled_lighting_returns_the_canvas_colour_exactly() {
 
 #[test]
 fn flat_bare_canvas_keeps_its_colour_under_default_light() {
-    let canvas = Canvas::new(&CanvasConfig::default(), 8, 8);
+    let mut canvas = Canvas::new(&CanvasConfig::default(), 8, 8);
+    // A perfectly flat canvas: no grain either.
+    canvas.grain.fill(0.0);
     let s = shade::shade(&canvas, &ShadeConfig::default()).unwrap();
     let g = CanvasConfig::default().ground;
     for r in 0..8 {
@@ -139,6 +141,8 @@ fn relief_contrast(thickness: f32) -> f32 {
         thickness * (1.0 + (c as f32 * 0.8).sin())
     });
     canvas.coverage.fill(1.0);
+    // Only the paint's relief: the canvas weave is measured elsewhere.
+    canvas.grain.fill(0.0);
     let s = shade::shade(&canvas, &ShadeConfig::default()).unwrap();
     let lum: Vec<f32> = (0..64).map(|c| s.rgb[[8, c, 1]]).collect();
     let max = lum.iter().cloned().fold(f32::MIN, f32::max);

@@ -20,7 +20,7 @@ use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
 use crate::canvas::Canvas;
-use crate::pigment::Pigment;
+use crate::pigment::{rgb_of_ks, BANDS};
 
 pub use config::{NormalKernel, ShadeConfig, ShadeError};
 pub use light::Light;
@@ -93,7 +93,7 @@ pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Resul
             });
         }
     }
-    if canvas.pigment.dim() != (h, w, 3) {
+    if canvas.pigment.dim() != (h, w, BANDS) {
         let (ph, pw, _) = canvas.pigment.dim();
         return Err(ShadeError::Shape {
             field: "pigment",
@@ -141,9 +141,10 @@ pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Resul
                 surface_row(height, grain, gs, w, rd, down);
                 normals::normal_row(up, row, down, inv_dy, cfg.strength, cfg.kernel, n_row);
                 // What `Canvas::pigment_at` returns, read from the row without index checks.
-                let pig_row = &pigment[3 * r * w..3 * (r + 1) * w];
-                for (a, p) in albedo.chunks_exact_mut(3).zip(pig_row.chunks_exact(3)) {
-                    a.copy_from_slice(&Pigment([p[0], p[1], p[2]]).to_linear_rgb());
+                let pig_row = &pigment[BANDS * r * w..BANDS * (r + 1) * w];
+                for (a, p) in albedo.chunks_exact_mut(3).zip(pig_row.chunks_exact(BANDS)) {
+                    let ks: &[f32; BANDS] = p.try_into().expect("chunks are BANDS long");
+                    a.copy_from_slice(&rgb_of_ks(ks));
                 }
                 if cfg.enabled {
                     let cov_row = &cov[r * w..(r + 1) * w];
