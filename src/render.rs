@@ -319,7 +319,7 @@ impl Renderer {
     pub fn canvas_config(&self) -> CanvasConfig {
         CanvasConfig {
             ground: srgb8_to_linear(self.scene.file.canvas.ground),
-            ..Default::default()
+            grain: self.scene.file.canvas.grain,
         }
     }
 

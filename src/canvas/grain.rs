@@ -10,7 +10,9 @@
 use serde::{Deserialize, Serialize};
 
 /// The kind of ground texture.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum GrainKind {
     /// A plain-weave linen canvas: over-under threads on a square grid.
@@ -23,7 +25,7 @@ pub enum GrainKind {
 }
 
 /// Canvas grain settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct GrainConfig {
     /// Texture kind. Default: `weave`.

@@ -39,6 +39,12 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Measure temporal coherence (warping error, popping) of an EXR sequence.
     Coherence(coherence::CoherenceArgs),
+    /// Print generated reference documentation (`scene`: every scene-file key).
+    Reference {
+        /// What to print: `scene`.
+        #[arg(value_parser = ["scene"])]
+        what: String,
+    },
 }
 
 /// An error with the exit code it maps to.
@@ -89,6 +95,10 @@ pub fn main() -> i32 {
         Command::Replay(a) => painter::run_replay(a),
         Command::Compare(a) => compare::run(a),
         Command::Coherence(a) => coherence::run(a),
+        Command::Reference { .. } => {
+            print!("{}", crate::scene::reference::markdown());
+            Ok(())
+        }
     };
     match result {
         Ok(()) => 0,

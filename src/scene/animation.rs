@@ -8,7 +8,9 @@
 use serde::{Deserialize, Serialize};
 
 /// How values between keys are computed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Interpolation {
     /// Hold each key's value until the next key.

@@ -11,6 +11,7 @@
 
 mod animation;
 mod object;
+pub mod reference;
 mod spec;
 
 pub use animation::{Interpolation, Key, Keyed};

@@ -6,7 +6,7 @@ use super::animation::{Interpolation, Keyed};
 use super::spec::{check_rgb, check_vec};
 
 /// A clamped Gaussian: samples are `mean + std · N(0, 1)`, clamped to `[min, max]`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Distribution {
     /// Mean.
@@ -74,7 +74,7 @@ impl Distribution {
 }
 
 /// A clamped Gaussian over an sRGB 0–255 colour, per channel.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RgbDistribution {
     /// Mean colour, sRGB 0–255. With `color_source = "texture"` this is ignored and the
@@ -134,7 +134,9 @@ impl RgbDistribution {
 }
 
 /// Where a particle's base colour comes from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum ColorSource {
     /// `color.mean` for every particle (plus `color.std` jitter).
@@ -145,7 +147,7 @@ pub enum ColorSource {
 }
 
 /// The goal stroke direction.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OrientationSpec {
     /// Goal direction O in object space; strokes follow its projection onto the surface.
@@ -181,7 +183,7 @@ impl Default for OrientationSpec {
 }
 
 /// One key of a rigid transform.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TransformKey {
     /// Frame of the key.
@@ -203,7 +205,7 @@ fn one() -> f32 {
 
 /// `[objects.transform]`: an animated rigid transform (plus uniform scale), applied to the
 /// mesh after loading.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TransformSpec {
     /// Keys; without keys the transform is the identity (plus any spin).
@@ -254,7 +256,7 @@ impl TransformSpec {
 }
 
 /// One `[[objects]]` entry.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// Unique object name; seeds the object's particles, so renaming reseeds them. Required.

@@ -15,7 +15,7 @@ pub const MAX_CANVAS_SIDE: u32 = 16384;
 pub const MAX_CANVAS_PIXELS: u64 = 1 << 27;
 
 /// The whole scene file.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// Global random seed. Default 1.
@@ -57,7 +57,7 @@ fn default_output() -> String {
 }
 
 /// `[canvas]`: the painting surface.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CanvasSpec {
     /// Width in pixels, 1 to 16384. Required.
@@ -67,6 +67,9 @@ pub struct CanvasSpec {
     /// Ground (primer) colour, sRGB 0–255. Default `[204, 194, 173]`, a warm off-white.
     #[serde(default = "default_ground")]
     pub ground: [f32; 3],
+    /// The canvas weave or paper tooth (`[canvas.grain]`). Default: a fine weave.
+    #[serde(default)]
+    pub grain: crate::canvas::GrainConfig,
 }
 
 fn default_ground() -> [f32; 3] {
@@ -94,7 +97,7 @@ impl CanvasSpec {
 }
 
 /// `[frames]`: which frames the scene has.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FramesSpec {
     /// First frame, inclusive. Required.
@@ -111,7 +114,7 @@ fn default_fps() -> f32 {
 }
 
 /// `[camera]`: a perspective pinhole camera, static, keyframed or orbiting.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSpec {
     /// Eye position, scene units. Default `[0, 0, 5]`.
@@ -154,7 +157,7 @@ fn default_near() -> f32 {
 }
 
 /// One `[[camera.keys]]` entry. Omitted values hold the camera's static value.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CameraKey {
     /// Frame number of the key.
@@ -170,7 +173,7 @@ pub struct CameraKey {
 }
 
 /// `[camera.orbit]`: the camera circles a centre about the +Y axis.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OrbitSpec {
     /// Centre of the orbit, also the look-at point. Default the origin.
@@ -289,7 +292,7 @@ impl CameraSpec {
 }
 
 /// The kind of a light.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum LightKind {
     /// Parallel light travelling along `direction`.
@@ -299,7 +302,7 @@ pub enum LightKind {
 }
 
 /// One `[[lights]]` entry.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LightSpec {
     /// `directional` or `point`. Required.
@@ -349,7 +352,7 @@ impl LightSpec {
 }
 
 /// `[render]`: per-particle lighting, culling and stroke shape.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RenderSpec {
     /// Ambient light level applied to every particle, 0–1. Default 0.35.

@@ -7,7 +7,9 @@
 use serde::{Deserialize, Serialize};
 
 /// How the height field is differentiated into normals.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum NormalKernel {
     /// Central differences over the 4-neighbourhood (one-sided at the canvas edge).
@@ -31,7 +33,7 @@ pub enum NormalKernel {
 /// `f = 1` otherwise. With the defaults a flat, unpainted patch keeps its colour
 /// (`ambient + diffuse = 1`) and relief brightens towards the light and darkens away
 /// from it. The specular term is weighted by paint coverage, so bare ground stays matte.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ShadeConfig {
     /// Whether the lighting is applied. When `false` the shaded colour equals the
