@@ -103,13 +103,26 @@ impl PathFrame {
         let seg = &self.segs[i];
         let rel = q - seg.a;
         let along = rel.dot(seg.dir);
-        let t = seg.dir.perp_dot(rel);
+        let side = seg.dir.perp_dot(rel);
         let beyond = if i == 0 && along < 0.0 {
             -along
         } else if i + 1 == self.segs.len() && along > seg.len {
             along - seg.len
         } else {
             0.0
+        };
+        // Outside a corner between two segments the nearest path point is the vertex:
+        // the lateral offset is the distance to it, not to the segment's extended line
+        // (which would paint spikes along the extension past sharp turns).
+        let t = if beyond == 0.0 && (along < 0.0 || along > seg.len) {
+            let d = q.distance(seg.a + seg.dir * u);
+            if side < 0.0 {
+                -d
+            } else {
+                d
+            }
+        } else {
+            side
         };
         let f = if seg.len > 0.0 { u / seg.len } else { 0.0 };
         PathPoint {
