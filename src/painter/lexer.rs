@@ -63,10 +63,11 @@ pub struct LexError {
 }
 
 /// Splits `src` into tokens. With `lenient`, an unterminated string runs to the end of
-/// its line instead of being an error.
-pub fn tokenize(src: &str, lenient: bool) -> Result<Vec<Token<'_>>, LexError> {
+/// its line instead of being an error, and is returned in the second list.
+pub fn tokenize(src: &str, lenient: bool) -> Result<(Vec<Token<'_>>, Vec<LexError>), LexError> {
     let bytes = src.as_bytes();
     let mut toks = Vec::new();
+    let mut stepped_over = Vec::new();
     let (mut i, mut line, mut line_start) = (0usize, 1u32, 0usize);
     let col = |i: usize, line_start: usize| u32::try_from(i - line_start + 1).unwrap_or(u32::MAX);
     while i < bytes.len() {
@@ -93,11 +94,15 @@ pub fn tokenize(src: &str, lenient: bool) -> Result<Vec<Token<'_>>, LexError> {
                     j += 1;
                 }
                 let closed = bytes.get(j) == Some(&b'"');
-                if !closed && !lenient {
-                    return Err(LexError {
+                if !closed {
+                    let e = LexError {
                         line,
                         col: col(start, line_start),
-                    });
+                    };
+                    if !lenient {
+                        return Err(e);
+                    }
+                    stepped_over.push(e);
                 }
                 toks.push(Token {
                     kind: Kind::Str,
@@ -126,7 +131,7 @@ pub fn tokenize(src: &str, lenient: bool) -> Result<Vec<Token<'_>>, LexError> {
             }
         }
     }
-    Ok(toks)
+    Ok((toks, stepped_over))
 }
 
 #[cfg(test)]
@@ -135,7 +140,7 @@ mod tests {
 
     #[test]
     fn line_endings_and_columns() {
-        let t = tokenize("a  b\r\nc\rd\n \"x y\" e", false).unwrap();
+        let (t, _) = tokenize("a  b\r\nc\rd\n \"x y\" e", false).unwrap();
         let got: Vec<_> = t.iter().map(|t| (t.text, t.line, t.col)).collect();
         assert_eq!(
             got,
@@ -157,7 +162,8 @@ mod tests {
             tokenize("ok\n  \"abc\ndef", false),
             Err(LexError { line: 2, col: 3 })
         );
-        let t = tokenize("ok\n  \"abc\ndef", true).unwrap();
+        let (t, w) = tokenize("ok\n  \"abc\ndef", true).unwrap();
+        assert_eq!(w, [LexError { line: 2, col: 3 }]);
         assert_eq!(t[1].text, "abc");
         assert_eq!(t[2].text, "def");
     }

@@ -155,10 +155,12 @@ const NEW3_KEYS: &[&str] = &[
 
 /// Reads a script. Errors name the line and column; see the module notes for leniency.
 pub fn parse(src: &str, opts: &ParseOptions) -> Result<Script, PainterError> {
-    let toks = tokenize(src, opts.lenient).map_err(|e| PainterError::Syntax {
+    const UNTERMINATED: &str =
+        "unterminated string: expected a closing `\"` before the end of the line";
+    let (toks, stepped_over) = tokenize(src, opts.lenient).map_err(|e| PainterError::Syntax {
         line: e.line,
         col: e.col,
-        message: "unterminated string: expected a closing `\"` before the end of the line".into(),
+        message: UNTERMINATED.into(),
     })?;
     let mut p = Parser {
         toks,
@@ -171,7 +173,16 @@ pub fn parse(src: &str, opts: &ParseOptions) -> Result<Script, PainterError> {
         since_random: 0,
         last_time: 0,
     };
+    p.script.warnings = stepped_over
+        .into_iter()
+        .map(|e| Warning {
+            line: e.line,
+            col: e.col,
+            message: UNTERMINATED.into(),
+        })
+        .collect();
     p.run()?;
+    p.script.warnings.sort_by_key(|w| (w.line, w.col));
     Ok(p.script)
 }
 
