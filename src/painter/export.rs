@@ -14,7 +14,7 @@
 //! when the stream's colours are. A stroke whose seed is not the previous seed plus one
 //! gets its own `start_random` line (a command Painter knows), so replay gives each
 //! stroke the seed it had; [`ExportOptions::carry_seeds`] turns that off. Tilt goes
-//! through `tlt`/`brg` (see [`tilt`](super::tilt)) and comes back to within about 1e-5.
+//! through `tlt`/`brg` (see [`tilt`]) and comes back to within about 1e-5.
 //!
 //! Times are 1/60 s ticks: one tick per point and [`ExportOptions::stroke_gap`] ticks
 //! between strokes, so they rise through the file. Nothing is written to `out` unless
@@ -149,8 +149,9 @@ fn validate(stream: &StrokeStream, opts: &ExportOptions) -> Result<Vec<String>, 
             return bad(format!("stroke #{i} (id {}) has no points", s.id));
         }
         for p in &s.points {
-            if !(p.pos.x.abs() <= MAX_COORDINATE && p.pos.y.abs() <= MAX_COORDINATE)
-                || !p.pressure.is_finite()
+            if !(p.pos.x.abs() <= MAX_COORDINATE
+                && p.pos.y.abs() <= MAX_COORDINATE
+                && p.pressure.is_finite())
             {
                 return bad(format!("stroke #{i} (id {}) has a point at ({}, {}) pressure {}; expected finite values within {MAX_COORDINATE} pixels", s.id, p.pos.x, p.pos.y, p.pressure));
             }

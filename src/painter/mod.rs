@@ -7,7 +7,7 @@
 //!
 //! - [`lexer`] splits a script into tokens; newlines and spaces are alike between tokens,
 //!   CR, LF and CRLF all end a line, and every token keeps its line and column.
-//! - [`parse`] turns tokens into a [`Script`]: the canvas, the strokes, and the brush
+//! - [`mod@parse`] turns tokens into a [`Script`]: the canvas, the strokes, and the brush
 //!   state (`variant`, `max_size_slider`, `color`, …) in force at each stroke. Commands
 //!   impasto does not simulate are skipped and listed; a malformed known command is an
 //!   error at its line and column unless the parse is lenient.
@@ -68,25 +68,8 @@ pub enum PainterError {
     #[error("{0}")]
     Replay(String),
     /// A variant maps to a preset the library does not hold.
-    #[error(
-        "variant \"{category}\" \"{variant}\" (first used at line {line}) maps to brush preset \
-         `{preset}` ({rule}), which is not in the preset library (available: {available}); \
-         choose another with --brush-map (a `[categories]`/`[variants]` entry, or `missing = \"…\"`)"
-    )]
-    MissingPreset {
-        /// Painter category.
-        category: String,
-        /// Painter variant.
-        variant: String,
-        /// Line of the stroke that needed it.
-        line: u32,
-        /// The preset the mapping chose.
-        preset: String,
-        /// Which mapping rule chose it.
-        rule: String,
-        /// Comma-separated preset names the library holds.
-        available: String,
-    },
+    #[error("{0}")]
+    MissingPreset(Box<MissingPreset>),
     /// A brush-map file is unreadable or invalid.
     #[error("{path}: invalid brush map: {message}")]
     BrushMap {
@@ -101,4 +84,26 @@ pub enum PainterError {
     /// Writing the script failed.
     #[error("cannot write Painter script: {0}")]
     Io(#[from] std::io::Error),
+}
+
+/// The details of [`PainterError::MissingPreset`].
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "variant \"{category}\" \"{variant}\" (first used at line {line}) maps to brush preset \
+     `{preset}` ({rule}), which is not in the preset library (available: {available}); \
+     choose another with --brush-map (a `[categories]`/`[variants]` entry, or `missing = \"…\"`)"
+)]
+pub struct MissingPreset {
+    /// Painter category.
+    pub category: String,
+    /// Painter variant.
+    pub variant: String,
+    /// Line of the `variant` command (or stroke) that needed it.
+    pub line: u32,
+    /// The preset the mapping chose.
+    pub preset: String,
+    /// Which mapping rule chose it.
+    pub rule: String,
+    /// Comma-separated preset names the library holds.
+    pub available: String,
 }

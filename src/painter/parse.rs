@@ -6,7 +6,7 @@
 //! command is skipped together with the rest of its line (stopping early at a known
 //! command name, so the single-line form of the thesis still reads), and listed in
 //! [`Script::skipped`]. With [`ParseOptions::lenient`], a malformed known command becomes
-//! a [`Warning`](super::Warning) and the reader resumes at the next line or known command.
+//! a [`Warning`] and the reader resumes at the next line or known command.
 //!
 //! Every step consumes at least one token, so the reader always ends; nothing is sized
 //! from a number in the file.

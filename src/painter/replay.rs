@@ -7,11 +7,11 @@
 //! | canvas size, ground | `new_3` width, height, `paper_color` (sRGB → linear) |
 //! | `points[].pos` | `pnt` x, y (canvas pixels, origin top-left) |
 //! | `points[].pressure` | `pnt` prs (1 when absent) |
-//! | `points[].tilt` | `pnt` tlt and brg, see [`tilt`](super::tilt) |
+//! | `points[].tilt` | `pnt` tlt and brg, see [`tilt`] |
 //! | `width` | `max_size_slider` (pixel diameter), else [`ReplayOptions::default_size`] |
 //! | `color` | the last `color` (8-bit sRGB → linear) |
 //! | `opacity` | the last `stroke_opacity`, else 1 |
-//! | `brush` | the last `variant` through the [`BrushMap`](super::BrushMap) rules |
+//! | `brush` | the last `variant` through the [`BrushMap`] rules |
 //! | `id` | stroke index in the file |
 //! | `depth` | `n − index`, so far-to-near order is file order |
 //! | `seed` | the last `start_random` plus strokes started since it |

@@ -56,7 +56,7 @@ pub struct Pnt {
 }
 
 /// The brush state in force when a stroke started.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct BrushState {
     /// The last `variant`, with the line it came from.
     pub variant: Option<(VariantName, u32)>,
@@ -68,18 +68,6 @@ pub struct BrushState {
     pub opacity: Option<f32>,
     /// The primary colour from the last `color`, 8-bit sRGB (black before any `color`).
     pub color: [u8; 3],
-}
-
-impl Default for BrushState {
-    fn default() -> Self {
-        BrushState {
-            variant: None,
-            max_size: None,
-            min_radius_fraction: None,
-            opacity: None,
-            color: [0, 0, 0],
-        }
-    }
 }
 
 /// One stroke of the recording.

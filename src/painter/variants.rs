@@ -186,14 +186,16 @@ impl BrushMap {
                 rule: format!("{rule} chose `{preset}`, which is missing; brush map `missing`"),
             });
         }
-        Err(PainterError::MissingPreset {
-            category: category.to_string(),
-            variant: variant.to_string(),
-            line,
-            preset,
-            rule,
-            available: lib.names().join(", "),
-        })
+        Err(PainterError::MissingPreset(Box::new(
+            super::MissingPreset {
+                category: category.to_string(),
+                variant: variant.to_string(),
+                line,
+                preset,
+                rule,
+                available: lib.names().join(", "),
+            },
+        )))
     }
 }
 
