@@ -338,3 +338,52 @@ fn export_refuses_what_painter_cannot_hold() {
         .to_string()
         .contains("double quote"));
 }
+
+#[test]
+fn cli_export_painter_input_errors() {
+    let bin = env!("CARGO_BIN_EXE_impasto");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.####.txt");
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(bin).args(args).output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, err) = run(&[
+        "export-painter",
+        "nope.toml",
+        "--frames",
+        "3-1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("range `3-1` ends before it starts"), "{err}");
+    let (code, err) = run(&[
+        "export-painter",
+        "nope.toml",
+        "--frames",
+        "1-2",
+        "--out",
+        "plain.txt",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("no `#` run"), "{err}");
+    let (code, err) = run(&[
+        "export-painter",
+        "nope.toml",
+        "--frames",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("nope.toml"), "{err}");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
+}

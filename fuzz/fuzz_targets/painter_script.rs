@@ -6,6 +6,9 @@
 use impasto::brush::PresetLibrary;
 use impasto::painter::{parse, to_stream, BrushMap, ParseOptions, ReplayOptions};
 use libfuzzer_sys::fuzz_target;
+use std::sync::OnceLock;
+
+static LIBRARY: OnceLock<PresetLibrary> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
     let src = String::from_utf8_lossy(data);
@@ -15,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
         missing: Some("stamp".into()),
         ..BrushMap::default()
     };
-    if let Ok((stream, _)) = to_stream(&script, &PresetLibrary::builtin(), &map, &ReplayOptions::default()) {
+    if let Ok((stream, _)) = to_stream(&script, LIBRARY.get_or_init(PresetLibrary::builtin), &map, &ReplayOptions::default()) {
         assert_eq!(stream.strokes.len(), script.strokes.iter().filter(|s| !s.points.is_empty()).count());
     }
 });
