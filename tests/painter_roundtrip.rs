@@ -361,7 +361,10 @@ fn cli_export_painter_input_errors() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("range `3-1` ends before it starts"), "{err}");
+    assert!(
+        err.contains("`3-1`") && err.contains("before its start"),
+        "{err}"
+    );
     let (code, err) = run(&[
         "export-painter",
         "nope.toml",
@@ -371,7 +374,7 @@ fn cli_export_painter_input_errors() {
         "plain.txt",
     ]);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("no `#` run"), "{err}");
+    assert!(err.contains("no frame field"), "{err}");
     let (code, err) = run(&[
         "export-painter",
         "nope.toml",
