@@ -20,7 +20,7 @@ pub fn markdown() -> String {
          Colours are sRGB 0–255 unless a key says otherwise. Each table lists its keys with their\n\
          type, default and meaning (units and ranges are in the meaning).\n\n",
     );
-    table(&mut out, "top level", &schema, &defs);
+    table(&mut out, "top level", &schema);
     let mut names: Vec<&String> = defs
         .as_object()
         .map(|o| o.keys().collect())
@@ -29,7 +29,7 @@ pub fn markdown() -> String {
     for name in names {
         let def = &defs[name];
         if def.get("properties").is_some() {
-            table(&mut out, name, def, &defs);
+            table(&mut out, name, def);
         } else if let Some(doc) = enum_doc(def) {
             out.push_str(&format!("## `{name}` (one of)\n\n{doc}\n"));
         }
@@ -37,7 +37,7 @@ pub fn markdown() -> String {
     out
 }
 
-fn table(out: &mut String, name: &str, def: &Value, defs: &Value) {
+fn table(out: &mut String, name: &str, def: &Value) {
     out.push_str(&format!(
         "## {}\n\n",
         if name == "top level" {
@@ -57,7 +57,7 @@ fn table(out: &mut String, name: &str, def: &Value, defs: &Value) {
         .unwrap_or_default();
     if let Some(props) = def.get("properties").and_then(Value::as_object) {
         for (key, p) in props {
-            let ty = type_name(p, defs);
+            let ty = type_name(p);
             let default = if required.contains(&key.as_str()) {
                 "required".to_string()
             } else {
@@ -75,7 +75,7 @@ fn table(out: &mut String, name: &str, def: &Value, defs: &Value) {
     out.push('\n');
 }
 
-fn type_name(p: &Value, defs: &Value) -> String {
+fn type_name(p: &Value) -> String {
     if let Some(r) = p.get("$ref").and_then(Value::as_str) {
         return format!(
             "[`{0}`](#{1})",
@@ -88,22 +88,20 @@ fn type_name(p: &Value, defs: &Value) -> String {
             let parts: Vec<String> = a
                 .iter()
                 .filter(|v| v.get("type") != Some(&Value::from("null")))
-                .map(|v| type_name(v, defs))
+                .map(type_name)
                 .collect();
             return parts.join(" or ");
         }
     }
     match p.get("type") {
         Some(Value::String(t)) if t == "array" => {
-            let item = p
-                .get("items")
-                .map_or("value".into(), |i| type_name(i, defs));
+            let item = p.get("items").map_or("value".into(), type_name);
             match (p.get("minItems"), p.get("maxItems")) {
                 (Some(a), Some(b)) if a == b => format!("{a} × {item}"),
                 _ => format!("list of {item}"),
             }
         }
-        Some(Value::String(t)) => t.replace("number", "number").replace("integer", "integer"),
+        Some(Value::String(t)) => t.clone(),
         Some(Value::Array(ts)) => ts
             .iter()
             .filter_map(Value::as_str)

@@ -256,7 +256,9 @@ impl CameraSpec {
         }
     }
 
-    /// Keyed tracks built from `keys`, each falling back to the static value.
+    /// Keyed tracks (position, look-at, up, fov) built from `keys`, each falling back to
+    /// the static value.
+    #[allow(clippy::type_complexity)]
     pub fn tracks(
         &self,
     ) -> (
