@@ -26,6 +26,7 @@
 //! [`painter`] is a second consumer of the same stroke stream: it writes and replays
 //! Corel Painter scripts. [`render`] ties the stages together for one frame.
 
+pub mod bench;
 pub mod brush;
 pub mod camera;
 pub mod canvas;

@@ -6,6 +6,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod bench;
 pub mod brushes;
 pub mod coherence;
 pub mod compare;
@@ -39,6 +40,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Measure temporal coherence (warping error, popping) of an EXR sequence.
     Coherence(coherence::CoherenceArgs),
+    /// Benchmark the brush models on the standard workloads.
+    Bench(bench::BenchArgs),
     /// Print generated reference documentation (`scene`: every scene-file key).
     Reference {
         /// What to print: `scene`.
@@ -95,6 +98,7 @@ pub fn main() -> i32 {
         Command::Replay(a) => painter::run_replay(a),
         Command::Compare(a) => compare::run(a),
         Command::Coherence(a) => coherence::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Reference { .. } => {
             print!("{}", crate::scene::reference::markdown());
             Ok(())
