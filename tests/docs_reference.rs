@@ -32,3 +32,31 @@ fn scene_reference_is_current() {
         );
     }
 }
+
+#[test]
+fn cli_reference_is_current() {
+    let generated = impasto::cli::cli_reference();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cli.md");
+    if std::env::var("IMPASTO_BLESS").is_ok() {
+        std::fs::write(path, &generated).unwrap();
+    }
+    let committed = std::fs::read_to_string(path).unwrap();
+    assert!(
+        committed == generated,
+        "docs/cli.md is stale: run `impasto reference cli > docs/cli.md`"
+    );
+    for cmd in [
+        "impasto render`",
+        "impasto demo`",
+        "impasto replay`",
+        "impasto compare`",
+        "impasto bench`",
+        "--frames",
+        "--resume",
+    ] {
+        assert!(
+            generated.contains(cmd),
+            "{cmd} missing from the CLI reference"
+        );
+    }
+}

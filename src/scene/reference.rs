@@ -136,13 +136,58 @@ fn compact(v: &Value) -> String {
     match v {
         Value::String(s) => format!("\"{s}\""),
         Value::Null => "unbounded".into(),
-        other => other.to_string(),
+        other => tidy(other).to_string(),
     }
 }
 
 fn one_line(s: &str) -> String {
-    s.split_whitespace()
+    strip_rustdoc_links(s)
+        .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ")
         .replace('|', "\\|")
+}
+
+/// Rust doc links such as ``[`x`](Self::x)`` mean nothing in Markdown outside rustdoc:
+/// keep their text, drop the target.
+fn strip_rustdoc_links(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut rest = s;
+    while let Some(i) = rest.find("](") {
+        let after = &rest[i + 2..];
+        match after.find(')') {
+            Some(j) if after[..j].contains("::") => {
+                // Drop the `[` that opened the link text and the `](target)`.
+                let head = &rest[..i];
+                match head.rfind('[') {
+                    Some(k) => {
+                        out.push_str(&head[..k]);
+                        out.push_str(&head[k + 1..]);
+                    }
+                    None => out.push_str(head),
+                }
+                rest = &after[j + 1..];
+            }
+            _ => {
+                out.push_str(&rest[..i + 2]);
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A JSON value with f32 noise rounded away (`0.30000001192092896` → `0.3`).
+fn tidy(v: &Value) -> Value {
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or(0.0);
+            let r: f64 = format!("{:.6}", x).parse().unwrap_or(x);
+            serde_json::Number::from_f64(r).map_or(Value::Null, Value::Number)
+        }
+        Value::Array(a) => Value::Array(a.iter().map(tidy).collect()),
+        Value::Object(o) => Value::Object(o.iter().map(|(k, v)| (k.clone(), tidy(v))).collect()),
+        other => other.clone(),
+    }
 }

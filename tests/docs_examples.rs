@@ -1,0 +1,84 @@
+//! The docs' example scenes render, so the examples in the guide always run.
+
+mod common;
+
+use std::path::Path;
+
+use common::{impasto, shared_data};
+
+fn docs() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/docs"))
+}
+
+#[test]
+fn first_scene_example_renders_with_the_demo_meshes() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (code, _, err) = impasto(&["demo", "--out", d.to_str().unwrap(), "--no-render", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::copy(
+        docs().join("examples/first-scene.toml"),
+        d.join("first-scene.toml"),
+    )
+    .unwrap();
+    let (code, _, err) = impasto(&["render", d.join("first-scene.toml").to_str().unwrap(), "-q"]);
+    assert_eq!(code, 0, "{err}");
+    for f in 1..=2 {
+        let img = image::open(d.join(format!("frames/first.{f:04}.png")))
+            .unwrap()
+            .to_rgb8();
+        assert_eq!(img.dimensions(), (480, 270));
+        // Something was painted: the apple's reds differ from the ground.
+        let red = img
+            .pixels()
+            .filter(|p| p.0[0] as i32 > p.0[1] as i32 + 60)
+            .count();
+        assert!(red > 2000, "frame {f}: only {red} red pixels");
+    }
+}
+
+#[test]
+fn walk_sequence_example_renders_its_first_frame() {
+    let Some(_) = shared_data() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("walk.png");
+    let scene = docs().join("examples/walk-sequence.toml");
+    let (code, _, err) = impasto(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--frames",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.exists());
+}
+
+#[test]
+fn docs_link_to_files_that_exist() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let mut checked = 0;
+    for entry in std::fs::read_dir(docs()).unwrap().flatten() {
+        let p = entry.path();
+        if p.extension().is_some_and(|e| e == "md") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            for link in text.split("](").skip(1).filter_map(|s| s.split(')').next()) {
+                if link.starts_with("http") || link.starts_with('#') {
+                    continue;
+                }
+                let target = docs().join(link.split('#').next().unwrap());
+                assert!(target.exists(), "{}: broken link {link}", p.display());
+                checked += 1;
+            }
+            let name = p.file_name().unwrap().to_str().unwrap();
+            assert!(
+                readme.contains(&format!("docs/{name}")),
+                "README does not link docs/{name}"
+            );
+        }
+    }
+    assert!(checked > 5);
+}
