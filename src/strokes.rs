@@ -85,26 +85,28 @@ pub fn sort_far_to_near(strokes: &mut [Stroke]) {
     strokes.sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.id.cmp(&b.id)));
 }
 
-/// Sorts strokes far to near in depth layers `bucket` scene units thick, keeping a fixed
-/// per-stroke order within a layer.
+/// Sorts strokes far to near by depth plus a fixed per-stroke priority offset of up to
+/// `bucket` scene units.
 ///
-/// Exact depth sorting makes strokes at nearly equal depth on one surface trade places
-/// whenever the camera moves a little, and overlapping strokes "pop". Here each stroke's
-/// layer is `floor(depth / bucket + offset)`, with an offset in `[0, 1)` fixed per stroke
-/// (from its seed), and strokes within a layer are ordered by id, which never changes. A
-/// stroke changes places only when its own depth crosses one of its layer boundaries, and
-/// surfaces more than one layer apart still occlude each other correctly. With
-/// `bucket = 0` this is [`sort_far_to_near`].
+/// Exact depth sorting makes overlapping strokes whose depths are nearly equal (on a
+/// surface that faces the camera) trade places whenever the camera moves a little: their
+/// depth difference hovers around zero and keeps changing sign, and the strokes "pop".
+/// Here a stroke's sort key is `depth + bucket · u`, with `u` in `[0, 1)` fixed per stroke
+/// (from its seed, so constant over frames). Two strokes swap only when their depth
+/// difference crosses `bucket · (u₁ − u₂)`, a threshold that is different for every pair
+/// and rarely near zero, so small camera moves reorder far fewer overlapping pairs, while
+/// surfaces more than `bucket` apart still occlude each other correctly. Ties break by id.
+/// With `bucket = 0` this is [`sort_far_to_near`].
 pub fn sort_in_layers(strokes: &mut [Stroke], bucket: f32) {
     if !(bucket > 0.0) {
         sort_far_to_near(strokes);
         return;
     }
-    strokes.sort_by_cached_key(|s| {
-        let offset = (s.seed >> 40) as f64 / (1u64 << 24) as f64;
-        let layer = (s.depth as f64 / bucket as f64 + offset).floor() as i64;
-        (std::cmp::Reverse(layer), s.id)
-    });
+    let key = |s: &Stroke| {
+        let u = (s.seed >> 40) as f64 / (1u64 << 24) as f64;
+        s.depth as f64 + bucket as f64 * u
+    };
+    strokes.sort_by(|a, b| key(b).total_cmp(&key(a)).then(a.id.cmp(&b.id)));
 }
 
 /// One frame's strokes with everything a paint back end needs to paint them. This is the
