@@ -165,7 +165,13 @@ impl Renderer {
                 })?;
             check_topology(&o.spec.name, frame, &o.reference, &m)
                 .map_err(|e| Error::Invalid(e.to_string()))?;
-            m
+            // Same topology: the init frame's UVs and materials apply unchanged.
+            Mesh {
+                uvs: o.reference.uvs.clone(),
+                tri_material: o.reference.tri_material.clone(),
+                materials: o.reference.materials.clone(),
+                ..m
+            }
         } else {
             (*o.reference).clone()
         };
