@@ -24,7 +24,8 @@
 //! | output | [`output`] | PNG/EXR encoding and atomic frame writes |
 //!
 //! [`painter`] is a second consumer of the same stroke stream: it writes and replays
-//! Corel Painter scripts. [`render`] ties the stages together for one frame.
+//! Corel Painter scripts. [`render`] ties the stages together for one frame. [`preview`]
+//! paints the same strokes fast for look development (file watcher, interactive window).
 
 pub mod brush;
 pub mod camera;
@@ -42,6 +43,7 @@ pub mod output;
 pub mod painter;
 pub mod particles;
 pub mod pigment;
+pub mod preview;
 pub mod render;
 pub mod scene;
 pub mod shade;

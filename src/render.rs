@@ -208,6 +208,17 @@ impl Renderer {
         frame: i64,
         opts: &RenderOptions,
     ) -> Result<(StrokeStream, FrameStats)> {
+        self.stroke_stream_with_camera(frame, opts, &self.camera(frame))
+    }
+
+    /// [`Renderer::stroke_stream`] seen through `cam` instead of the scene camera (the
+    /// preview's user-moved camera). The stream's canvas size is `cam`'s.
+    pub fn stroke_stream_with_camera(
+        &self,
+        frame: i64,
+        opts: &RenderOptions,
+        cam: &Camera,
+    ) -> Result<(StrokeStream, FrameStats)> {
         let mut stats = FrameStats {
             frame,
             ..Default::default()
@@ -220,9 +231,8 @@ impl Renderer {
         stats.t_meshes = t0.elapsed().as_secs_f64();
 
         let t1 = Instant::now();
-        let cam = self.camera(frame);
         let refs: Vec<&Mesh> = meshes.iter().collect();
-        let zbuf = DepthBuffer::render(&cam, &refs);
+        let zbuf = DepthBuffer::render(cam, &refs);
         stats.t_visibility = t1.elapsed().as_secs_f64();
 
         let t2 = Instant::now();
@@ -231,7 +241,7 @@ impl Renderer {
         let mut strokes = Vec::new();
         for (oi, (o, mesh)) in self.objects.iter().zip(&meshes).enumerate() {
             let ctx = StrokeContext {
-                cam: &cam,
+                cam,
                 zbuf: &zbuf,
                 mesh,
                 spec: &o.spec,
@@ -305,8 +315,8 @@ impl Renderer {
         }
         let stream = StrokeStream {
             frame,
-            width: file.canvas.width,
-            height: file.canvas.height,
+            width: cam.width,
+            height: cam.height,
             seed: file.seed,
             canvas: self.canvas_config(),
             brushes,

@@ -10,6 +10,7 @@ pub mod brushes;
 pub mod coherence;
 pub mod compare;
 pub mod painter;
+pub mod preview;
 pub mod render;
 
 /// Painterly rendering for animation.
@@ -39,6 +40,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Measure temporal coherence (warping error, popping) of an EXR sequence.
     Coherence(coherence::CoherenceArgs),
+    /// Fast look-development preview: one frame, `--watch` for live reload, `--window`.
+    Preview(preview::PreviewArgs),
 }
 
 /// An error with the exit code it maps to.
@@ -89,6 +92,7 @@ pub fn main() -> i32 {
         Command::Replay(a) => painter::run_replay(a),
         Command::Compare(a) => compare::run(a),
         Command::Coherence(a) => coherence::run(a),
+        Command::Preview(a) => preview::run(a),
     };
     match result {
         Ok(()) => 0,

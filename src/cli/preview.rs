@@ -1,0 +1,107 @@
+//! `impasto preview`: a fast look at a frame, a file watcher, or an interactive window.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::anyhow;
+use clap::Args;
+
+use super::{CmdResult, Failure};
+use crate::preview::{watch, window, Preview, PreviewError, PreviewOptions};
+use crate::scene::Scene;
+
+/// Arguments of `impasto preview`.
+#[derive(Debug, Args)]
+pub struct PreviewArgs {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    /// Frame to preview. Default: the scene's first frame.
+    #[arg(long)]
+    pub frame: Option<i64>,
+    /// Output image (`.png`, or `.exr`). Default `preview.png`. Not used with `--window`.
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Raster size relative to the scene canvas, in (0, 4]. The strokes do not change.
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f32,
+    /// Brush model for every stroke.
+    #[arg(long, default_value = "stamp")]
+    pub brush_model: String,
+    /// Re-render whenever the scene file, a mesh or a brush preset changes.
+    #[arg(long)]
+    pub watch: bool,
+    /// Open an interactive window instead of writing a file.
+    #[arg(long)]
+    pub window: bool,
+    /// With `--window`: the file the C key writes the current `[camera]` table to.
+    #[arg(long)]
+    pub camera_out: Option<PathBuf>,
+    /// Worker threads (default: all cores). The picture does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+fn fail(e: PreviewError) -> Failure {
+    match e {
+        PreviewError::Window(_) | PreviewError::Watch(_) => Failure::runtime(e),
+        PreviewError::Render(crate::Error::Output(_)) => Failure::runtime(e),
+        _ => Failure::input(e),
+    }
+}
+
+/// Runs `preview`.
+pub fn run(a: PreviewArgs) -> CmdResult {
+    super::render::configure_threads(a.threads)?;
+    let opts = PreviewOptions {
+        scale: a.scale,
+        brush_model: a.brush_model.clone(),
+        ..Default::default()
+    };
+    if a.window {
+        let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+        let preview = Preview::new(scene, opts).map_err(fail)?;
+        let cfg = window::WindowConfig {
+            frame: a.frame,
+            camera_out: a.camera_out.clone(),
+            watch: a.watch,
+        };
+        return window::run(preview, &cfg).map_err(fail);
+    }
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("preview.png"));
+    super::render::ensure_parent(&out)?;
+    if a.watch {
+        // Options are checked once up front; later errors are edits and keep the loop alive.
+        let frame = match a.frame {
+            Some(f) => f,
+            None => Scene::load(&a.scene)
+                .map(|s| s.file.frames.start)
+                .unwrap_or(1),
+        };
+        let w = watch::WatchOptions {
+            scene: a.scene.clone(),
+            frame,
+            out,
+            preview: opts,
+            debounce: Duration::from_millis(150),
+        };
+        if !(w.preview.scale > 0.0 && w.preview.scale <= 4.0) {
+            return Err(fail(PreviewError::Scale(w.preview.scale)));
+        }
+        return watch::run(&w, |m| eprintln!("{m}")).map_err(fail);
+    }
+    let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+    let frame = a.frame.unwrap_or(scene.file.frames.start);
+    if !scene.frame_range().contains(&frame) {
+        return Err(Failure::input(anyhow!(
+            "frame {frame} is outside the scene's frames {}-{}",
+            scene.file.frames.start,
+            scene.file.frames.end
+        )));
+    }
+    let (_, msg) = watch::render_to_file(&a.scene, frame, &out, &opts).map_err(fail)?;
+    eprintln!("{msg}");
+    Ok(())
+}
