@@ -5,7 +5,9 @@
 //! `brush_dirs`. [`WatchSet::of`] lists them; [`FileWatcher`] watches their folders with
 //! the `notify` crate (folders, not files, because editors save by writing a new file and
 //! renaming it over the old one) and reports, debounced, which of them changed. Events on
-//! other files in the same folders, such as the preview's own output, are ignored.
+//! other files in the same folders, such as the preview's own output, are ignored, and so
+//! are mere accesses (the preview's own reads of the files it renders would otherwise
+//! trigger it again).
 //!
 //! [`run`] is `impasto preview --watch`: render, then re-render on every change, printing
 //! what changed and how long the render took. A broken edit prints its error and the loop
@@ -17,8 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
-use notify_debouncer_mini::notify::{RecommendedWatcher, RecursiveMode};
-use notify_debouncer_mini::{new_debouncer, DebounceEventResult, Debouncer};
+use notify::{Event, EventKind, RecommendedWatcher, RecursiveMode, Watcher};
 
 use super::{Preview, PreviewError, PreviewOptions};
 use crate::render::mesh_path;
@@ -96,21 +97,23 @@ fn normalize_dir(d: &Path) -> PathBuf {
 
 /// A debounced watcher over a [`WatchSet`]'s folders.
 pub struct FileWatcher {
-    debouncer: Debouncer<RecommendedWatcher>,
-    rx: Receiver<DebounceEventResult>,
+    watcher: RecommendedWatcher,
+    rx: Receiver<notify::Result<Event>>,
+    debounce: Duration,
     set: WatchSet,
     watching: BTreeSet<PathBuf>,
 }
 
 impl FileWatcher {
-    /// A watcher that reports changes `debounce` after the last event of a burst.
+    /// A watcher that reports changes once `debounce` has passed without a new one.
     pub fn new(debounce: Duration) -> Result<FileWatcher, PreviewError> {
         let (tx, rx) = channel();
-        let debouncer =
-            new_debouncer(debounce, tx).map_err(|e| PreviewError::Watch(e.to_string()))?;
+        let watcher =
+            notify::recommended_watcher(tx).map_err(|e| PreviewError::Watch(e.to_string()))?;
         Ok(FileWatcher {
-            debouncer,
+            watcher,
             rx,
+            debounce,
             set: WatchSet::default(),
             watching: BTreeSet::new(),
         })
@@ -120,11 +123,10 @@ impl FileWatcher {
     pub fn set(&mut self, set: WatchSet) -> Result<(), PreviewError> {
         let want = set.folders();
         for d in self.watching.difference(&want) {
-            let _ = self.debouncer.watcher().unwatch(d);
+            let _ = self.watcher.unwatch(d);
         }
         for d in want.difference(&self.watching) {
-            self.debouncer
-                .watcher()
+            self.watcher
                 .watch(d, RecursiveMode::NonRecursive)
                 .map_err(|e| PreviewError::Watch(format!("{}: {e}", d.display())))?;
         }
@@ -133,26 +135,52 @@ impl FileWatcher {
         Ok(())
     }
 
-    /// Waits up to `timeout` for changes to watched files; returns them, sorted.
-    pub fn poll(&self, timeout: Duration) -> Result<Vec<PathBuf>, PreviewError> {
-        let first = match self.rx.recv_timeout(timeout) {
-            Ok(r) => r,
-            Err(RecvTimeoutError::Timeout) => return Ok(Vec::new()),
-            Err(RecvTimeoutError::Disconnected) => {
-                return Err(PreviewError::Watch("the file watcher stopped".into()))
+    /// The watched files an event changed (none for accesses and unrelated files).
+    fn relevant(
+        &self,
+        r: notify::Result<Event>,
+        out: &mut BTreeSet<PathBuf>,
+    ) -> Result<(), PreviewError> {
+        let e = r.map_err(|e| PreviewError::Watch(e.to_string()))?;
+        if matches!(e.kind, EventKind::Access(_)) {
+            return Ok(());
+        }
+        for p in &e.paths {
+            if self.set.concerns(p) {
+                out.insert(normalize(p));
             }
-        };
+        }
+        Ok(())
+    }
+
+    /// Waits up to `timeout` for a change to a watched file, then until the files have
+    /// been quiet for the debounce time; returns the changed files, sorted (empty if
+    /// nothing changed within `timeout`).
+    pub fn poll(&self, timeout: Duration) -> Result<Vec<PathBuf>, PreviewError> {
         let mut changed = BTreeSet::new();
-        for r in std::iter::once(first).chain(self.rx.try_iter()) {
-            let events = r.map_err(|e| PreviewError::Watch(e.to_string()))?;
-            for e in events {
-                if self.set.concerns(&e.path) {
-                    changed.insert(normalize(&e.path));
-                }
+        let deadline = Instant::now() + timeout;
+        while changed.is_empty() {
+            let left = deadline.saturating_duration_since(Instant::now());
+            let r = match self.rx.recv_timeout(left) {
+                Ok(r) => r,
+                Err(RecvTimeoutError::Timeout) => return Ok(Vec::new()),
+                Err(RecvTimeoutError::Disconnected) => return Err(stopped()),
+            };
+            self.relevant(r, &mut changed)?;
+        }
+        loop {
+            match self.rx.recv_timeout(self.debounce) {
+                Ok(r) => self.relevant(r, &mut changed)?,
+                Err(RecvTimeoutError::Timeout) => break,
+                Err(RecvTimeoutError::Disconnected) => return Err(stopped()),
             }
         }
         Ok(changed.into_iter().collect())
     }
+}
+
+fn stopped() -> PreviewError {
+    PreviewError::Watch("the file watcher stopped".into())
 }
 
 /// What `impasto preview --watch` needs.
