@@ -63,7 +63,7 @@ impl ViewControl {
     pub fn orbit(&mut self, dx: f32, dy: f32) {
         let offset = self.eye - self.target;
         let dist = offset.length();
-        if !(dist > 0.0) {
+        if dist.is_nan() || dist <= 0.0 {
             return;
         }
         let yaw = Quat::from_axis_angle(self.up, (-dx * ORBIT_DEG_PER_PX).to_radians());

@@ -1,10 +1,10 @@
 //! The preview's compositor: the production tiled compositor's algorithm on tiles that
 //! are kept and cleared between frames instead of allocated anew.
 //!
-//! It paints with [`crate::composite::prepare`] and [`PreparedStroke::paint`]
-//! (crate::brush::PreparedStroke), binning strokes into tiles in painting order exactly as
-//! [`crate::composite::paint`] does, so its canvas equals that function's bit for bit (a
-//! test checks it). What it saves is per-frame work that does not change between frames:
+//! It paints with [`crate::composite::prepare`] and
+//! [`PreparedStroke::paint`](crate::brush::PreparedStroke::paint), binning strokes into
+//! tiles in painting order exactly as [`crate::composite::paint`] does, so its canvas
+//! equals that function's bit for bit (a test checks it). What it saves is per-frame work that does not change between frames:
 //! the tile canvases and their procedural grain are made once per raster size, and the
 //! picture is read out straight from the tiles, in parallel, without assembling a frame
 //! canvas. It does not shade: impasto lighting belongs to the final render.

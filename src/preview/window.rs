@@ -49,23 +49,19 @@ pub fn run(mut preview: Preview, cfg: &WindowConfig) -> Result<(), PreviewError>
     let mut window = Window::new(title, w as usize, h as usize, WindowOptions::default())
         .map_err(|e| PreviewError::Window(e.to_string()))?;
     window.set_target_fps(60);
-    let mut watcher = if cfg.watch {
-        let mut fw = FileWatcher::new(Duration::from_millis(150))?;
-        fw.set(WatchSet::of(
-            &preview.renderer.scene,
-            cfg.frame.unwrap_or(0),
-        ))?;
-        Some(fw)
-    } else {
-        None
-    };
+    let first = cfg
+        .frame
+        .unwrap_or(preview.renderer.scene.file.frames.start);
     let mut st = State {
-        frame: cfg
-            .frame
-            .unwrap_or(preview.renderer.scene.file.frames.start),
+        frame: clamp_frame(&preview, first),
         view: None,
         full: false,
         dirty: true,
+    };
+    let mut watcher = if cfg.watch {
+        Some(FileWatcher::new(Duration::from_millis(150))?)
+    } else {
+        None
     };
     let mut buf: Vec<u32> = Vec::new();
     let mut last_mouse: Option<(f32, f32)> = None;
@@ -83,7 +79,7 @@ pub fn run(mut preview: Preview, cfg: &WindowConfig) -> Result<(), PreviewError>
                 {
                     Ok(p) => {
                         preview = p;
-                        fw.set(WatchSet::of(&preview.renderer.scene, st.frame))?;
+                        st.frame = clamp_frame(&preview, st.frame);
                         st.dirty = true;
                     }
                     Err(e) => eprintln!("error: {e}\nstill showing the last good scene"),
@@ -92,13 +88,20 @@ pub fn run(mut preview: Preview, cfg: &WindowConfig) -> Result<(), PreviewError>
         }
         if st.dirty {
             st.dirty = false;
+            if let Some(fw) = &mut watcher {
+                // A sequence's watched mesh is the one of the frame shown.
+                fw.set(WatchSet::of(&preview.renderer.scene, st.frame))?;
+            }
             render(&mut preview, &st, &mut buf, &mut window);
         }
         if buf.is_empty() {
             window.update();
         } else {
+            // The painter's size: a reloaded scene may have a new canvas size, which the
+            // window then stretches to its own.
+            let (pw, ph) = (preview.painter().width(), preview.painter().height());
             window
-                .update_with_buffer(&buf, w as usize, h as usize)
+                .update_with_buffer(&buf, pw as usize, ph as usize)
                 .map_err(|e| PreviewError::Window(e.to_string()))?;
         }
         handle_keys(&window, &mut preview, &mut st, cfg)?;
@@ -142,7 +145,7 @@ pub fn run(mut preview: Preview, cfg: &WindowConfig) -> Result<(), PreviewError>
                 let v = st
                     .view
                     .get_or_insert_with(|| ViewControl::from_camera(&preview.scene_camera(frame)));
-                v.zoom(wy.signum() * wy.abs().min(10.0).max(1.0));
+                v.zoom(wy.signum() * wy.abs().clamp(1.0, 10.0));
                 st.dirty = true;
             }
         }
