@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use anyhow::anyhow;
 use clap::Args;
 
 use super::{CmdResult, Failure};
@@ -94,13 +93,6 @@ pub fn run(a: PreviewArgs) -> CmdResult {
     }
     let scene = Scene::load(&a.scene).map_err(Failure::input)?;
     let frame = a.frame.unwrap_or(scene.file.frames.start);
-    if !scene.frame_range().contains(&frame) {
-        return Err(Failure::input(anyhow!(
-            "frame {frame} is outside the scene's frames {}-{}",
-            scene.file.frames.start,
-            scene.file.frames.end
-        )));
-    }
     let (_, msg) = watch::render_to_file(&a.scene, frame, &out, &opts).map_err(fail)?;
     eprintln!("{msg}");
     Ok(())

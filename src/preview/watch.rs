@@ -208,6 +208,15 @@ pub fn render_to_file(
     let t = Instant::now();
     let scene = Scene::load(scene_path)?;
     let set = WatchSet::of(&scene, frame);
+    if !scene.frame_range().contains(&frame) {
+        return Err(crate::Error::Invalid(format!(
+            "{}: frame {frame} is outside the scene's frames {}-{}",
+            scene_path.display(),
+            scene.file.frames.start,
+            scene.file.frames.end
+        ))
+        .into());
+    }
     let shade = scene.file.impasto.clone();
     let mut preview = Preview::new(scene, opts.clone())?;
     let stats = preview.render(frame, None)?;
