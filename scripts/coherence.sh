@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 frames=${1:-1-48}
 bin=${IMPASTO:-target/release/impasto}
-for shot in spot walk; do
+for shot in ${SHOTS:-spot walk}; do
   for mode in none reseed shower-door; do
     name=$([ "$mode" = none ] && echo normal || echo "$mode")
     out="out/coherence/$shot/$name.####.exr"

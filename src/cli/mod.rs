@@ -11,6 +11,7 @@ pub mod brushes;
 pub mod coherence;
 pub mod compare;
 pub mod painter;
+pub mod preview;
 pub mod render;
 
 /// Painterly rendering for animation.
@@ -49,6 +50,8 @@ pub enum Command {
         #[arg(value_parser = ["scene", "cli"])]
         what: String,
     },
+    /// Fast look-development preview: one frame, `--watch` for live reload, `--window`.
+    Preview(preview::PreviewArgs),
 }
 
 /// An error with the exit code it maps to.
@@ -107,6 +110,7 @@ pub fn main() -> i32 {
             }
             Ok(())
         }
+        Command::Preview(a) => preview::run(a),
     };
     match result {
         Ok(()) => 0,
