@@ -1,4 +1,19 @@
-//! `impasto demo` and `impasto render`.
+//! `impasto demo` and `impasto render`: the batch renderer a render farm drives.
+//!
+//! `render` takes the frames a farm manager passes (`--frames 1-240`, `1-3,5,7-20:2`,
+//! `12`) and an output pattern (`####`, `{frame:04}`). It first checks every input and
+//! every mesh of the range ([`preflight`]; exit 2 listing every problem, nothing
+//! written), then renders frame by frame. Each frame depends only on the scene, its seed
+//! and its number, so a farm may shard frames in any way. Files are written atomically;
+//! `--resume` skips frames whose files all exist, so a killed task can simply be rerun.
+//! A failure while rendering exits 1 and names the frame. `--stats` writes per-frame
+//! counts and stage timings ([`record`]); progress goes to stderr ([`progress`]).
+//!
+//! This file sequences the work; it must not carry any state from one frame to the next.
+
+mod preflight;
+mod progress;
+mod record;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -7,10 +22,11 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::{CmdResult, Failure};
-use crate::frames::{expand_pattern, FrameSpec};
-use crate::output::{write_passes, FramePasses, OutputOptions};
-use crate::render::{FrameStats, RenderOptions, Renderer};
-use crate::scene::Scene;
+use crate::frames::expand_pattern;
+use crate::output::{targets, write_passes, FileKind, FramePasses};
+
+pub use progress::Progress;
+pub use record::{memory_kb, FrameRecord};
 
 /// Arguments of `impasto demo`.
 #[derive(Debug, Args)]
@@ -113,72 +129,81 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
 
 /// Runs `render`.
 pub fn run_render(a: RenderArgs) -> CmdResult {
+    let job = preflight::check(&a)?;
     configure_threads(a.threads)?;
-    let scene = Scene::load(&a.scene).map_err(Failure::input)?;
-    let frames: Vec<i64> = match &a.frames {
-        Some(s) => FrameSpec::parse(s).map_err(Failure::input)?,
-        None => scene.frame_range().collect(),
-    };
-    let pattern = match &a.out {
-        Some(p) => p.clone(),
-        None => scene.resolve(&scene.file.output).display().to_string(),
-    };
-    if frames.len() > 1 && !crate::frames::pattern_has_frame(&pattern) {
-        return Err(Failure::input(anyhow!(
-            "output `{pattern}` has no frame field (`####` or `{{frame:04}}`) but {} frames are requested",
-            frames.len()
-        )));
-    }
-    let shade = scene.file.impasto.clone();
-    let renderer = Renderer::new(scene).map_err(Failure::input)?;
-    let problems = renderer.validate_frames(&frames);
-    if !problems.is_empty() {
-        return Err(Failure::input(anyhow!("{}", problems.join("\n"))));
-    }
-    let opts = RenderOptions {
-        baseline: a.baseline,
-        brush_model: a.brush_model.clone(),
-        composite: crate::composite::CompositeOptions {
-            tile_size: a.tile_size,
-        },
-    };
-    let out_opts = OutputOptions {
-        format: a.format,
-        png_depth: a.png_depth,
-        ..Default::default()
-    };
-    let mut all_stats: Vec<FrameStats> = Vec::new();
-    let progress = Progress::new(frames.len(), a.quiet);
-    for &frame in &frames {
-        let t = Instant::now();
-        let path = PathBuf::from(expand_pattern(&pattern, frame));
-        if a.resume && path.exists() {
+    let progress = Progress::new(job.frames.len(), a.quiet);
+    let mut records: Vec<FrameRecord> = Vec::new();
+    let mut result = Ok(());
+    for &frame in &job.frames {
+        let path = PathBuf::from(expand_pattern(&job.pattern, frame));
+        let files = match targets(&path, job.out_opts.format) {
+            Ok(f) => f,
+            Err(e) => {
+                result = Err(Failure::input(anyhow!("frame {frame}: {e}")));
+                break;
+            }
+        };
+        if a.resume && files.iter().all(|(f, _)| f.exists()) {
             progress.skipped(frame, &path);
             continue;
         }
-        let (canvas, _stream, stats) = renderer
-            .render(frame, &opts)
-            .map_err(|e| Failure::runtime(anyhow!("frame {frame} failed: {e}")))?;
-        ensure_parent(&path)?;
-        let fail = |e: crate::Error| Failure::runtime(anyhow!("frame {frame} failed: {e}"));
-        let mut passes = FramePasses::from_canvas(&canvas, &shade).map_err(|e| fail(e.into()))?;
-        let wants_exr = crate::output::targets(&path, out_opts.format)
-            .map_err(|e| Failure::input(anyhow!("{e}")))?
-            .iter()
-            .any(|(_, k)| *k == crate::output::FileKind::Exr);
-        if wants_exr {
-            passes.motion = Some(renderer.motion(frame).map_err(fail)?);
+        match render_frame(&job, frame, &path, &files) {
+            Ok(r) => {
+                progress.done(&r);
+                records.push(r);
+            }
+            Err(e) => {
+                result = Err(Failure::runtime(anyhow!("frame {frame} failed: {e:#}")));
+                break;
+            }
         }
-        write_passes(&passes, &path, &out_opts).map_err(|e| fail(e.into()))?;
-        progress.done(&stats, t.elapsed().as_secs_f64(), &path);
-        all_stats.push(stats);
     }
     progress.finish();
     if let Some(p) = &a.stats {
-        let json = serde_json::to_string_pretty(&all_stats).map_err(Failure::runtime)?;
-        std::fs::write(p, json).map_err(|e| Failure::runtime(anyhow!("{}: {e}", p.display())))?;
+        if let Err(e) = record::write_stats(p, &records) {
+            let err = Failure::runtime(anyhow!("{}: cannot write stats: {e}", p.display()));
+            result = result.and(Err(err));
+        }
     }
-    Ok(())
+    result
+}
+
+/// Renders, shades and writes one frame; returns its record.
+fn render_frame(
+    job: &preflight::Job,
+    frame: i64,
+    path: &Path,
+    files: &[(PathBuf, FileKind)],
+) -> anyhow::Result<FrameRecord> {
+    let t = Instant::now();
+    let (canvas, _stream, stats) = job.renderer.render(frame, &job.opts)?;
+    for (f, _) in files {
+        create_parent(f)?;
+        remove_stale_temps(f);
+    }
+    let t_shade = Instant::now();
+    let mut passes = FramePasses::from_canvas(&canvas, &job.shade)?;
+    let t_shade = t_shade.elapsed().as_secs_f64();
+    let t_motion = Instant::now();
+    if files.iter().any(|(_, k)| *k == FileKind::Exr) {
+        passes.motion = Some(job.renderer.motion(frame)?);
+    }
+    let t_motion = t_motion.elapsed().as_secs_f64();
+    let t_write = Instant::now();
+    let written = write_passes(&passes, path, &job.out_opts)?;
+    let t_write = t_write.elapsed().as_secs_f64();
+    let (rss_kb, peak_rss_kb) = memory_kb();
+    Ok(FrameRecord {
+        culled_visibility: stats.culled_backface + stats.culled_hidden,
+        stats,
+        t_shade,
+        t_motion,
+        t_write,
+        seconds: t.elapsed().as_secs_f64(),
+        output: written.iter().map(|p| p.display().to_string()).collect(),
+        rss_kb,
+        peak_rss_kb,
+    })
 }
 
 /// Sets the global rayon pool size (once per process).
@@ -196,76 +221,34 @@ pub fn configure_threads(threads: Option<usize>) -> CmdResult {
 }
 
 /// Creates `path`'s parent folder.
-pub fn ensure_parent(path: &Path) -> CmdResult {
+fn create_parent(path: &Path) -> anyhow::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| {
-            Failure::runtime(anyhow!("{}: cannot create folder: {e}", dir.display()))
-        })?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow!("{}: cannot create folder: {e}", dir.display()))?;
     }
     Ok(())
 }
 
-/// Per-frame reporting: a progress bar with ETA on a terminal, one plain line per frame
-/// otherwise (what render-farm logs show), nothing with `--quiet`.
-pub struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    quiet: bool,
-}
-
-impl Progress {
-    /// Reporting for `n` frames.
-    pub fn new(n: usize, quiet: bool) -> Progress {
-        use std::io::IsTerminal;
-        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
-            let b = indicatif::ProgressBar::new(n as u64);
-            b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} frames  {elapsed} elapsed, ETA {eta}  {msg}",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            b
-        });
-        Progress { bar, quiet }
-    }
-
-    fn line(&self, msg: String) {
-        match &self.bar {
-            Some(b) => {
-                b.set_message(msg);
-                b.inc(1);
-            }
-            None if !self.quiet => eprintln!("{msg}"),
-            None => {}
-        }
-    }
-
-    /// A frame was skipped by `--resume`.
-    pub fn skipped(&self, frame: i64, path: &Path) {
-        self.line(format!(
-            "frame {frame}: exists, skipped -> {}",
-            path.display()
-        ));
-    }
-
-    /// A frame was written.
-    pub fn done(&self, s: &FrameStats, seconds: f64, path: &Path) {
-        self.line(format!(
-            "frame {}: {} strokes ({} culled: {} view, {} back-facing, {} hidden) in {seconds:.2} s -> {}",
-            s.frame,
-            s.painted,
-            s.generated - s.painted,
-            s.culled_view,
-            s.culled_backface,
-            s.culled_hidden,
-            path.display()
-        ));
-    }
-
-    /// All frames are done.
-    pub fn finish(&self) {
-        if let Some(b) = &self.bar {
-            b.finish();
+/// Removes temporary siblings (`.<name>.tmp-…`) of `target` left by a process that was
+/// killed while writing it. Only called right before `target` is written again, so the
+/// only writer it can disturb is another render of the same frame into the same folder,
+/// which a farm never schedules.
+fn remove_stale_temps(target: &Path) {
+    let (Some(dir), Some(name)) = (target.parent(), target.file_name()) else {
+        return;
+    };
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let prefix = format!(".{}.tmp-", name.to_string_lossy());
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        if e.file_name().to_string_lossy().starts_with(&prefix) {
+            let _ = std::fs::remove_file(e.path());
         }
     }
 }

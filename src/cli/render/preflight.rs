@@ -1,0 +1,165 @@
+//! Everything `impasto render` checks before it renders a single frame.
+//!
+//! A farm task that fails on frame 37 of 40 because of a typo wastes a node-hour, so
+//! every input is checked up front and every problem found is reported at once (exit
+//! code 2): the options (`--threads`, `--tile-size`, `--brush-model`, `--frames`, the
+//! output pattern and format), the scene file, every object's init mesh, and every
+//! sequence mesh of the requested frames (loaded and topology-checked). Only when the
+//! list is empty does rendering start.
+//!
+//! This file decides nothing about rendering itself; it must not write any file.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use anyhow::anyhow;
+
+use super::RenderArgs;
+use crate::cli::Failure;
+use crate::frames::{expand_pattern, pattern_has_frame, FrameSpec};
+use crate::output::{targets, OutputOptions};
+use crate::render::{mesh_path, RenderOptions, Renderer};
+use crate::scene::Scene;
+use crate::shade::ShadeConfig;
+
+/// A checked render job, ready to run.
+pub struct Job {
+    /// The scene, prepared.
+    pub renderer: Renderer,
+    /// The frames to render, ascending.
+    pub frames: Vec<i64>,
+    /// The output pattern.
+    pub pattern: String,
+    /// Lighting of the painted canvas.
+    pub shade: ShadeConfig,
+    /// Rendering choices.
+    pub opts: RenderOptions,
+    /// File output choices.
+    pub out_opts: OutputOptions,
+}
+
+/// Checks everything; returns the job or a [`Failure::input`] listing every problem.
+pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
+    let mut problems: Vec<String> = Vec::new();
+    if a.threads == Some(0) {
+        problems.push("--threads: must be at least 1".into());
+    }
+    if !(1..=4096).contains(&a.tile_size) {
+        problems.push(format!(
+            "--tile-size: {} is out of range, expected 1 to 4096 pixels",
+            a.tile_size
+        ));
+    }
+    if let Some(m) = &a.brush_model {
+        if crate::brush::model_by_name(m).is_none() {
+            problems.push(format!(
+                "--brush-model: unknown brush model `{m}`; expected one of: {}",
+                crate::brush::model_names().join(", ")
+            ));
+        }
+    }
+    let spec = a
+        .frames
+        .as_deref()
+        .map(FrameSpec::parse)
+        .transpose()
+        .unwrap_or_else(|e| {
+            problems.push(format!("--frames: {e}"));
+            None
+        });
+    let scene = Scene::load(&a.scene)
+        .map_err(|e| problems.push(e.to_string()))
+        .ok();
+    let Some(scene) = scene else {
+        return Err(report(problems));
+    };
+    let frames = spec.unwrap_or_else(|| scene.frame_range().collect());
+    let pattern = match &a.out {
+        Some(p) => p.clone(),
+        None => scene.resolve(&scene.file.output).display().to_string(),
+    };
+    if frames.len() > 1 && !pattern_has_frame(&pattern) {
+        problems.push(format!(
+            "output `{pattern}` has no frame field (`####` or `{{frame:04}}`) but {} frames are requested",
+            frames.len()
+        ));
+    }
+    if let Some(&f) = frames.first() {
+        if let Err(e) = targets(&PathBuf::from(expand_pattern(&pattern, f)), a.format) {
+            problems.push(format!("output: {e}"));
+        }
+    }
+    let shade = scene.file.impasto.clone();
+    let renderer = match Renderer::new(scene.clone()) {
+        Ok(r) => {
+            problems.extend(r.validate_frames(&frames));
+            Some(r)
+        }
+        Err(e) => {
+            // Renderer::new stops at the first bad object; look at every mesh so the
+            // report is complete.
+            problems.push(e.to_string());
+            for p in mesh_problems(&scene, &frames) {
+                if !problems.contains(&p) {
+                    problems.push(p);
+                }
+            }
+            None
+        }
+    };
+    match renderer {
+        Some(renderer) if problems.is_empty() => Ok(Job {
+            renderer,
+            frames,
+            pattern,
+            shade,
+            opts: RenderOptions {
+                baseline: a.baseline,
+                brush_model: a.brush_model.clone(),
+                composite: crate::composite::CompositeOptions {
+                    tile_size: a.tile_size,
+                },
+            },
+            out_opts: OutputOptions {
+                format: a.format,
+                png_depth: a.png_depth,
+                ..Default::default()
+            },
+        }),
+        _ => Err(report(problems)),
+    }
+}
+
+/// Every object's init mesh and every sequence mesh of `frames` that fails to load,
+/// in the renderer's message format (used when the renderer could not be built, so
+/// topology against the init mesh cannot be checked).
+fn mesh_problems(scene: &Scene, frames: &[i64]) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cache = HashMap::new();
+    for spec in &scene.file.objects {
+        let init = spec.init_frame(scene.file.frames.start);
+        let path = mesh_path(scene, spec, init);
+        if let Err(e) = crate::mesh::load_obj(&path, true, &mut cache) {
+            out.push(format!("object `{}`: {e}", spec.name));
+        }
+        if spec.sequence.is_some() {
+            for &f in frames.iter().filter(|&&f| f != init) {
+                let path = mesh_path(scene, spec, f);
+                if let Err(e) = crate::mesh::load_obj(&path, false, &mut cache) {
+                    out.push(format!("object `{}`, frame {f}: {e}", spec.name));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn report(problems: Vec<String>) -> Failure {
+    let n = problems.len();
+    let head = if n == 1 {
+        "1 problem found before rendering; no frame was written".to_string()
+    } else {
+        format!("{n} problems found before rendering; no frame was written")
+    };
+    Failure::input(anyhow!("{head}\n  {}", problems.join("\n  ")))
+}
