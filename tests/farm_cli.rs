@@ -389,3 +389,27 @@ fn plain_progress_lines_for_farm_logs_and_quiet_silence() {
     ]);
     assert!(err.is_empty(), "--quiet printed: {err}");
 }
+
+#[test]
+fn an_unwritable_stats_path_exits_2_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = scene(dir.path());
+    let out = dir.path().join("out");
+    let stats = dir.path().join("no/such/folder/stats.json");
+    let (code, _, err) = impasto(&[
+        "render",
+        &s,
+        "--out",
+        &pattern(&out),
+        "--frames",
+        "1-2",
+        "--stats",
+        stats.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--stats") && err.contains("stats.json"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}

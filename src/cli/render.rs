@@ -131,8 +131,14 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
 pub fn run_render(a: RenderArgs) -> CmdResult {
     let job = preflight::check(&a)?;
     configure_threads(a.threads)?;
+    let mut stats =
+        match &a.stats {
+            Some(p) => Some(record::StatsWriter::create(p).map_err(|e| {
+                Failure::input(anyhow!("--stats {}: cannot write: {e}", p.display()))
+            })?),
+            None => None,
+        };
     let progress = Progress::new(job.frames.len(), a.quiet);
-    let mut records: Vec<FrameRecord> = Vec::new();
     let mut result = Ok(());
     for &frame in &job.frames {
         let path = PathBuf::from(expand_pattern(&job.pattern, frame));
@@ -150,7 +156,12 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
         match render_frame(&job, frame, &path, &files) {
             Ok(r) => {
                 progress.done(&r);
-                records.push(r);
+                if let Some(w) = stats.as_mut() {
+                    if let Err(e) = w.push(&r) {
+                        result = Err(stats_failure(&a, e));
+                        break;
+                    }
+                }
             }
             Err(e) => {
                 result = Err(Failure::runtime(anyhow!("frame {frame} failed: {e:#}")));
@@ -159,13 +170,17 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
         }
     }
     progress.finish();
-    if let Some(p) = &a.stats {
-        if let Err(e) = record::write_stats(p, &records) {
-            let err = Failure::runtime(anyhow!("{}: cannot write stats: {e}", p.display()));
-            result = result.and(Err(err));
+    if let Some(w) = stats {
+        if let Err(e) = w.finish() {
+            result = result.and(Err(stats_failure(&a, e)));
         }
     }
     result
+}
+
+fn stats_failure(a: &RenderArgs, e: std::io::Error) -> Failure {
+    let p = a.stats.as_deref().unwrap_or(Path::new(""));
+    Failure::runtime(anyhow!("--stats {}: cannot write: {e}", p.display()))
 }
 
 /// Renders, shades and writes one frame; returns its record.

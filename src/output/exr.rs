@@ -144,8 +144,11 @@ pub fn encode_exr<W: Write + Seek>(
     if full.0 > 0 && full.1 > 0 {
         image.attributes.display_window = IntegerBounds::new(Vec2(0, 0), full);
     }
+    // Compress on this thread: exr's parallel writer builds a new thread pool for every
+    // file, which costs a thread start-up per frame and fragments memory over a batch.
     image
         .write()
+        .non_parallel()
         .to_buffered(sink)
         .map_err(|e| exr_err(path, e))
 }
