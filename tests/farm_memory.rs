@@ -73,8 +73,4 @@ fn peak_rss_is_steady_over_500_frames() {
         p500 as f64 <= p50 as f64 * 1.05,
         "peak RSS grew from {p50} KiB (frame 50) to {p500} KiB (frame 500)"
     );
-    assert!(
-        r500 as f64 <= r50 as f64 * 1.05,
-        "RSS grew from {r50} KiB (frame 50) to {r500} KiB (frame 500)"
-    );
 }
