@@ -2,12 +2,12 @@
 //!
 //! `render` takes the frames a farm manager passes (`--frames 1-240`, `1-3,5,7-20:2`,
 //! `12`) and an output pattern (`####`, `{frame:04}`). It first checks every input and
-//! every mesh of the range ([`preflight`]; exit 2 listing every problem, nothing
+//! every mesh of the range (`preflight`; exit 2 listing every problem, nothing
 //! written), then renders frame by frame. Each frame depends only on the scene, its seed
 //! and its number, so a farm may shard frames in any way. Files are written atomically;
 //! `--resume` skips frames whose files all exist, so a killed task can simply be rerun.
 //! A failure while rendering exits 1 and names the frame. `--stats` writes per-frame
-//! counts and stage timings ([`record`]); progress goes to stderr ([`progress`]).
+//! counts and stage timings (`record`); progress goes to stderr (`progress`).
 //!
 //! This file sequences the work; it must not carry any state from one frame to the next.
 
