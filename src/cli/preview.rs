@@ -70,7 +70,7 @@ pub fn run(a: PreviewArgs) -> CmdResult {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("preview.png"));
-    super::render::ensure_parent(&out)?;
+    super::render::create_parent(&out).map_err(Failure::runtime)?;
     if a.watch {
         // Options are checked once up front; later errors are edits and keep the loop alive.
         let frame = match a.frame {

@@ -236,7 +236,7 @@ pub fn configure_threads(threads: Option<usize>) -> CmdResult {
 }
 
 /// Creates `path`'s parent folder.
-fn create_parent(path: &Path) -> anyhow::Result<()> {
+pub fn create_parent(path: &Path) -> anyhow::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| anyhow!("{}: cannot create folder: {e}", dir.display()))?;
