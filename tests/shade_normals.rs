@@ -139,3 +139,26 @@ fn one_pixel_wide_canvas_is_flat_not_nan() {
     assert_eq!(n[[2, 0, 0]], 0.0);
     assert!(n[[2, 0, 1]] > 0.0 && n.iter().all(|v| v.is_finite()));
 }
+
+#[test]
+fn relief_smoothing_keeps_ramps_and_spreads_grooves() {
+    use impasto::shade::smooth_height;
+    let (w, h) = (9, 7);
+    // A linear ramp is unchanged away from the clamped edges.
+    let ramp: Vec<f32> = (0..w * h).map(|i| (i % w) as f32 * 0.5).collect();
+    let s = smooth_height(&ramp, w, h, 2);
+    for y in 0..h {
+        for x in 2..w - 2 {
+            assert!((s[y * w + x] - ramp[y * w + x]).abs() < 1e-6);
+        }
+    }
+    // A one-pixel groove spreads to its neighbours and keeps its volume.
+    let mut groove = vec![1.0f32; w * h];
+    for y in 0..h {
+        groove[y * w + 4] = 0.0;
+    }
+    let s = smooth_height(&groove, w, h, 1);
+    assert!((s[3 * w + 4] - 0.5).abs() < 1e-6 && (s[3 * w + 3] - 0.75).abs() < 1e-6);
+    assert!((s.iter().sum::<f32>() - groove.iter().sum::<f32>()).abs() < 1e-4);
+    assert_eq!(smooth_height(&groove, w, h, 0), groove);
+}

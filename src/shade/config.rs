@@ -71,6 +71,11 @@ pub struct ShadeConfig {
     /// light's elevation changes the relief contrast but not the overall brightness.
     /// Default: `true`.
     pub normalize_flat: bool,
+    /// Passes of a `[1, 2, 1]` binomial blur over the paint height before normals are
+    /// taken, 0–8. Bristle grooves narrower than a pixel alias into flicker as strokes
+    /// move from frame to frame; one pass removes that while keeping ridges and the
+    /// canvas grain (which is not blurred). 0 uses the raw height. Default: `1`.
+    pub relief_smoothing: u32,
 }
 
 impl Default for ShadeConfig {
@@ -88,6 +93,7 @@ impl Default for ShadeConfig {
             specular: 0.12,
             gloss: 24.0,
             normalize_flat: true,
+            relief_smoothing: 1,
         }
     }
 }
@@ -138,6 +144,12 @@ impl ShadeConfig {
     /// Checks every field's range; the error names the key and what it accepts.
     pub fn validate(&self) -> Result<(), ShadeError> {
         let nonneg = "a finite number >= 0";
+        check(
+            self.relief_smoothing <= 8,
+            "relief_smoothing",
+            self.relief_smoothing as f32,
+            "0 to 8 passes",
+        )?;
         check(
             self.strength.is_finite() && self.strength >= 0.0,
             "strength",

@@ -58,6 +58,38 @@ fn surface_row(height: &[f32], grain: &[f32], gs: f32, w: usize, r: usize, dst: 
     }
 }
 
+/// `passes` of a separable `[1, 2, 1] / 4` blur of a row-major `w × h` field, with edges
+/// clamped. Rows are independent in each pass, so the result does not depend on threads.
+pub fn smooth_height(src: &[f32], w: usize, h: usize, passes: u32) -> Vec<f32> {
+    let mut a = src.to_vec();
+    let mut b = vec![0.0f32; a.len()];
+    for _ in 0..passes {
+        // Horizontal, a -> b.
+        b.par_chunks_mut(w)
+            .zip(a.par_chunks(w))
+            .for_each(|(dst, row)| {
+                for x in 0..w {
+                    let l = row[x.saturating_sub(1)];
+                    let r = row[(x + 1).min(w - 1)];
+                    dst[x] = 0.25 * l + 0.5 * row[x] + 0.25 * r;
+                }
+            });
+        // Vertical, b -> a.
+        a.par_chunks_mut(w).enumerate().for_each(|(y, dst)| {
+            let (u, d) = (y.saturating_sub(1), (y + 1).min(h - 1));
+            let (ru, rc, rd) = (
+                &b[u * w..(u + 1) * w],
+                &b[y * w..(y + 1) * w],
+                &b[d * w..(d + 1) * w],
+            );
+            for x in 0..w {
+                dst[x] = 0.25 * ru[x] + 0.5 * rc[x] + 0.25 * rd[x];
+            }
+        });
+    }
+    a
+}
+
 /// Shades `canvas` with `cfg`: normals always, lighting when `cfg.enabled`.
 ///
 /// The canvas colour comes from [`Canvas::pigment_at`] (bare pixels hold the ground).
@@ -115,6 +147,13 @@ pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Resul
         pigment.as_slice(),
     ) else {
         return Ok(());
+    };
+    let smoothed;
+    let height = if cfg.relief_smoothing > 0 {
+        smoothed = smooth_height(height, w, h, cfg.relief_smoothing);
+        &smoothed[..]
+    } else {
+        height
     };
     let gs = cfg.grain_strength;
     let light = Light::new(cfg);
