@@ -118,6 +118,8 @@ fn shade_pass_uses_height_plus_scaled_grain() {
     let cfg = ShadeConfig {
         strength: 2.0,
         grain_strength: 0.5,
+        // Exact at every pixel, edges included: no smoothing (tested on its own below).
+        relief_smoothing: 0,
         ..ShadeConfig::default()
     };
     // Surface = 0.25·col + 0.25·row ⇒ unnormalised (-0.5, 0.5, 1).
