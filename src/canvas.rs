@@ -21,6 +21,7 @@
 pub mod grain;
 
 use ndarray::{s, Array2, Array3};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 pub use grain::{grain_at, GrainConfig, GrainKind};
@@ -85,6 +86,82 @@ pub struct Lay<'a> {
     pub depth: f32,
 }
 
+/// The grain of the rectangle `(x0, y0, w, h)` at absolute coordinates, rows in parallel
+/// (each value is [`grain_at`] of its pixel, so the result does not depend on threads).
+pub fn grain_field(cfg: &GrainConfig, (x0, y0, w, h): (i32, i32, usize, usize)) -> Array2<f32> {
+    let mut g = Array2::zeros((h, w));
+    if let Some(flat) = g.as_slice_mut() {
+        flat.par_chunks_mut(w.max(1)).enumerate().for_each(|(r, row)| {
+            let y = y0 + r as i32;
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = grain_at(cfg, x0 + c as i32, y);
+            }
+        });
+    }
+    g
+}
+
+/// Flat slices of a [`Canvas`]'s fields (see [`Canvas::fields`]), so that a brush's
+/// inner loop checks the layout once per stroke rather than once per pixel. Pixel `i` is
+/// local `(i / width, i % width)`.
+pub struct CanvasFields<'a> {
+    /// Rectangle width in pixels.
+    pub width: usize,
+    /// Grain height per pixel.
+    pub grain: &'a [f32],
+    /// `K/S` per band, `BANDS` values per pixel.
+    pub pigment: &'a mut [f32],
+    /// Paint volume.
+    pub volume: &'a mut [f32],
+    /// Wetness.
+    pub wetness: &'a mut [f32],
+    /// Paint height.
+    pub height: &'a mut [f32],
+    /// Coverage.
+    pub coverage: &'a mut [f32],
+    /// Depth.
+    pub depth: &'a mut [f32],
+}
+
+impl CanvasFields<'_> {
+    /// [`Canvas::lay`] at flat pixel index `i`.
+    #[inline]
+    pub fn lay(&mut self, i: usize, l: &Lay) {
+        let a = if l.coverage > 0.0 {
+            l.coverage.min(1.0)
+        } else {
+            return;
+        };
+        let v = if l.volume > 0.0 {
+            l.volume.min(1e6)
+        } else {
+            0.0
+        };
+        let wet = self.wetness[i];
+        self.wetness[i] = wet + (l.wetness.clamp(0.0, 1.0) - wet) * a;
+        let vol = self.volume[i];
+        let pk = l.pickup.clamp(0.0, 1.0) * wet;
+        let share = a * (v + MIX_FILM) / (v + vol * wet + MIX_FILM);
+        let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
+        self.volume[i] = (vol - lifted).max(0.0) + v;
+        self.height[i] = (self.height[i] - lifted).max(0.0) + v;
+        let cell: &mut [f32; BANDS] = (&mut self.pigment[i * BANDS..i * BANDS + BANDS])
+            .try_into()
+            .expect("BANDS values per pixel");
+        for (px, &load) in cell.iter_mut().zip(l.ks) {
+            let under = *px;
+            let carried = load + (under - load) * pk;
+            *px = under + (carried - under) * share;
+        }
+        let cov = self.coverage[i];
+        self.coverage[i] = cov + (1.0 - cov) * a;
+        let depth = &mut self.depth[i];
+        if (a >= 0.5 || *depth == f32::INFINITY) && l.depth.is_finite() {
+            *depth = l.depth;
+        }
+    }
+}
+
 /// A rectangle of paint state.
 #[derive(Clone, Debug)]
 pub struct Canvas {
@@ -122,6 +199,21 @@ impl Canvas {
         full_width: u32,
         full_height: u32,
     ) -> Canvas {
+        let grain = grain_field(&config.grain, (x0, y0, w, h));
+        Canvas::with_grain(config, (x0, y0), grain, full_width, full_height)
+    }
+
+    /// A fresh rectangle at `(x0, y0)` whose grain is `grain` (shape `[h, w]`), which
+    /// must be what [`grain_field`] gives for that rectangle; for tiles cut from a grain
+    /// computed once per frame.
+    pub fn with_grain(
+        config: &CanvasConfig,
+        (x0, y0): (i32, i32),
+        grain: Array2<f32>,
+        full_width: u32,
+        full_height: u32,
+    ) -> Canvas {
+        let (h, w) = grain.dim();
         let ground = *Pigment::from_linear_rgb(config.ground).ks();
         let mut pigment = Array3::zeros((h, w, BANDS));
         if let Some(px) = pigment.as_slice_mut() {
@@ -129,9 +221,6 @@ impl Canvas {
                 cell.copy_from_slice(&ground);
             }
         }
-        let grain = Array2::from_shape_fn((h, w), |(r, c)| {
-            grain_at(&config.grain, x0 + c as i32, y0 + r as i32)
-        });
         Canvas {
             x0,
             y0,
@@ -243,42 +332,23 @@ impl Canvas {
     ///    least half opaque (or the pixel was bare).
     #[inline]
     pub fn lay(&mut self, r: usize, c: usize, l: &Lay) {
-        let a = if l.coverage > 0.0 {
-            l.coverage.min(1.0)
-        } else {
-            return;
-        };
-        let v = if l.volume > 0.0 {
-            l.volume.min(1e6)
-        } else {
-            0.0
-        };
         let i = r * self.width() + c;
-        let wetness = self.wetness.as_slice_mut().expect("standard layout");
-        let wet = wetness[i];
-        wetness[i] = wet + (l.wetness.clamp(0.0, 1.0) - wet) * a;
-        let volume = self.volume.as_slice_mut().expect("standard layout");
-        let vol = volume[i];
-        let pk = l.pickup.clamp(0.0, 1.0) * wet;
-        let share = a * (v + MIX_FILM) / (v + vol * wet + MIX_FILM);
-        let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
-        volume[i] = (vol - lifted).max(0.0) + v;
-        let height = self.height.as_slice_mut().expect("standard layout");
-        height[i] = (height[i] - lifted).max(0.0) + v;
-        let px = self.pigment.as_slice_mut().expect("standard layout");
-        let cell: &mut [f32; BANDS] = (&mut px[i * BANDS..i * BANDS + BANDS])
-            .try_into()
-            .expect("BANDS values per pixel");
-        for (px, &load) in cell.iter_mut().zip(l.ks) {
-            let under = *px;
-            let carried = load + (under - load) * pk;
-            *px = under + (carried - under) * share;
-        }
-        let coverage = self.coverage.as_slice_mut().expect("standard layout");
-        coverage[i] += (1.0 - coverage[i]) * a;
-        let depth = self.depth.as_slice_mut().expect("standard layout");
-        if (a >= 0.5 || depth[i] == f32::INFINITY) && l.depth.is_finite() {
-            depth[i] = l.depth;
+        self.fields().lay(i, l);
+    }
+
+    /// Flat views of every field, for a brush's inner loop: index `r * width + c`.
+    pub fn fields(&mut self) -> CanvasFields<'_> {
+        let width = self.width();
+        let flat = "canvas fields are in standard layout";
+        CanvasFields {
+            width,
+            grain: self.grain.as_slice().expect(flat),
+            pigment: self.pigment.as_slice_mut().expect(flat),
+            volume: self.volume.as_slice_mut().expect(flat),
+            wetness: self.wetness.as_slice_mut().expect(flat),
+            height: self.height.as_slice_mut().expect(flat),
+            coverage: self.coverage.as_slice_mut().expect(flat),
+            depth: self.depth.as_slice_mut().expect(flat),
         }
     }
 

@@ -15,13 +15,19 @@
 //! a function of absolute pixel coordinates. Nothing here may introduce state that flows
 //! from one pixel to the next.
 //!
-//! Memory is the frame canvas, one tile canvas per tile (together one more canvas), the
-//! prepared strokes, and the bins, whose size is the number of (stroke, tile) overlaps.
+//! The grain is evaluated once per frame and cut into the tiles. Each tile is copied into
+//! the frame canvas as soon as it is painted (tiles are disjoint, so the order of the
+//! copies does not matter), so memory is the frame canvas, the grain, at most one tile
+//! per thread, the prepared strokes, and the bins, whose size is the number of
+//! (stroke, tile) overlaps.
 
+use std::sync::Mutex;
+
+use ndarray::s;
 use rayon::prelude::*;
 
 use crate::brush::{model_by_name, PreparedStroke};
-use crate::canvas::Canvas;
+use crate::canvas::{grain_field, Canvas};
 use crate::error::{Error, Result};
 use crate::strokes::StrokeStream;
 
@@ -119,23 +125,37 @@ pub fn paint(stream: &StrokeStream, opts: &CompositeOptions) -> Result<Canvas> {
             }
         }
     }
-    let tiles: Vec<Canvas> = bins
-        .into_par_iter()
-        .enumerate()
-        .map(|(t, bin)| {
-            let (k, j) = (t as i32 % tx, t as i32 / tx);
-            let (x0, y0) = (k * ts, j * ts);
-            let rect = (x0, y0, (ts.min(w - x0)) as usize, (ts.min(h - y0)) as usize);
-            let mut tile = Canvas::new_region(&stream.canvas, rect, stream.width, stream.height);
-            for i in bin {
-                prepared[i as usize].paint(&mut tile);
-            }
-            tile
-        })
-        .collect();
-    let mut canvas = Canvas::new(&stream.canvas, stream.width, stream.height);
-    for tile in &tiles {
-        canvas.blit(tile);
-    }
-    Ok(canvas)
+    // The grain is computed once for the frame and cut into tiles; each tile is copied
+    // into the frame as soon as it is painted, so at most one tile per thread is alive.
+    let grain = grain_field(&stream.canvas.grain, (0, 0, w as usize, h as usize));
+    let frame = Mutex::new(Canvas::with_grain(
+        &stream.canvas,
+        (0, 0),
+        grain.clone(),
+        stream.width,
+        stream.height,
+    ));
+    bins.into_par_iter().enumerate().for_each(|(t, bin)| {
+        let (k, j) = (t as i32 % tx, t as i32 / tx);
+        let (x0, y0) = (k * ts, j * ts);
+        let (x1, y1) = ((x0 + ts).min(w), (y0 + ts).min(h));
+        let tile_grain = grain
+            .slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize])
+            .to_owned();
+        let mut tile = Canvas::with_grain(
+            &stream.canvas,
+            (x0, y0),
+            tile_grain,
+            stream.width,
+            stream.height,
+        );
+        for i in bin {
+            prepared[i as usize].paint(&mut tile);
+        }
+        frame
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .blit(&tile);
+    });
+    Ok(frame.into_inner().unwrap_or_else(|e| e.into_inner()))
 }

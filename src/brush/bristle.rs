@@ -40,7 +40,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{fast_floor, smoothstep, taper, PathFrame, RowSpan};
+use super::path::{fast_floor, smoothstep, taper, PathFrame, RowNearest, RowPoint};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -117,6 +117,58 @@ impl Sample {
     }
 }
 
+/// Hairs per [`HairLanes`] group.
+const LANES: usize = 4;
+
+use wide::{f32x4, CmpGt, CmpLt};
+
+/// [`LANES`] hairs, one field per array, so the per-pixel hair loop runs branch-free
+/// over whole groups (and vectorises). Padding hairs sit far off the brush with no load.
+#[derive(Clone, Copy, Debug)]
+struct HairLanes {
+    /// Rest position `u`.
+    u: f32x4,
+    /// Splay coefficient `u + zeta · spacing`.
+    u2: f32x4,
+    /// `1 - stiffness`.
+    limp: f32x4,
+    /// Squared contact radius share `r²`.
+    r2: f32x4,
+    /// Initial load.
+    load: f32x4,
+    /// Depletion rate.
+    dep: f32x4,
+    /// Contact weight.
+    weight: f32x4,
+    /// Tilt side factor `0.5 · u`.
+    side: f32x4,
+}
+
+fn hair_lanes(hairs: &[Hair], spacing: f32) -> Vec<HairLanes> {
+    hairs
+        .chunks(LANES)
+        .map(|c| {
+            let lane = |f: &dyn Fn(&Hair) -> f32, pad: f32| {
+                let mut v = [pad; LANES];
+                for (v, h) in v.iter_mut().zip(c) {
+                    *v = f(h);
+                }
+                f32x4::new(v)
+            };
+            HairLanes {
+                u: lane(&|h| h.u, 1.0e6),
+                u2: lane(&|h| h.u + h.zeta * spacing, 0.0),
+                limp: lane(&|h| h.limp, 0.0),
+                r2: lane(&|h| h.r * h.r, 0.0),
+                load: lane(&|h| h.load, 0.0),
+                dep: lane(&|h| h.dep, 0.0),
+                weight: lane(&|h| h.weight, 0.0),
+                side: lane(&|h| 0.5 * h.u, 0.0),
+            }
+        })
+        .collect()
+}
+
 struct PreparedBristle {
     frame: PathFrame,
     bounds: (i32, i32, i32, i32),
@@ -125,7 +177,9 @@ struct PreparedBristle {
     seg_reach: Vec<f32>,
     inv_ds: f32,
     samples: Vec<Sample>,
-    hairs: Vec<Hair>,
+    /// Number of hairs.
+    n_hairs: usize,
+    lanes: Vec<HairLanes>,
     /// `2 / n`: rest spacing in units of the half-width.
     spacing: f32,
     /// Largest `|limp - mean limp|`.
@@ -320,7 +374,8 @@ impl BrushModel for Bristle {
             seg_reach,
             inv_ds: 1.0 / ds,
             samples,
-            hairs,
+            n_hairs: hairs.len(),
+            lanes: hair_lanes(&hairs, spacing),
             spacing,
             limp_var,
             mean_limp,
@@ -346,22 +401,18 @@ impl PreparedBristle {
     fn sample_at(&self, s: f32) -> Sample {
         let f = (s * self.inv_ds).max(0.0);
         let last = self.samples.len() - 1;
-        let j = (f as usize).min(last.saturating_sub(1));
         if last == 0 {
             return self.samples[0];
         }
+        // `s` is clamped to the path, so `f` is a small non-negative number.
+        let j = (f as i32 as usize).min(last - 1);
         let fr = (f - j as f32).clamp(0.0, 1.0);
         self.samples[j].lerp(&self.samples[j + 1], fr)
     }
 
     /// What the brush does at one pixel centre; `None` where it leaves no paint.
     #[inline]
-    fn evaluate(&self, q: Vec2, spans: &[RowSpan], grain: f32) -> Option<(f32, f32)> {
-        let cands = spans
-            .iter()
-            .filter(|sp| q.x >= sp.lo && q.x <= sp.hi)
-            .map(|sp| sp.seg);
-        let pp = self.frame.locate_among(q, cands)?;
+    fn evaluate(&self, pp: RowPoint, grain: f32) -> Option<(f32, f32)> {
         if pp.t.abs() > self.reach || pp.beyond > self.reach {
             return None;
         }
@@ -384,7 +435,7 @@ impl PreparedBristle {
             / (scale * self.spacing)
             + 0.95;
         let fi = (ub + 1.0) / self.spacing - 0.5;
-        let n = self.hairs.len() as f32;
+        let n = self.n_hairs as f32;
         let lo = fast_floor(fi - slack).max(0.0);
         let hi = (fast_floor(fi + slack) + 1.0).min(n - 1.0);
         if lo > hi {
@@ -392,35 +443,38 @@ impl PreparedBristle {
         }
         let c = 0.15 + 0.85 * smp.p;
         let b2 = pp.beyond * pp.beyond;
-        let (mut a, mut vsum, mut lw, mut pw) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-        for hair in &self.hairs[lo as usize..=hi as usize] {
-            let ti = h * (hair.u + smp.sp * (hair.u + hair.zeta * self.spacing))
-                + smp.off * hair.limp
-                + smp.tilt_off;
-            let dt = pp.t - ti;
-            let rho = hair.r * h;
-            let rho2 = rho * rho + PIXEL_R2;
+        let (hh, hsp) = (f32x4::splat(h * h), f32x4::splat(h * smp.sp));
+        let hv = f32x4::splat(h);
+        let (off, toff, cum) = (f32x4::splat(smp.off), f32x4::splat(smp.tilt_off), f32x4::splat(smp.cum));
+        let (tilt, flow, t, b2) = (f32x4::splat(smp.tilt), f32x4::splat(self.flow), f32x4::splat(pp.t), f32x4::splat(b2));
+        let (cv, zero, one, r2px) = (f32x4::splat(c), f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
+        let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
+        // Whole groups of hairs around the window; padding hairs never touch.
+        for g in &self.lanes[lo as usize / LANES..=hi as usize / LANES] {
+            let ti = hv * g.u + hsp * g.u2 + off * g.limp + toff;
+            let dt = t - ti;
+            let rho_sq = g.r2 * hh;
+            let rho2 = rho_sq + r2px;
             let d2 = dt * dt + b2;
-            if d2 >= rho2 {
+            let load = g.load - g.dep * cum;
+            let touch = d2.cmp_lt(rho2) & load.cmp_gt(zero);
+            if touch.none() {
                 continue;
             }
-            let load = hair.load - hair.dep * smp.cum;
-            if load <= 0.0 {
-                continue;
-            }
-            let inv = 1.0 / rho2;
+            let inv = one / rho2;
             // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
             // share of the widened area.
-            let amp = rho * rho * inv;
-            let qd = 1.0 - d2 * inv;
-            let prof = qd * qd * amp.sqrt();
-            let side = (1.0 + 0.5 * smp.tilt * hair.u).max(0.0);
-            let k = prof * c * hair.weight * side;
-            a += k * (self.flow * load).min(1.0);
-            vsum += k * load;
-            lw += prof * load;
-            pw += prof;
+            let qd = one - d2 * inv;
+            let prof = touch.blend(qd * qd * (rho_sq * inv).sqrt(), zero);
+            let load = touch.blend(load, zero);
+            let side = (one + tilt * g.side).max(zero);
+            let k = prof * cv * g.weight * side;
+            a4 += k * (flow * load).min(one);
+            v4 += k * load;
+            lw4 += prof * load;
+            pw4 += prof;
         }
+        let (a, vsum, lw, pw) = (a4.reduce_add(), v4.reduce_add(), lw4.reduce_add(), pw4.reduce_add());
         if a.is_nan() || a <= 0.0 {
             return None;
         }
@@ -459,7 +513,23 @@ impl PreparedStroke for PreparedBristle {
         let (bx0, by0, bx1, by1) = self.bounds;
         let (cx0, cy0, cx1, cy1) = canvas.bounds();
         let (x0, y0, x1, y1) = (bx0.max(cx0), by0.max(cy0), bx1.min(cx1), by1.min(cy1));
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        let (canvas_x0, canvas_y0) = (canvas.x0, canvas.y0);
+        let mut px = canvas.fields();
+        let lay = Lay {
+            ks: &self.ks,
+            coverage: 0.0,
+            volume: 0.0,
+            pickup: self.pickup,
+            lift: self.lift,
+            wetness: self.wetness,
+            depth: self.depth,
+        };
         let mut spans = Vec::with_capacity(self.frame.segment_count());
+        let mut row = RowNearest::default();
+        let reach2 = 2.0 * self.reach * self.reach;
         for y in y0..y1 {
             let yc = y as f32 + 0.5;
             self.frame
@@ -471,23 +541,24 @@ impl PreparedStroke for PreparedBristle {
             let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
             let rx0 = ((lo - 0.5).floor().max(x0 as f32) as i32).max(x0);
             let rx1 = ((hi + 0.5).ceil().min(x1 as f32) as i32).min(x1);
-            let r = (y - canvas.y0) as usize;
-            for x in rx0..rx1 {
-                let c = (x - canvas.x0) as usize;
-                let q = Vec2::new(x as f32 + 0.5, yc);
-                let grain = canvas.grain[[r, c]];
-                if let Some((alpha, volume)) = self.evaluate(q, &spans, grain) {
-                    canvas.lay(
-                        r,
-                        c,
+            if rx0 >= rx1 {
+                continue;
+            }
+            self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
+            let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
+            for k in 0..row.seg.len() {
+                if row.seg[k] == RowNearest::NONE || row.d2[k] > reach2 {
+                    continue;
+                }
+                let p = self.frame.row_point(&row, k);
+                let i = base + k;
+                if let Some((alpha, volume)) = self.evaluate(p, px.grain[i]) {
+                    px.lay(
+                        i,
                         &Lay {
-                            ks: &self.ks,
                             coverage: alpha,
                             volume,
-                            pickup: self.pickup,
-                            lift: self.lift,
-                            wetness: self.wetness,
-                            depth: self.depth,
+                            ..lay
                         },
                     );
                 }

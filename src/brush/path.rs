@@ -5,6 +5,12 @@
 //! (positive) of the path. [`PathFrame`] maps a pixel centre to `(s, t)` by the nearest
 //! point on the polyline. It is computed from the stroke's geometry alone, so every pixel
 //! is evaluated independently of its neighbours and of any tile boundary.
+//!
+//! The hot path is [`PathFrame::nearest_row`]: for one pixel row it clips each segment's
+//! capsule to an x range ([`PathFrame::row_spans_by`]) and finds, for every pixel of the
+//! row at once, the nearest segment among those whose range holds the pixel. Every
+//! pixel's answer is computed from its own centre `x + 0.5` (never accumulated along the
+//! row), so it does not depend on where the row or a tile starts.
 
 use glam::Vec2;
 
@@ -21,6 +27,8 @@ struct Segment {
     p1: f32,
     tilt0: f32,
     tilt1: f32,
+    /// `1 / len`, or 0 for a zero-length segment.
+    inv_len: f32,
 }
 
 /// A stroke path prepared for `(s, t)` queries.
@@ -72,6 +80,7 @@ impl PathFrame {
                 p1: w[1].pressure,
                 tilt0: w[0].tilt,
                 tilt1: w[1].tilt,
+                inv_len: 1.0 / len,
             });
             s += len;
         }
@@ -86,6 +95,7 @@ impl PathFrame {
                 p1: p.map_or(1.0, |p| p.pressure),
                 tilt0: p.map_or(0.0, |p| p.tilt),
                 tilt1: p.map_or(0.0, |p| p.tilt),
+                inv_len: 0.0,
             });
         }
         PathFrame { segs, length: s }
@@ -218,6 +228,123 @@ impl PathFrame {
             seg.tilt0 + (seg.tilt1 - seg.tilt0) * f,
         )
     }
+}
+
+impl PathFrame {
+    /// For pixels `x0..x1` of the row whose centres lie at `y = yc`, the nearest segment
+    /// among those of `spans` (from [`PathFrame::row_spans_by`] for the same row) whose
+    /// range holds the pixel centre, into `out`. Ties go to the lowest segment index, as
+    /// in [`PathFrame::locate_among`]; pixels no span holds get [`RowNearest::NONE`].
+    pub fn nearest_row(&self, yc: f32, spans: &[RowSpan], x0: i32, x1: i32, out: &mut RowNearest) {
+        let n = (x1 - x0).max(0) as usize;
+        out.x0 = x0;
+        out.d2.clear();
+        out.d2.resize(n, f32::INFINITY);
+        out.seg.clear();
+        out.seg.resize(n, RowNearest::NONE);
+        out.yc = yc;
+        for sp in spans {
+            // Pixels whose centre `x + 0.5` lies in `[lo, hi]`.
+            let a = ((sp.lo - 0.5).ceil().max(x0 as f32) as i32).max(x0);
+            let b = (((sp.hi - 0.5).floor() + 1.0).min(x1 as f32) as i32).min(x1);
+            if a >= b {
+                continue;
+            }
+            let seg = &self.segs[sp.seg];
+            let (dx, dy, len) = (seg.dir.x, seg.dir.y, seg.len);
+            let ry = yc - seg.a.y;
+            let (al_c, pp_c) = (ry * dy, dx * ry);
+            let ax = seg.a.x - 0.5;
+            let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
+            let id = sp.seg as u32;
+            let mut xi = a;
+            // Branch-free so that it vectorises.
+            for (d2o, so) in out.d2[ia..ib].iter_mut().zip(out.seg[ia..ib].iter_mut()) {
+                let rx = xi as f32 - ax;
+                xi += 1;
+                let along = rx * dx + al_c;
+                let perp = pp_c - dy * rx;
+                let e = along - along.max(0.0).min(len);
+                let d2 = e * e + perp * perp;
+                let better = d2 < *d2o;
+                *so = if better { id } else { *so };
+                *d2o = if better { d2 } else { *d2o };
+            }
+        }
+    }
+
+    /// The stroke-space position of row pixel `k` of `row` (which must have a segment).
+    #[inline]
+    pub fn row_point(&self, row: &RowNearest, k: usize) -> RowPoint {
+        let i = row.seg[k] as usize;
+        let seg = &self.segs[i];
+        // Exactly the expressions of `nearest_row`.
+        let ry = row.yc - seg.a.y;
+        let rx = (row.x0 + k as i32) as f32 - (seg.a.x - 0.5);
+        let along = rx * seg.dir.x + ry * seg.dir.y;
+        let mut t = seg.dir.x * ry - seg.dir.y * rx;
+        let u = along.max(0.0).min(seg.len);
+        let last = i + 1 == self.segs.len();
+        let beyond = if i == 0 && along < 0.0 {
+            -along
+        } else if last && along > seg.len {
+            along - seg.len
+        } else {
+            if along < 0.0 || along > seg.len {
+                // The outer wedge of a bend: a round join about the joint.
+                let r = row.d2[k].sqrt();
+                t = if t < 0.0 { -r } else { r };
+            }
+            0.0
+        };
+        RowPoint {
+            s: seg.s0 + u,
+            t,
+            beyond,
+            seg: i,
+            frac: u * seg.inv_len,
+        }
+    }
+
+    /// Interpolated pressure of segment `seg` at fraction `frac` of its length.
+    #[inline]
+    pub fn pressure_on(&self, seg: usize, frac: f32) -> f32 {
+        let g = &self.segs[seg];
+        g.p0 + (g.p1 - g.p0) * frac
+    }
+}
+
+/// Per-pixel nearest-segment results of one row; see [`PathFrame::nearest_row`].
+#[derive(Clone, Debug, Default)]
+pub struct RowNearest {
+    /// Absolute x of the first pixel.
+    pub x0: i32,
+    /// Squared distance to the nearest segment.
+    pub d2: Vec<f32>,
+    /// Nearest segment index, or [`RowNearest::NONE`].
+    pub seg: Vec<u32>,
+    /// Centre y of the row.
+    pub yc: f32,
+}
+
+impl RowNearest {
+    /// Marks a pixel that no segment's range holds.
+    pub const NONE: u32 = u32::MAX;
+}
+
+/// What [`PathFrame::row_point`] returns: the fields of [`PathPoint`] a brush needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowPoint {
+    /// Arc length, clamped to the path.
+    pub s: f32,
+    /// Signed lateral offset (see [`PathPoint::t`]).
+    pub t: f32,
+    /// Distance beyond the path's ends (see [`PathPoint::beyond`]).
+    pub beyond: f32,
+    /// Segment index.
+    pub seg: usize,
+    /// Fraction of the segment's length at the foot point.
+    pub frac: f32,
 }
 
 /// A conservative x range of one segment's capsule on one pixel row; see

@@ -8,7 +8,7 @@
 use glam::Vec2;
 
 use super::bristle::{safe_bounds, sanitized_points};
-use super::path::{smoothstep, taper, PathFrame};
+use super::path::{taper, PathFrame, RowNearest};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -55,7 +55,17 @@ impl BrushModel for Stamp {
         let half_width = (width * 0.5).max(0.5);
         // Feather: at hardness 1 a one-pixel anti-aliasing ramp; at 0 half the width.
         let feather = 1.0 + (1.0 - params.hardness) * half_width;
-        let reach = half_width + feather;
+        // Coverage is exactly 0 beyond the widest half-width plus half the feather; the
+        // pressure is linear along each segment, so its largest value is at a point.
+        let spread = params.pressure_spread;
+        let p_max = clean
+            .points
+            .iter()
+            .map(|p| p.pressure)
+            .fold(0.0f32, f32::max)
+            .clamp(0.0, 1.0);
+        let w_max = half_width * (1.0 - spread + spread * p_max).max(1.0 - spread);
+        let reach = w_max + 0.5 * feather + 0.01;
         let mut lo = Vec2::splat(f32::INFINITY);
         let mut hi = Vec2::splat(f32::NEG_INFINITY);
         for p in &clean.points {
@@ -100,10 +110,25 @@ impl PreparedStroke for PreparedStamp {
         let (bx0, by0, bx1, by1) = self.bounds;
         let (cx0, cy0, cx1, cy1) = canvas.bounds();
         let (x0, y0, x1, y1) = (bx0.max(cx0), by0.max(cy0), bx1.min(cx1), by1.min(cy1));
-        if self.opacity <= 0.0 {
+        if self.opacity <= 0.0 || x0 >= x1 || y0 >= y1 {
             return;
         }
+        let (canvas_x0, canvas_y0) = (canvas.x0, canvas.y0);
+        let mut px = canvas.fields();
+        let lay = Lay {
+            ks: &self.ks,
+            coverage: 0.0,
+            volume: 0.0,
+            pickup: 0.0,
+            lift: 0.0,
+            wetness: self.wetness,
+            depth: self.depth,
+        };
+        let inv_feather = 1.0 / self.feather;
+        let half_feather = 0.5 * self.feather;
+        let reach2 = self.reach * self.reach;
         let mut spans = Vec::with_capacity(self.frame.segment_count());
+        let mut row = RowNearest::default();
         for y in y0..y1 {
             let yc = y as f32 + 0.5;
             self.frame.row_spans(yc, self.reach, &mut spans);
@@ -114,40 +139,33 @@ impl PreparedStroke for PreparedStamp {
             let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
             let rx0 = ((lo - 0.5).floor().max(x0 as f32) as i32).max(x0);
             let rx1 = ((hi + 0.5).ceil().min(x1 as f32) as i32).min(x1);
-            let r = (y - canvas.y0) as usize;
-            for x in rx0..rx1 {
-                let q = Vec2::new(x as f32 + 0.5, yc);
-                let cands = spans
-                    .iter()
-                    .filter(|sp| q.x >= sp.lo && q.x <= sp.hi)
-                    .map(|sp| sp.seg);
-                let Some(p) = self.frame.locate_among(q, cands) else {
+            if rx0 >= rx1 {
+                continue;
+            }
+            self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
+            let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
+            for k in 0..row.seg.len() {
+                if row.seg[k] == RowNearest::NONE || row.d2[k] > reach2 {
                     continue;
-                };
-                let pressure = p.pressure.clamp(0.0, 1.0);
+                }
+                let p = self.frame.row_point(&row, k);
+                let pressure = self.frame.pressure_on(p.seg, p.frac).clamp(0.0, 1.0);
                 let w = self.half_width
                     * (1.0 - self.spread + self.spread * pressure)
                     * taper(p.s, self.frame.length, self.taper);
-                let dist = (p.t * p.t + p.beyond * p.beyond).sqrt();
-                if dist > self.reach {
-                    continue;
-                }
-                let cov = 1.0 - smoothstep(w - self.feather * 0.5, w + self.feather * 0.5, dist);
+                let dist = row.d2[k].sqrt();
+                let e = ((dist - w + half_feather) * inv_feather).clamp(0.0, 1.0);
+                let cov = 1.0 - e * e * (3.0 - 2.0 * e);
                 if cov <= 1e-4 {
                     continue;
                 }
                 let cov = cov * self.opacity;
-                canvas.lay(
-                    r,
-                    (x - canvas.x0) as usize,
+                px.lay(
+                    base + k,
                     &Lay {
-                        ks: &self.ks,
                         coverage: cov,
                         volume: cov * self.thickness,
-                        pickup: 0.0,
-                        lift: 0.0,
-                        wetness: self.wetness,
-                        depth: self.depth,
+                        ..lay
                     },
                 );
             }
