@@ -91,12 +91,14 @@ pub struct Lay<'a> {
 pub fn grain_field(cfg: &GrainConfig, (x0, y0, w, h): (i32, i32, usize, usize)) -> Array2<f32> {
     let mut g = Array2::zeros((h, w));
     if let Some(flat) = g.as_slice_mut() {
-        flat.par_chunks_mut(w.max(1)).enumerate().for_each(|(r, row)| {
-            let y = y0 + r as i32;
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = grain_at(cfg, x0 + c as i32, y);
-            }
-        });
+        flat.par_chunks_mut(w.max(1))
+            .enumerate()
+            .for_each(|(r, row)| {
+                let y = y0 + r as i32;
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = grain_at(cfg, x0 + c as i32, y);
+                }
+            });
     }
     g
 }

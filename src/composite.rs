@@ -152,10 +152,7 @@ pub fn paint(stream: &StrokeStream, opts: &CompositeOptions) -> Result<Canvas> {
         for i in bin {
             prepared[i as usize].paint(&mut tile);
         }
-        frame
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .blit(&tile);
+        frame.lock().unwrap_or_else(|e| e.into_inner()).blit(&tile);
     });
     Ok(frame.into_inner().unwrap_or_else(|e| e.into_inner()))
 }

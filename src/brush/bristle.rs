@@ -445,9 +445,23 @@ impl PreparedBristle {
         let b2 = pp.beyond * pp.beyond;
         let (hh, hsp) = (f32x4::splat(h * h), f32x4::splat(h * smp.sp));
         let hv = f32x4::splat(h);
-        let (off, toff, cum) = (f32x4::splat(smp.off), f32x4::splat(smp.tilt_off), f32x4::splat(smp.cum));
-        let (tilt, flow, t, b2) = (f32x4::splat(smp.tilt), f32x4::splat(self.flow), f32x4::splat(pp.t), f32x4::splat(b2));
-        let (cv, zero, one, r2px) = (f32x4::splat(c), f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
+        let (off, toff, cum) = (
+            f32x4::splat(smp.off),
+            f32x4::splat(smp.tilt_off),
+            f32x4::splat(smp.cum),
+        );
+        let (tilt, flow, t, b2) = (
+            f32x4::splat(smp.tilt),
+            f32x4::splat(self.flow),
+            f32x4::splat(pp.t),
+            f32x4::splat(b2),
+        );
+        let (cv, zero, one, r2px) = (
+            f32x4::splat(c),
+            f32x4::ZERO,
+            f32x4::ONE,
+            f32x4::splat(PIXEL_R2),
+        );
         let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
         // Whole groups of hairs around the window; padding hairs never touch.
         for g in &self.lanes[lo as usize / LANES..=hi as usize / LANES] {
@@ -474,7 +488,12 @@ impl PreparedBristle {
             lw4 += prof * load;
             pw4 += prof;
         }
-        let (a, vsum, lw, pw) = (a4.reduce_add(), v4.reduce_add(), lw4.reduce_add(), pw4.reduce_add());
+        let (a, vsum, lw, pw) = (
+            a4.reduce_add(),
+            v4.reduce_add(),
+            lw4.reduce_add(),
+            pw4.reduce_add(),
+        );
         if a.is_nan() || a <= 0.0 {
             return None;
         }

@@ -10,6 +10,7 @@
 use std::io::{Seek, Write};
 use std::path::Path;
 
+use exr::block::writer::ChunksWriter;
 use exr::prelude::*;
 use rayon::prelude::*;
 
@@ -144,8 +145,65 @@ pub fn encode_exr<W: Write + Seek>(
     if full.0 > 0 && full.1 > 0 {
         image.attributes.display_window = IntegerBounds::new(Vec2(0, 0), full);
     }
-    image
-        .write()
-        .to_buffered(sink)
-        .map_err(|e| exr_err(path, e))
+    let headers = image.write().infer_meta_data();
+    let chunks = compress_blocks(&image.layer_data.channel_data.list, w, &headers)
+        .map_err(|e| exr_err(path, e))?;
+    exr::block::write(sink, headers, true, |_, writer| {
+        for (index, chunk) in chunks {
+            writer.write_chunk(index, chunk)?;
+        }
+        Ok(())
+    })
+    .map_err(|e| exr_err(path, e))
+}
+
+/// Every block of the (single, scan-line) layer, laid out and compressed in parallel,
+/// as `(index in increasing y, chunk)` in file order.
+///
+/// The `exr` crate's own writer gathers each block's bytes sample by sample through
+/// generic per-channel writers on one thread, which dominated the encode time; here each
+/// block copies its rows straight out of the channel arrays (OpenEXR block layout: for
+/// each line, for each channel in sorted order, the line's samples, native endian; the
+/// crate converts to little endian while compressing).
+fn compress_blocks(
+    channels: &[AnyChannel<FlatSamples>],
+    width: usize,
+    headers: &[exr::meta::header::Header],
+) -> exr::error::Result<Vec<(usize, exr::block::chunk::Chunk)>> {
+    let blocks: Vec<(usize, exr::block::BlockIndex)> =
+        exr::block::enumerate_ordered_header_block_indices(headers).collect();
+    let bytes_per_pixel: usize = headers[0].channels.bytes_per_pixel;
+    blocks
+        .into_par_iter()
+        .map(|(i, index)| {
+            let (x0, y0) = (index.pixel_position.0, index.pixel_position.1);
+            let (bw, bh) = (index.pixel_size.0, index.pixel_size.1);
+            let mut data = Vec::with_capacity(bytes_per_pixel * bw * bh);
+            for y in y0..y0 + bh {
+                let row = y * width + x0..y * width + x0 + bw;
+                for ch in channels {
+                    match &ch.sample_data {
+                        FlatSamples::F16(v) => {
+                            for s in &v[row.clone()] {
+                                data.extend_from_slice(&s.to_bits().to_ne_bytes());
+                            }
+                        }
+                        FlatSamples::F32(v) => {
+                            for s in &v[row.clone()] {
+                                data.extend_from_slice(&s.to_ne_bytes());
+                            }
+                        }
+                        FlatSamples::U32(v) => {
+                            for s in &v[row.clone()] {
+                                data.extend_from_slice(&s.to_ne_bytes());
+                            }
+                        }
+                    }
+                }
+            }
+            exr::block::UncompressedBlock { index, data }
+                .compress_to_chunk(headers)
+                .map(|c| (i, c))
+        })
+        .collect()
 }

@@ -87,15 +87,20 @@ pub enum ExrColor {
 }
 
 /// Lossless EXR compression.
+///
+/// Measured on a 1080p frame with every pass (`cargo bench --bench shade`, group
+/// `encode`): RLE writes about 30 MB in roughly a sixth of the time ZIP needs for about
+/// 23 MB (the `exr` crate's zlib runs at a fixed, fairly slow level), so RLE is the
+/// default; choose ZIP when disk space matters more than write time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ExrCompression {
     /// No compression.
     None,
-    /// Run-length encoding.
-    Rle,
-    /// zlib over 16 scan lines (default).
+    /// Run-length encoding (default: fastest to write).
     #[default]
+    Rle,
+    /// zlib over 16 scan lines: smallest files, slowest to write.
     Zip,
     /// Wavelet, good for noisy float data.
     Piz,
@@ -116,7 +121,7 @@ pub struct OutputOptions {
     pub exr_precision: ExrPrecision,
     /// What EXR `R,G,B` hold. Default: premultiplied.
     pub exr_color: ExrColor,
-    /// EXR compression. Default: ZIP.
+    /// EXR compression. Default: RLE (see [`ExrCompression`]).
     pub exr_compression: ExrCompression,
     /// EXR `Z` value written where the canvas is bare (no paint, depth = ∞ on the
     /// canvas), in camera depth units. Default: `f32::INFINITY`.
@@ -135,7 +140,7 @@ impl Default for OutputOptions {
             png_alpha: false,
             exr_precision: ExrPrecision::default(),
             exr_color: ExrColor::Premultiplied,
-            exr_compression: ExrCompression::Zip,
+            exr_compression: ExrCompression::Rle,
             bare_depth: f32::INFINITY,
             fail_after_bytes: None,
         }

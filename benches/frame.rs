@@ -1,0 +1,105 @@
+//! The full frame path: `composite::paint` (tiled, parallel) followed by impasto shading,
+//! the round-oil bristle preset, on 1 and 2 rayon threads.
+//!
+//! `cargo bench --bench frame` runs 1920×1080 with 20,000 strokes. The 3840×2160 /
+//! 80,000-stroke group is opt-in (`IMPASTO_BENCH_4K=1`), as one of its samples takes
+//! several seconds. Before criterion's own report, each configuration is run once and
+//! reported with wall time, process CPU time (user + system, which survives a busy
+//! machine better than wall time), strokes/s, and the peak resident memory of that run
+//! (the kernel's high-water mark, reset before the run).
+
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use impasto::composite::{paint, CompositeOptions};
+use impasto::shade::{self, ShadeConfig};
+use impasto::strokes::StrokeStream;
+
+#[path = "common/workload.rs"]
+mod workload;
+
+/// Process CPU time (user + system) in seconds, from `/proc/self/stat` (10 ms ticks).
+fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let f: Vec<&str> = s[s.rfind(')')? + 2..].split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// Peak resident set size in MB (`VmHWM`).
+fn peak_mb() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    Some(line.split_whitespace().nth(1)?.parse::<f64>().ok()? / 1024.0)
+}
+
+/// Resets the peak RSS to the current RSS (Linux ≥ 4.0).
+fn reset_peak() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+fn frame(stream: &StrokeStream, cfg: &ShadeConfig) -> usize {
+    let canvas = paint(stream, &CompositeOptions::default()).expect("paint");
+    let shaded = shade::shade(&canvas, cfg).expect("shade");
+    std::hint::black_box(shaded.rgb.len())
+}
+
+fn report(name: &str, stream: &StrokeStream, threads: usize) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    let cfg = ShadeConfig::default();
+    reset_peak();
+    let t = Instant::now();
+    let c0 = cpu_seconds();
+    pool.install(|| frame(stream, &cfg));
+    let wall = t.elapsed().as_secs_f64();
+    let cpu = c0
+        .zip(cpu_seconds())
+        .map(|(a, b)| b - a)
+        .unwrap_or(f64::NAN);
+    eprintln!(
+        "[frame] {name} {threads}t: {wall:.3} s wall, {cpu:.2} s CPU, {:.0} strokes/s (wall), peak RSS {:.0} MB",
+        stream.strokes.len() as f64 / wall,
+        peak_mb().unwrap_or(f64::NAN)
+    );
+}
+
+fn bench(c: &mut Criterion) {
+    let mut configs = vec![(
+        "1920x1080/20k",
+        workload::workload("round-oil", 20_000, 1920, 1080),
+    )];
+    if std::env::var("IMPASTO_BENCH_4K").is_ok_and(|v| v == "1") {
+        configs.push((
+            "3840x2160/80k",
+            workload::workload("round-oil", 80_000, 3840, 2160),
+        ));
+    }
+    for (name, stream) in &configs {
+        for threads in [1, 2] {
+            report(name, stream, threads);
+        }
+    }
+    let cfg = ShadeConfig::default();
+    let mut g = c.benchmark_group("frame");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(100))
+        .measurement_time(Duration::from_secs(5));
+    for (name, stream) in &configs {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("pool");
+            g.bench_function(format!("{name}/{threads}t"), |b| {
+                b.iter(|| pool.install(|| frame(stream, &cfg)))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
