@@ -26,6 +26,26 @@ fn cpu_seconds() -> Option<f64> {
     Some(ticks / 100.0)
 }
 
+/// On-CPU seconds of every thread of this process, by thread id (`schedstat`, ns).
+fn thread_cpu() -> std::collections::HashMap<String, f64> {
+    let mut out = std::collections::HashMap::new();
+    if let Ok(dir) = std::fs::read_dir("/proc/self/task") {
+        for e in dir.flatten() {
+            let tid = e.file_name().to_string_lossy().into_owned();
+            if let Ok(s) = std::fs::read_to_string(e.path().join("schedstat")) {
+                if let Some(ns) = s
+                    .split_whitespace()
+                    .next()
+                    .and_then(|v| v.parse::<f64>().ok())
+                {
+                    out.insert(tid, ns * 1e-9);
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Peak resident set size in MB (`VmHWM`).
 fn peak_mb() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -50,7 +70,10 @@ fn report(name: &str, stream: &StrokeStream, threads: usize) {
         .build()
         .expect("pool");
     let cfg = ShadeConfig::default();
+    // Start the pool's threads before the per-thread snapshot.
+    pool.broadcast(|_| ());
     reset_peak();
+    let before = thread_cpu();
     let t = Instant::now();
     let c0 = cpu_seconds();
     pool.install(|| frame(stream, &cfg));
@@ -59,9 +82,21 @@ fn report(name: &str, stream: &StrokeStream, threads: usize) {
         .zip(cpu_seconds())
         .map(|(a, b)| b - a)
         .unwrap_or(f64::NAN);
+    let per_thread: Vec<f64> = thread_cpu()
+        .into_iter()
+        .map(|(tid, c)| c - before.get(&tid).copied().unwrap_or(0.0))
+        .filter(|c| *c > 0.005)
+        .collect();
+    let busiest = per_thread.iter().copied().fold(0.0, f64::max);
+    let total: f64 = per_thread.iter().sum();
+    // On an idle machine the wall time is about the busiest thread's CPU time; on a
+    // shared machine that is the figure that survives, and total / busiest is the
+    // speed-up the division of the work allows.
     eprintln!(
-        "[frame] {name} {threads}t: {wall:.3} s wall, {cpu:.2} s CPU, {:.0} strokes/s (wall), peak RSS {:.0} MB",
-        stream.strokes.len() as f64 / wall,
+        "[frame] {name} {threads}t: {wall:.3} s wall, {cpu:.2} s CPU; busiest thread {busiest:.3} s CPU \
+         (all threads {total:.3} s, speed-up {:.2}x); {:.0} strokes per CPU-s; peak RSS {:.0} MB",
+        total / busiest,
+        stream.strokes.len() as f64 / total,
         peak_mb().unwrap_or(f64::NAN)
     );
 }

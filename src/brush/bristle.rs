@@ -40,7 +40,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{fast_floor, smoothstep, taper, PathFrame, RowNearest, RowPoint};
+use super::path::{smoothstep, taper, PathFrame, RowNearest, RowPoint};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -182,6 +182,8 @@ struct PreparedBristle {
     lanes: Vec<HairLanes>,
     /// `2 / n`: rest spacing in units of the half-width.
     spacing: f32,
+    /// `n / 2`.
+    inv_spacing: f32,
     /// Largest `|limp - mean limp|`.
     limp_var: f32,
     mean_limp: f32,
@@ -377,6 +379,7 @@ impl BrushModel for Bristle {
             n_hairs: hairs.len(),
             lanes: hair_lanes(&hairs, spacing),
             spacing,
+            inv_spacing: 1.0 / spacing,
             limp_var,
             mean_limp,
             r_max,
@@ -430,14 +433,20 @@ impl PreparedBristle {
             return None;
         }
         // Nominal hair coordinate and the index window that can reach it.
-        let ub = (pp.t - common) / scale;
+        let inv_scale = 1.0 / scale;
+        let ub = (pp.t - common) * inv_scale;
         let slack = (rho_max + 2.0 * h * smp.sp * self.spacing + smp.off.abs() * self.limp_var)
-            / (scale * self.spacing)
+            * inv_scale
+            * self.inv_spacing
             + 0.95;
-        let fi = (ub + 1.0) / self.spacing - 0.5;
-        let n = self.n_hairs as f32;
-        let lo = fast_floor(fi - slack).max(0.0);
-        let hi = (fast_floor(fi + slack) + 1.0).min(n - 1.0);
+        let fi = (ub + 1.0) * self.inv_spacing - 0.5;
+        let (lo_f, hi_f) = (fi - slack, fi + slack);
+        if !(hi_f >= 0.0) || lo_f > (self.n_hairs - 1) as f32 {
+            return None;
+        }
+        // Non-negative, so truncation is the floor.
+        let lo = lo_f.max(0.0) as usize;
+        let hi = (hi_f as usize + 1).min(self.n_hairs - 1);
         if lo > hi {
             return None;
         }
@@ -464,7 +473,7 @@ impl PreparedBristle {
         );
         let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
         // Whole groups of hairs around the window; padding hairs never touch.
-        for g in &self.lanes[lo as usize / LANES..=hi as usize / LANES] {
+        for g in &self.lanes[lo / LANES..=hi / LANES] {
             let ti = hv * g.u + hsp * g.u2 + off * g.limp + toff;
             let dt = t - ti;
             let rho_sq = g.r2 * hh;
@@ -502,7 +511,8 @@ impl PreparedBristle {
         let reach_depth =
             self.grain_fill * (0.2 + 0.8 * smp.p) * (0.25 + 0.75 * (1.5 * lmean).min(1.0));
         let valley = (1.0 - grain) * self.grain_response;
-        let gf = 1.0 - smoothstep(reach_depth - 0.04, reach_depth + 0.04, valley);
+        let e = ((valley - reach_depth + 0.04) * 12.5).clamp(0.0, 1.0);
+        let gf = 1.0 - e * e * (3.0 - 2.0 * e);
         if gf <= 0.0 {
             return None;
         }

@@ -390,3 +390,35 @@ pub fn taper(s: f32, len: f32, taper: f32) -> f32 {
     // Never fully zero so that short strokes still leave a mark.
     (0.25 + 0.75 * smoothstep(0.0, 1.0, a.min(b))).min(1.0)
 }
+
+/// [`taper`] for one stroke, with its divisions done once.
+#[derive(Clone, Copy, Debug)]
+pub struct Taper {
+    len: f32,
+    inv_span: f32,
+    on: bool,
+}
+
+impl Taper {
+    /// The taper of a stroke of length `len` with taper share `taper`.
+    pub fn new(len: f32, taper: f32) -> Taper {
+        let on = taper > 0.0 && len > 0.0;
+        Taper {
+            len,
+            inv_span: if on { 1.0 / (taper * len) } else { 0.0 },
+            on,
+        }
+    }
+
+    /// The taper at arc length `s` (see [`taper`]).
+    #[inline]
+    pub fn at(&self, s: f32) -> f32 {
+        if !self.on {
+            return 1.0;
+        }
+        let a = (s * self.inv_span).min(1.0);
+        let b = ((self.len - s) * self.inv_span).min(1.0);
+        let x = a.min(b).clamp(0.0, 1.0);
+        (0.25 + 0.75 * x * x * (3.0 - 2.0 * x)).min(1.0)
+    }
+}

@@ -8,7 +8,7 @@
 use glam::Vec2;
 
 use super::bristle::{safe_bounds, sanitized_points};
-use super::path::{taper, PathFrame, RowNearest};
+use super::path::{PathFrame, RowNearest, Taper};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -127,6 +127,7 @@ impl PreparedStroke for PreparedStamp {
         let inv_feather = 1.0 / self.feather;
         let half_feather = 0.5 * self.feather;
         let reach2 = self.reach * self.reach;
+        let taper = Taper::new(self.frame.length, self.taper);
         let mut spans = Vec::with_capacity(self.frame.segment_count());
         let mut row = RowNearest::default();
         for y in y0..y1 {
@@ -150,9 +151,8 @@ impl PreparedStroke for PreparedStamp {
                 }
                 let p = self.frame.row_point(&row, k);
                 let pressure = self.frame.pressure_on(p.seg, p.frac).clamp(0.0, 1.0);
-                let w = self.half_width
-                    * (1.0 - self.spread + self.spread * pressure)
-                    * taper(p.s, self.frame.length, self.taper);
+                let w =
+                    self.half_width * (1.0 - self.spread + self.spread * pressure) * taper.at(p.s);
                 let dist = row.d2[k].sqrt();
                 let e = ((dist - w + half_feather) * inv_feather).clamp(0.0, 1.0);
                 let cov = 1.0 - e * e * (3.0 - 2.0 * e);
