@@ -441,7 +441,7 @@ impl PreparedBristle {
             + 0.95;
         let fi = (ub + 1.0) * self.inv_spacing - 0.5;
         let (lo_f, hi_f) = (fi - slack, fi + slack);
-        if !(hi_f >= 0.0) || lo_f > (self.n_hairs - 1) as f32 {
+        if hi_f.is_nan() || hi_f < 0.0 || lo_f > (self.n_hairs - 1) as f32 {
             return None;
         }
         // Non-negative, so truncation is the floor.

@@ -257,11 +257,10 @@ impl PathFrame {
             let ax = seg.a.x - 0.5;
             let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
             let id = sp.seg as u32;
-            let mut xi = a;
             // Branch-free so that it vectorises.
-            for (d2o, so) in out.d2[ia..ib].iter_mut().zip(out.seg[ia..ib].iter_mut()) {
+            let cells = out.d2[ia..ib].iter_mut().zip(out.seg[ia..ib].iter_mut());
+            for (xi, (d2o, so)) in (a..).zip(cells) {
                 let rx = xi as f32 - ax;
-                xi += 1;
                 let along = rx * dx + al_c;
                 let perp = pp_c - dy * rx;
                 let e = along - along.max(0.0).min(len);
