@@ -15,20 +15,20 @@
 //! a function of absolute pixel coordinates. Nothing here may introduce state that flows
 //! from one pixel to the next.
 //!
-//! The grain is evaluated once per frame and cut into the tiles. Each tile is copied into
-//! the frame canvas as soon as it is painted (tiles are disjoint, so the order of the
-//! copies does not matter), so memory is the frame canvas, the grain, at most one tile
-//! per thread, the prepared strokes, and the bins, whose size is the number of
-//! (stroke, tile) overlaps.
+//! The grain is evaluated once per frame and cut into the tiles. The frame is split into
+//! bands one tile high, which own disjoint rows of the frame canvas: a band paints its
+//! tiles and copies them straight into its rows, so bands run in parallel without a lock
+//! or a serial assembly pass. Memory is the frame canvas, the grain, the tiles of the
+//! bands in flight (about one band per thread), the prepared strokes, and the bins,
+//! whose size is the number of (stroke, tile) overlaps.
 
-use std::sync::Mutex;
-
-use ndarray::s;
+use ndarray::{s, Array2, Array3};
 use rayon::prelude::*;
 
 use crate::brush::{model_by_name, PreparedStroke};
 use crate::canvas::{grain_field, Canvas};
 use crate::error::{Error, Result};
+use crate::pigment::BANDS;
 use crate::strokes::StrokeStream;
 
 /// Settings of the tiled compositor.
@@ -125,34 +125,81 @@ pub fn paint(stream: &StrokeStream, opts: &CompositeOptions) -> Result<Canvas> {
             }
         }
     }
-    // The grain is computed once for the frame and cut into tiles; each tile is copied
-    // into the frame as soon as it is painted, so at most one tile per thread is alive.
-    let grain = grain_field(&stream.canvas.grain, (0, 0, w as usize, h as usize));
-    let frame = Mutex::new(Canvas::with_grain(
-        &stream.canvas,
-        (0, 0),
-        grain.clone(),
-        stream.width,
-        stream.height,
-    ));
-    bins.into_par_iter().enumerate().for_each(|(t, bin)| {
-        let (k, j) = (t as i32 % tx, t as i32 / tx);
-        let (x0, y0) = (k * ts, j * ts);
-        let (x1, y1) = ((x0 + ts).min(w), (y0 + ts).min(h));
-        let tile_grain = grain
-            .slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize])
-            .to_owned();
-        let mut tile = Canvas::with_grain(
-            &stream.canvas,
-            (x0, y0),
-            tile_grain,
-            stream.width,
-            stream.height,
-        );
-        for i in bin {
-            prepared[i as usize].paint(&mut tile);
-        }
-        frame.lock().unwrap_or_else(|e| e.into_inner()).blit(&tile);
-    });
-    Ok(frame.into_inner().unwrap_or_else(|e| e.into_inner()))
+    // The grain is computed once for the frame and cut into tiles. The frame is split
+    // into bands one tile high; each band paints its tiles (in parallel) and copies them
+    // into its own rows of the frame, so bands run in parallel with no lock, and at most
+    // one band of tiles per thread is alive besides the frame.
+    let (wu, hu) = (w as usize, h as usize);
+    let grain = grain_field(&stream.canvas.grain, (0, 0, wu, hu));
+    // Every value is overwritten by a tile, so the frame starts as (lazily mapped) zeros.
+    let mut frame = Canvas {
+        x0: 0,
+        y0: 0,
+        full_width: stream.width,
+        full_height: stream.height,
+        pigment: Array3::zeros((hu, wu, BANDS)),
+        volume: Array2::zeros((hu, wu)),
+        wetness: Array2::zeros((hu, wu)),
+        height: Array2::zeros((hu, wu)),
+        grain: Array2::zeros((0, 0)),
+        coverage: Array2::zeros((hu, wu)),
+        depth: Array2::zeros((hu, wu)),
+    };
+    if wu > 0 && hu > 0 {
+        let f = frame.fields();
+        let band = ts as usize * wu;
+        let bands = f
+            .pigment
+            .chunks_mut(band * BANDS)
+            .zip(f.volume.chunks_mut(band))
+            .zip(f.wetness.chunks_mut(band))
+            .zip(f.height.chunks_mut(band))
+            .zip(f.coverage.chunks_mut(band))
+            .zip(f.depth.chunks_mut(band))
+            .enumerate()
+            .collect::<Vec<_>>();
+        bands
+            .into_par_iter()
+            .for_each(|(j, (((((pig, vol), wet), hgt), cov), dep))| {
+                let y0 = j as i32 * ts;
+                let y1 = (y0 + ts).min(h);
+                let tiles: Vec<Canvas> = (0..tx)
+                    .into_par_iter()
+                    .map(|k| {
+                        let x0 = k * ts;
+                        let x1 = (x0 + ts).min(w);
+                        let tile_grain = grain
+                            .slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize])
+                            .to_owned();
+                        let mut tile = Canvas::with_grain(
+                            &stream.canvas,
+                            (x0, y0),
+                            tile_grain,
+                            stream.width,
+                            stream.height,
+                        );
+                        for &i in &bins[(j as i32 * tx + k) as usize] {
+                            prepared[i as usize].paint(&mut tile);
+                        }
+                        tile
+                    })
+                    .collect();
+                for mut tile in tiles {
+                    let (tw, x0) = (tile.width(), tile.x0 as usize);
+                    let t = tile.fields();
+                    for r in 0..(y1 - y0) as usize {
+                        let (d, o) = (r * wu + x0, r * tw);
+                        pig[d * BANDS..(d + tw) * BANDS]
+                            .copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
+                        vol[d..d + tw].copy_from_slice(&t.volume[o..o + tw]);
+                        wet[d..d + tw].copy_from_slice(&t.wetness[o..o + tw]);
+                        hgt[d..d + tw].copy_from_slice(&t.height[o..o + tw]);
+                        cov[d..d + tw].copy_from_slice(&t.coverage[o..o + tw]);
+                        dep[d..d + tw].copy_from_slice(&t.depth[o..o + tw]);
+                    }
+                }
+            });
+    }
+    frame.grain = grain;
+    Ok(frame)
 }
