@@ -6,7 +6,10 @@
 //! several seconds. Before criterion's own report, each configuration is run once and
 //! reported with wall time, process CPU time (user + system, which survives a busy
 //! machine better than wall time), strokes/s, and the peak resident memory of that run
-//! (the kernel's high-water mark, reset before the run).
+//! (the kernel's high-water mark, reset before the run). It also reports the busiest
+//! thread's CPU time, which is what the wall time would be on an otherwise idle machine,
+//! and the speed-up the division of the work allows (all threads' CPU / busiest).
+//! `cargo bench --bench frame -- nomatch` prints only these one-run figures.
 
 use std::time::{Duration, Instant};
 

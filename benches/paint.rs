@@ -1,11 +1,12 @@
 //! Paint throughput: 20,000 strokes on a 1920×1080 canvas (mean width 12 px, mean length
 //! 40 px, 8 path points), on one thread through `composite::paint_reference` (and the
-//! tiled `composite::paint` on a one-thread pool), with the
-//! `bristle` round-oil preset and the `stamp` preset as a baseline in the same run.
+//! tiled `composite::paint` on a one-thread pool), with the `bristle` round-oil preset
+//! and the `stamp` preset as a baseline in the same run.
 //!
 //! Times are reported as wall and as process CPU time (user + system), since wall time
-//! is noisy on a shared machine. Besides criterion's own report, prints strokes/s, covered pixels/s (pixels each stroke
-//! changed, summed over strokes) and the bristle/stamp time ratio.
+//! is noisy on a shared machine. Besides criterion's own report, prints strokes/s,
+//! covered pixels/s (pixels each stroke changed, summed over strokes) and the
+//! bristle/stamp time ratio. `cargo bench --bench paint -- nomatch` prints only those.
 
 use std::time::{Duration, Instant};
 
