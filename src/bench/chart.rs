@@ -29,6 +29,18 @@ fn load_font() -> bool {
     })
 }
 
+/// The x-axis group a result belongs to, e.g. `20k 1080p 12px 2t`.
+fn key(r: &BenchResult) -> String {
+    let w = &r.workload;
+    format!(
+        "{}k {}p {}px {}t",
+        w.strokes / 1000,
+        w.height,
+        w.stroke_width,
+        w.threads
+    )
+}
+
 /// Writes a PNG bar chart of strokes/s (log scale) per workload and model. Labels need
 /// the DejaVu Sans font (Debian `fonts-dejavu-core`); without it the chart has bars only.
 pub fn write_chart(results: &[BenchResult], path: &Path) -> Result<()> {
@@ -41,14 +53,7 @@ pub fn write_chart(results: &[BenchResult], path: &Path) -> Result<()> {
     models.dedup();
     let mut keys: Vec<String> = Vec::new();
     for r in results {
-        let w = &r.workload;
-        let k = format!(
-            "{}k {}p {}px {}t",
-            w.strokes / 1000,
-            w.height,
-            w.stroke_width,
-            w.threads
-        );
+        let k = key(r);
         if !keys.contains(&k) {
             keys.push(k);
         }
@@ -103,14 +108,7 @@ pub fn write_chart(results: &[BenchResult], path: &Path) -> Result<()> {
             .iter()
             .filter(|r| &r.model == model)
             .filter_map(|r| {
-                let w = &r.workload;
-                let k = format!(
-                    "{}k {}p {}px {}t",
-                    w.strokes / 1000,
-                    w.height,
-                    w.stroke_width,
-                    w.threads
-                );
+                let k = key(r);
                 let x = keys.iter().position(|q| *q == k)? as f64;
                 let x0 = x + 0.1 + 0.8 * mi as f64 / m;
                 Some(Rectangle::new(
