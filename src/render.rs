@@ -399,35 +399,35 @@ impl Renderer {
                 }
             }
         }
-        // Grow into uncovered pixels, 4-neighbours in a fixed order, 16 rings.
-        for _ in 0..16 {
-            let prev = known.clone();
-            let prev_m = m.clone();
-            let mut grew = false;
-            for y in 0..h {
-                for x in 0..w {
-                    if prev[[y, x]] {
-                        continue;
-                    }
-                    let nbrs = [
-                        (x.wrapping_sub(1), y),
-                        (x + 1, y),
-                        (x, y.wrapping_sub(1)),
-                        (x, y + 1),
-                    ];
-                    if let Some(&(nx, ny)) = nbrs
-                        .iter()
-                        .find(|&&(nx, ny)| nx < w && ny < h && prev[[ny, nx]])
-                    {
-                        m[[y, x, 0]] = prev_m[[ny, nx, 0]];
-                        m[[y, x, 1]] = prev_m[[ny, nx, 1]];
-                        known[[y, x]] = true;
-                        grew = true;
-                    }
-                }
+        // Grow into uncovered pixels: a breadth-first search from every surface pixel (in
+        // row-major order, neighbours left, right, up, down), at most 16 pixels out. Each
+        // grown pixel copies the pixel it was reached from; the order is fixed, so the
+        // result is too.
+        const RINGS: u8 = 16;
+        let mut ring = ndarray::Array2::<u8>::zeros((h, w));
+        let mut queue: std::collections::VecDeque<(usize, usize)> = known
+            .indexed_iter()
+            .filter(|(_, k)| **k)
+            .map(|((y, x), _)| (y, x))
+            .collect();
+        while let Some((y, x)) = queue.pop_front() {
+            if ring[[y, x]] >= RINGS {
+                continue;
             }
-            if !grew {
-                break;
+            let nbrs = [
+                (x.wrapping_sub(1), y),
+                (x + 1, y),
+                (x, y.wrapping_sub(1)),
+                (x, y + 1),
+            ];
+            for (nx, ny) in nbrs {
+                if nx < w && ny < h && !known[[ny, nx]] {
+                    known[[ny, nx]] = true;
+                    ring[[ny, nx]] = ring[[y, x]] + 1;
+                    m[[ny, nx, 0]] = m[[y, x, 0]];
+                    m[[ny, nx, 1]] = m[[y, x, 1]];
+                    queue.push_back((ny, nx));
+                }
             }
         }
         Ok(m)
