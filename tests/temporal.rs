@@ -99,3 +99,50 @@ fn nearly_coplanar_strokes_keep_their_order_under_a_tiny_camera_move() {
         "layered order swapped {layered} pairs, exact {exact}"
     );
 }
+
+#[test]
+fn moving_closer_keeps_coverage_without_new_strokes() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "sq.obj", &square_obj(0.0, 0.0, 0.0, 1.0, 8));
+    // The camera dollies from 6 to 3 units away over frames 1–2.
+    let toml = header(240, 180, (1, 2)).replace(
+        "position = [0, 0, 5]",
+        "position = [0, 0, 6]\nkeys = [{ frame = 1, position = [0, 0, 6] }, { frame = 2, position = [0, 0, 3] }]\ninterpolation = \"linear\"",
+    ) + "[render]\nstroke_anchor = 0.5\n"
+        + &object("sq", "sq.obj", 400.0, "");
+    let p = write(dir.path(), "scene.toml", &toml);
+    let r = Renderer::new(Scene::load(&p).unwrap()).unwrap();
+    let coverage = |frame| {
+        let (canvas, stream, _) = r.render(frame, &RenderOptions::default()).unwrap();
+        let zbuf = r.depth_buffer(frame).unwrap();
+        let (mut inside, mut painted) = (0u32, 0u32);
+        for y in 0..180 {
+            for x in 0..240 {
+                if zbuf.covered(x, y) {
+                    inside += 1;
+                    painted += (canvas.coverage[[y as usize, x as usize]] > 0.5) as u32;
+                }
+            }
+        }
+        let ids: std::collections::BTreeSet<u64> = stream.strokes.iter().map(|s| s.id).collect();
+        (
+            painted as f64 / inside as f64,
+            ids,
+            stream.strokes.iter().map(|s| s.width).sum::<f32>() / stream.strokes.len() as f32,
+        )
+    };
+    let (far, far_ids, far_w) = coverage(1);
+    let (near, near_ids, near_w) = coverage(2);
+    assert!(
+        far > 0.97 && near > 0.97,
+        "coverage far {far:.3}, near {near:.3}"
+    );
+    // The same particles paint both frames: nothing pops in as the camera approaches…
+    assert_eq!(far_ids, near_ids);
+    // …because the strokes grow with perspective instead (twice as close, twice as wide).
+    assert!(
+        (near_w / far_w - 2.0).abs() < 0.05,
+        "width ratio {}",
+        near_w / far_w
+    );
+}
