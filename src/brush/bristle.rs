@@ -176,6 +176,12 @@ struct PreparedBristle {
     reach: f32,
     /// Reach of each path segment, for row clipping.
     seg_reach: Vec<f32>,
+    /// Per segment, a squared distance at or beyond which [`PreparedBristle::evaluate`]
+    /// is sure to return `None` for a pixel whose nearest segment it is (a true upper
+    /// bound, with margin, of `local² + rho_max²` over the segment's samples), so
+    /// such pixels skip the stroke-space lookup. Purely a shortcut: it never changes
+    /// which pixels are painted or how.
+    seg_cut2: Vec<f32>,
     inv_ds: f32,
     samples: Vec<Sample>,
     /// Number of hairs.
@@ -359,6 +365,34 @@ impl BrushModel for Bristle {
                     + 1.0
             })
             .collect();
+        let seg_cut2: Vec<f32> = (0..frame.segment_count())
+            .map(|i| {
+                let (s0, s1) = frame.segment_range(i);
+                let j0 = ((s0 / ds) as usize).saturating_sub(1);
+                let j1 = ((s1 / ds) as usize + 2).min(samples.len());
+                let win = &samples[j0.min(j1.saturating_sub(1))..j1];
+                let mx = |f: &dyn Fn(&Sample) -> f32| win.iter().map(f).fold(0.0f32, f32::max);
+                let (h, sp) = (mx(&|m| m.h), mx(&|m| m.sp));
+                let (off, toff) = (mx(&|m| m.off.abs()), mx(&|m| m.tilt_off.abs()));
+                let rho = r_max * h + 0.5;
+                let local = h * (1.0 + sp * (1.0 + spacing)).max(0.0)
+                    + off * (mean_limp + limp_var)
+                    + toff
+                    + rho;
+                let cut = (local * local + rho * rho) * 1.01 + 0.01;
+                let finite = win.iter().all(|m| {
+                    m.h.is_finite()
+                        && m.sp.is_finite()
+                        && m.off.is_finite()
+                        && m.tilt_off.is_finite()
+                });
+                if finite && cut.is_finite() {
+                    cut
+                } else {
+                    f32::INFINITY
+                }
+            })
+            .collect();
         let mut lo = Vec2::splat(f32::INFINITY);
         let mut hi = Vec2::splat(f32::NEG_INFINITY);
         for p in &clean.points {
@@ -375,6 +409,7 @@ impl BrushModel for Bristle {
             bounds,
             reach,
             seg_reach,
+            seg_cut2,
             inv_ds: 1.0 / ds,
             samples,
             n_hairs: hairs.len(),
@@ -577,7 +612,12 @@ impl PreparedStroke for PreparedBristle {
             self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
             let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
             for k in 0..row.seg.len() {
-                if row.seg[k] == RowNearest::NONE || row.d2[k] > reach2 {
+                let sg = row.seg[k];
+                if sg == RowNearest::NONE {
+                    continue;
+                }
+                let d2 = row.d2[k];
+                if d2 > reach2 || d2 >= self.seg_cut2[sg as usize] {
                     continue;
                 }
                 let p = self.frame.row_point(&row, k);
