@@ -94,10 +94,7 @@ pub fn grain_field(cfg: &GrainConfig, (x0, y0, w, h): (i32, i32, usize, usize)) 
         flat.par_chunks_mut(w.max(1))
             .enumerate()
             .for_each(|(r, row)| {
-                let y = y0 + r as i32;
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v = grain_at(cfg, x0 + c as i32, y);
-                }
+                grain::grain_row(cfg, x0, y0 + r as i32, row);
             });
     }
     g
@@ -150,10 +147,18 @@ impl CanvasFields<'_> {
         let cell: &mut [f32; BANDS] = (&mut self.pigment[i * BANDS..i * BANDS + BANDS])
             .try_into()
             .expect("BANDS values per pixel");
-        for (px, &load) in cell.iter_mut().zip(l.ks) {
-            let under = *px;
-            let carried = load + (under - load) * pk;
-            *px = under + (carried - under) * share;
+        if pk == 0.0 {
+            // No pickup (the stamp, or a dry pixel): `carried` is exactly `load`.
+            for (px, &load) in cell.iter_mut().zip(l.ks) {
+                let under = *px;
+                *px = under + (load - under) * share;
+            }
+        } else {
+            for (px, &load) in cell.iter_mut().zip(l.ks) {
+                let under = *px;
+                let carried = load + (under - load) * pk;
+                *px = under + (carried - under) * share;
+            }
         }
         let cov = self.coverage[i];
         self.coverage[i] = cov + (1.0 - cov) * a;

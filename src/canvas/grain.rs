@@ -136,6 +136,54 @@ pub fn grain_at(cfg: &GrainConfig, x: i32, y: i32) -> f32 {
     1.0 - strength * (1.0 - pattern)
 }
 
+/// [`grain_at`] of pixels `x0..x0 + out.len()` of row `y`, into `out`, with the weave's
+/// per-row and per-column terms computed once (the same expressions, so the same bits).
+pub fn grain_row(cfg: &GrainConfig, x0: i32, y: i32, out: &mut [f32]) {
+    if cfg.kind != GrainKind::Weave {
+        for (c, v) in out.iter_mut().enumerate() {
+            *v = grain_at(cfg, x0 + c as i32, y);
+        }
+        return;
+    }
+    let strength = if cfg.strength.is_finite() {
+        cfg.strength.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let scale = if cfg.scale.is_finite() {
+        cfg.scale.clamp(1.0, 256.0)
+    } else {
+        4.0
+    };
+    let seed = cfg.seed;
+    let yv = (y as f32 + 0.5) / scale;
+    let j = ffloor(yv);
+    let fv = yv - j;
+    let j = j as i32;
+    let prof = |f: f32| 4.0 * f * (1.0 - f);
+    let weft = prof(fv) * (0.85 + 0.15 * hash01(0x7373, j, seed));
+    let hy = (yv * 13.0) as i32;
+    let mut cell = (i32::MIN, 0.0f32);
+    for (c, v) in out.iter_mut().enumerate() {
+        let x = (x0 + c as i32) as f32 + 0.5;
+        let xu = x / scale;
+        let i = ffloor(xu);
+        let fu = xu - i;
+        let i = i as i32;
+        if cell.0 != i {
+            cell = (i, 0.85 + 0.15 * hash01(i, 0x5151, seed));
+        }
+        let warp = prof(fu) * cell.1;
+        let w = if (i + j) & 1 == 0 {
+            warp.max(0.45 * weft)
+        } else {
+            weft.max(0.45 * warp)
+        };
+        let pattern = (0.9 * w + 0.1 * hash01((xu * 7.0) as i32, hy, seed)).clamp(0.0, 1.0);
+        *v = 1.0 - strength * (1.0 - pattern);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -158,6 +206,28 @@ mod tests {
                 "{kind:?} {lo} {hi}"
             );
             assert!(hi - lo > 0.3, "{kind:?} has too little relief: {lo}..{hi}");
+        }
+    }
+
+    #[test]
+    fn rows_match_pointwise() {
+        for kind in [GrainKind::Weave, GrainKind::Paper, GrainKind::Smooth] {
+            for scale in [1.0, 3.7, 4.0, 11.0] {
+                let cfg = GrainConfig {
+                    kind,
+                    scale,
+                    seed: 9,
+                    ..Default::default()
+                };
+                for y in [-37, -1, 0, 5, 1079] {
+                    let mut row = vec![0.0; 300];
+                    grain_row(&cfg, -150, y, &mut row);
+                    for (c, &v) in row.iter().enumerate() {
+                        let want = grain_at(&cfg, -150 + c as i32, y);
+                        assert_eq!(v.to_bits(), want.to_bits(), "{kind:?} {scale} ({c}, {y})");
+                    }
+                }
+            }
         }
     }
 
