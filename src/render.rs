@@ -139,11 +139,6 @@ impl Renderer {
         })
     }
 
-    /// Total particles over all objects.
-    pub fn particle_count(&self) -> usize {
-        self.objects.iter().map(|o| o.particles.len()).sum()
-    }
-
     /// The particles of object `i` (scene order).
     pub fn particles(&self, i: usize) -> &[Particle] {
         &self.objects[i].particles
