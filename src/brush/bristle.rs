@@ -41,7 +41,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{smoothstep, taper, PathFrame, RowNearest, RowPoint};
+use super::path::{smoothstep, span_columns, taper, PathFrame, RowNearest, RowPoint};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -602,13 +602,9 @@ impl PreparedStroke for PreparedBristle {
             if spans.is_empty() {
                 continue;
             }
-            let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
-            let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
-            let rx0 = ((lo - 0.5).floor().max(x0 as f32) as i32).max(x0);
-            let rx1 = ((hi + 0.5).ceil().min(x1 as f32) as i32).min(x1);
-            if rx0 >= rx1 {
+            let Some((rx0, rx1)) = span_columns(&spans, x0, x1) else {
                 continue;
-            }
+            };
             self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
             let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
             for k in 0..row.seg.len() {

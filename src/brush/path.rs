@@ -421,3 +421,13 @@ impl Taper {
         (0.25 + 0.75 * x * x * (3.0 - 2.0 * x)).min(1.0)
     }
 }
+
+/// The pixel columns `[x0, x1)` of a row that the union of `spans` can reach, clipped to
+/// the paint bounds `[bx0, bx1)`; `None` when nothing is left.
+pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)> {
+    let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
+    let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
+    let x0 = ((lo - 0.5).floor().max(bx0 as f32) as i32).max(bx0);
+    let x1 = ((hi + 0.5).ceil().min(bx1 as f32) as i32).min(bx1);
+    (x0 < x1).then_some((x0, x1))
+}

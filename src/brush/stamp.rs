@@ -8,7 +8,7 @@
 use glam::Vec2;
 
 use super::bristle::{safe_bounds, sanitized_points};
-use super::path::{PathFrame, RowNearest, Taper};
+use super::path::{span_columns, PathFrame, RowNearest, Taper};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -136,13 +136,9 @@ impl PreparedStroke for PreparedStamp {
             if spans.is_empty() {
                 continue;
             }
-            let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
-            let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
-            let rx0 = ((lo - 0.5).floor().max(x0 as f32) as i32).max(x0);
-            let rx1 = ((hi + 0.5).ceil().min(x1 as f32) as i32).min(x1);
-            if rx0 >= rx1 {
+            let Some((rx0, rx1)) = span_columns(&spans, x0, x1) else {
                 continue;
-            }
+            };
             self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
             let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
             for k in 0..row.seg.len() {

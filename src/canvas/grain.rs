@@ -110,8 +110,9 @@ fn weave(x: f32, y: f32, seed: u64) -> f32 {
     (0.9 * v + 0.1 * hash01((x * 7.0) as i32, (y * 13.0) as i32, seed)).clamp(0.0, 1.0)
 }
 
-/// The grain height at the centre of absolute pixel `(x, y)`, in `[1 - strength, 1]`.
-pub fn grain_at(cfg: &GrainConfig, x: i32, y: i32) -> f32 {
+/// The config's strength and scale, clamped to their ranges (non-finite values fall back
+/// to no grain and the default 4 px scale).
+fn strength_and_scale(cfg: &GrainConfig) -> (f32, f32) {
     let strength = if cfg.strength.is_finite() {
         cfg.strength.clamp(0.0, 1.0)
     } else {
@@ -122,6 +123,12 @@ pub fn grain_at(cfg: &GrainConfig, x: i32, y: i32) -> f32 {
     } else {
         4.0
     };
+    (strength, scale)
+}
+
+/// The grain height at the centre of absolute pixel `(x, y)`, in `[1 - strength, 1]`.
+pub fn grain_at(cfg: &GrainConfig, x: i32, y: i32) -> f32 {
+    let (strength, scale) = strength_and_scale(cfg);
     let (u, v) = ((x as f32 + 0.5) / scale, (y as f32 + 0.5) / scale);
     let pattern = match cfg.kind {
         GrainKind::Smooth => 1.0,
@@ -145,16 +152,7 @@ pub fn grain_row(cfg: &GrainConfig, x0: i32, y: i32, out: &mut [f32]) {
         }
         return;
     }
-    let strength = if cfg.strength.is_finite() {
-        cfg.strength.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let scale = if cfg.scale.is_finite() {
-        cfg.scale.clamp(1.0, 256.0)
-    } else {
-        4.0
-    };
+    let (strength, scale) = strength_and_scale(cfg);
     let seed = cfg.seed;
     let yv = (y as f32 + 0.5) / scale;
     let j = ffloor(yv);
