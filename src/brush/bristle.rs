@@ -174,8 +174,9 @@ struct PreparedBristle {
     frame: PathFrame,
     bounds: (i32, i32, i32, i32),
     reach: f32,
-    /// Reach of each path segment, for row clipping.
-    seg_reach: Vec<f32>,
+    /// Distance from the path beyond which no pixel is painted (pixels): the row
+    /// clipping radius, `min(√2 · reach, √max(seg_cut2))`.
+    span_reach: f32,
     /// Per segment, a squared distance at or beyond which [`PreparedBristle::evaluate`]
     /// is sure to return `None` for a pixel whose nearest segment it is (a true upper
     /// bound, with margin, of `local² + rho_max²` over the segment's samples), so
@@ -352,19 +353,6 @@ impl BrushModel for Bristle {
                 + 0.5
         };
         let reach = samples.iter().map(lateral).fold(0.0, f32::max) * 1.05 + 1.0;
-        let seg_reach: Vec<f32> = (0..frame.segment_count())
-            .map(|i| {
-                let (s0, s1) = frame.segment_range(i);
-                let j0 = ((s0 / ds) as usize).saturating_sub(1);
-                let j1 = ((s1 / ds) as usize + 2).min(samples.len());
-                samples[j0.min(j1.saturating_sub(1))..j1]
-                    .iter()
-                    .map(lateral)
-                    .fold(0.0, f32::max)
-                    * 1.05
-                    + 1.0
-            })
-            .collect();
         let seg_cut2: Vec<f32> = (0..frame.segment_count())
             .map(|i| {
                 let (s0, s1) = frame.segment_range(i);
@@ -404,11 +392,17 @@ impl BrushModel for Bristle {
             hi = Vec2::ZERO;
         }
         let bounds = safe_bounds(lo, hi, reach);
+        // A pixel is painted only by its nearest segment, and only when its squared
+        // distance is below both `2 · reach²` and that segment's cut, so rows are
+        // clipped to the largest of those radii (one radius for every segment, so the
+        // nearest segment of every pixel within it is among the row's spans).
+        let cut_max = seg_cut2.iter().copied().fold(0.0f32, f32::max);
+        let span_reach = (2.0f32.sqrt() * reach).min(cut_max.sqrt());
         Box::new(PreparedBristle {
             frame,
             bounds,
             reach,
-            seg_reach,
+            span_reach,
             seg_cut2,
             inv_ds: 1.0 / ds,
             samples,
@@ -597,8 +591,7 @@ impl PreparedStroke for PreparedBristle {
         let reach2 = 2.0 * self.reach * self.reach;
         for y in y0..y1 {
             let yc = y as f32 + 0.5;
-            self.frame
-                .row_spans_by(yc, |i| self.seg_reach[i], &mut spans);
+            self.frame.row_spans(yc, self.span_reach, &mut spans);
             if spans.is_empty() {
                 continue;
             }

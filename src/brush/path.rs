@@ -7,7 +7,7 @@
 //! is evaluated independently of its neighbours and of any tile boundary.
 //!
 //! The hot path is [`PathFrame::nearest_row`]: for one pixel row it clips each segment's
-//! capsule to an x range ([`PathFrame::row_spans_by`]) and finds, for every pixel of the
+//! capsule to an x range ([`PathFrame::row_spans`]) and finds, for every pixel of the
 //! row at once, the nearest segment among those whose range holds the pixel. Every
 //! pixel's answer is computed from its own centre `x + 0.5` (never accumulated along the
 //! row), so it does not depend on where the row or a tile starts.
@@ -164,39 +164,62 @@ impl PathFrame {
         })
     }
 
-    /// For the pixel row whose centres lie at `y = yc`, the x ranges `[lo, hi]` outside
-    /// which no point of each segment's `reach`-capsule lies, as `(lo, hi, segment)` in
-    /// segment order. A pixel whose centre x is in no range is farther than `reach` from
-    /// the whole path. The ranges are conservative (they may be a little wide).
+    /// For the pixel row whose centres lie at `y = yc`, the x range `[lo, hi]` where the
+    /// row crosses each segment's `reach`-capsule (the points within `reach` of the
+    /// segment), as `(lo, hi, segment)` in segment order, leaving out segments whose
+    /// capsule the row misses. A pixel whose centre x is in no range is farther than
+    /// `reach` from the whole path. A capsule is convex, so its chord is one interval:
+    /// the hull of the chords of its two end disks and of its body (the points whose foot
+    /// lies on the segment and whose lateral distance is at most `reach`). The ranges are
+    /// exact up to a small margin for rounding, so they may be a hair wide, never short.
     pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
-        self.row_spans_by(yc, |_| reach, out)
-    }
-
-    /// [`PathFrame::row_spans`] with a reach per segment: `reach(i)` for segment `i`.
-    pub fn row_spans_by(&self, yc: f32, reach: impl Fn(usize) -> f32, out: &mut Vec<RowSpan>) {
         out.clear();
+        if !(reach >= 0.0) {
+            return;
+        }
+        let r2 = reach * reach;
         for (i, seg) in self.segs.iter().enumerate() {
-            let reach = reach(i);
-            let (ylo, yhi) = (yc - reach, yc + reach);
-            let (mut u0, mut u1) = (0.0f32, seg.len);
-            if seg.dir.y.abs() < 1e-6 {
-                if seg.a.y < ylo || seg.a.y > yhi {
-                    continue;
-                }
-            } else {
-                let ua = (ylo - seg.a.y) / seg.dir.y;
-                let ub = (yhi - seg.a.y) / seg.dir.y;
-                u0 = u0.max(ua.min(ub));
-                u1 = u1.min(ua.max(ub));
-                if u0 > u1 {
-                    continue;
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            let b = seg.a + seg.dir * seg.len;
+            for end in [seg.a, b] {
+                let dy = yc - end.y;
+                let q = r2 - dy * dy;
+                if q >= 0.0 {
+                    let w = q.sqrt();
+                    lo = lo.min(end.x - w);
+                    hi = hi.max(end.x + w);
                 }
             }
-            let xa = seg.a.x + seg.dir.x * u0;
-            let xb = seg.a.x + seg.dir.x * u1;
+            // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
+            let (dx, dy) = (seg.dir.x, seg.dir.y);
+            let ry = yc - seg.a.y;
+            let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
+            let mut empty = false;
+            let mut clip = |k: f32, c: f32, lo_v: f32, hi_v: f32| {
+                // lo_v <= k·X + c <= hi_v
+                if k.abs() < 1e-12 {
+                    if c < lo_v || c > hi_v {
+                        empty = true;
+                    }
+                } else {
+                    let (p, q) = ((lo_v - c) / k, (hi_v - c) / k);
+                    x0 = x0.max(p.min(q));
+                    x1 = x1.min(p.max(q));
+                }
+            };
+            clip(dx, ry * dy, 0.0, seg.len);
+            clip(-dy, dx * ry, -reach, reach);
+            if !empty && x0 <= x1 && x0.is_finite() && x1.is_finite() {
+                lo = lo.min(seg.a.x + x0);
+                hi = hi.max(seg.a.x + x1);
+            }
+            if lo > hi || lo.is_nan() || hi.is_nan() {
+                continue;
+            }
+            let pad = 1e-3 + 1e-6 * (lo.abs().max(hi.abs()) + reach);
             out.push(RowSpan {
-                lo: xa.min(xb) - reach,
-                hi: xa.max(xb) + reach,
+                lo: lo - pad,
+                hi: hi + pad,
                 seg: i,
             });
         }
@@ -232,7 +255,7 @@ impl PathFrame {
 
 impl PathFrame {
     /// For pixels `x0..x1` of the row whose centres lie at `y = yc`, the nearest segment
-    /// among those of `spans` (from [`PathFrame::row_spans_by`] for the same row) whose
+    /// among those of `spans` (from [`PathFrame::row_spans`] for the same row) whose
     /// range holds the pixel centre, into `out`. Ties go to the lowest segment index, as
     /// in [`PathFrame::locate_among`]; pixels no span holds get [`RowNearest::NONE`].
     pub fn nearest_row(&self, yc: f32, spans: &[RowSpan], x0: i32, x1: i32, out: &mut RowNearest) {
@@ -430,4 +453,70 @@ pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)>
     let x0 = ((lo - 0.5).floor().max(bx0 as f32) as i32).max(bx0);
     let x1 = ((hi + 0.5).ceil().min(bx1 as f32) as i32).min(bx1);
     (x0 < x1).then_some((x0, x1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::strokes::StrokePoint;
+    use proptest::prelude::*;
+
+    fn frame(pts: &[(f32, f32)]) -> PathFrame {
+        let points = pts
+            .iter()
+            .map(|&(x, y)| StrokePoint {
+                pos: Vec2::new(x, y),
+                pressure: 1.0,
+                tilt: 0.0,
+            })
+            .collect();
+        PathFrame::new(&Stroke {
+            id: Default::default(),
+            points,
+            width: 1.0,
+            color: [0.5; 3],
+            opacity: 1.0,
+            depth: 1.0,
+            brush: 0,
+            seed: 0,
+        })
+    }
+
+    proptest! {
+        /// Every point of a row within `reach` of a segment lies in that segment's span,
+        /// and every span end is within `reach` (plus the rounding margin) of it: the
+        /// spans are the capsules' chords, neither short nor loose.
+        #[test]
+        fn row_spans_are_the_capsule_chords(
+            ax in -40.0f32..40.0, ay in -40.0f32..40.0,
+            bx in -40.0f32..40.0, by in -40.0f32..40.0,
+            yc in -60.0f32..60.0, reach in 0.0f32..20.0,
+        ) {
+            let f = frame(&[(ax, ay), (bx, by)]);
+            let mut spans = Vec::new();
+            f.row_spans(yc, reach, &mut spans);
+            let (a, b) = (Vec2::new(ax, ay), Vec2::new(bx, by));
+            let dist = |x: f32| {
+                let q = Vec2::new(x, yc);
+                let d = b - a;
+                let l2 = d.length_squared();
+                let u = if l2 > 0.0 { ((q - a).dot(d) / l2).clamp(0.0, 1.0) } else { 0.0 };
+                (a + d * u).distance(q)
+            };
+            let inside: Vec<f32> = (0..=800)
+                .map(|i| -100.0 + i as f32 * 0.25)
+                .filter(|&x| dist(x) < reach - 1e-3)
+                .collect();
+            if inside.is_empty() {
+                return Ok(());
+            }
+            prop_assert_eq!(spans.len(), 1, "row crosses the capsule: {:?}", inside.first());
+            let sp = spans[0];
+            for &x in &inside {
+                prop_assert!(sp.lo <= x && x <= sp.hi, "{x} outside {sp:?}");
+            }
+            prop_assert!(dist(sp.lo) <= reach + 0.02, "lo {} at {}", sp.lo, dist(sp.lo));
+            prop_assert!(dist(sp.hi) <= reach + 0.02, "hi {} at {}", sp.hi, dist(sp.hi));
+        }
+    }
 }
