@@ -268,8 +268,12 @@ impl PathFrame {
         out.yc = yc;
         for sp in spans {
             // Pixels whose centre `x + 0.5` lies in `[lo, hi]`.
-            let a = ((sp.lo - 0.5).ceil().max(x0 as f32) as i32).max(x0);
-            let b = (((sp.hi - 0.5).floor() + 1.0).min(x1 as f32) as i32).min(x1);
+            // Clamped near the row first, which changes no result and keeps the
+            // libm-free rounding in range.
+            let (fx0, fx1) = (x0 as f32 - 1.0, x1 as f32 + 1.0);
+            let a = (fast_ceil((sp.lo - 0.5).max(fx0).min(fx1)).max(x0 as f32) as i32).max(x0);
+            let b =
+                ((fast_floor((sp.hi - 0.5).max(fx0).min(fx1)) + 1.0).min(x1 as f32) as i32).min(x1);
             if a >= b {
                 continue;
             }
@@ -392,6 +396,12 @@ pub fn fast_floor(x: f32) -> f32 {
     }
 }
 
+/// `x.ceil()` for finite `x` well inside the i32 range, without a libm call.
+#[inline]
+pub fn fast_ceil(x: f32) -> f32 {
+    -fast_floor(-x)
+}
+
 /// Hermite smoothstep of `x` between `e0` and `e1`.
 #[inline]
 pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
@@ -450,8 +460,9 @@ impl Taper {
 pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)> {
     let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
     let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
-    let x0 = ((lo - 0.5).floor().max(bx0 as f32) as i32).max(bx0);
-    let x1 = ((hi + 0.5).ceil().min(bx1 as f32) as i32).min(bx1);
+    let (f0, f1) = (bx0 as f32 - 1.0, bx1 as f32 + 1.0);
+    let x0 = (fast_floor((lo - 0.5).max(f0).min(f1)).max(bx0 as f32) as i32).max(bx0);
+    let x1 = (fast_ceil((hi + 0.5).max(f0).min(f1)).min(bx1 as f32) as i32).min(bx1);
     (x0 < x1).then_some((x0, x1))
 }
 
@@ -480,6 +491,19 @@ mod tests {
             brush: 0,
             seed: 0,
         })
+    }
+
+    #[test]
+    fn fast_rounding_matches_libm() {
+        for i in -40_000..40_000 {
+            let x = i as f32 * 0.0137;
+            assert_eq!(fast_floor(x), x.floor(), "{x}");
+            assert_eq!(fast_ceil(x), x.ceil(), "{x}");
+        }
+        for x in [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1.0e6, -1.0e6, 123456.5] {
+            assert_eq!(fast_floor(x), x.floor(), "{x}");
+            assert_eq!(fast_ceil(x), x.ceil(), "{x}");
+        }
     }
 
     proptest! {
