@@ -25,6 +25,9 @@
 //! bristles do not alias, weighted by contact and by its remaining load. The grain then
 //! gates the result: the brush reaches `grain_fill` deep into the tooth at full
 //! pressure and load, less when light or dry, so dry passes catch only the peaks.
+//! Candidate pixels are gathered into blocks of 64 (across rows) and evaluated phase by
+//! phase over the block, so the per-pixel scalar work vectorises across pixels; each
+//! pixel's arithmetic is its own, so the blocking changes no value.
 //!
 //! **Pickup and smear (local by design).** The compositor paints tiles in parallel, so
 //! a pixel's result may depend only on the prepared stroke and that pixel's prior
@@ -41,7 +44,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{smoothstep, span_columns, taper, PathFrame, RowNearest, RowPoint};
+use super::path::{smoothstep, span_columns, taper, PathFrame, RowNearest};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -430,133 +433,257 @@ impl BrushModel for Bristle {
 }
 
 impl PreparedBristle {
-    #[inline]
-    fn sample_at(&self, s: f32) -> Sample {
-        let f = (s * self.inv_ds).max(0.0);
+    /// Phase 2 of [`Block`] processing: the tables at each pixel's `s`, the quick
+    /// rejections and the bristle index window, for every pixel of the block. Written
+    /// branch-free over fixed-size arrays so that it vectorises; a rejected pixel gets
+    /// `ok = false` and its other values are never used.
+    fn prologue(&self, b: &mut Block) {
         let last = self.samples.len() - 1;
-        if last == 0 {
-            return self.samples[0];
+        for n in 0..b.n {
+            let smp = if last == 0 {
+                self.samples[0]
+            } else {
+                let f = (b.s[n] * self.inv_ds).max(0.0);
+                // `s` is clamped to the path, so `f` is a small non-negative number.
+                let j = (f as i32 as usize).min(last - 1);
+                let fr = (f - j as f32).clamp(0.0, 1.0);
+                self.samples[j].lerp(&self.samples[j + 1], fr)
+            };
+            b.p[n] = smp.p;
+            b.h[n] = smp.h;
+            b.sp[n] = smp.sp;
+            b.off[n] = smp.off;
+            b.toff[n] = smp.tilt_off;
+            b.tilt[n] = smp.tilt;
+            b.cum[n] = smp.cum;
+            b.pile[n] = smp.pile;
         }
-        // `s` is clamped to the path, so `f` is a small non-negative number.
-        let j = (f as i32 as usize).min(last - 1);
-        let fr = (f - j as f32).clamp(0.0, 1.0);
-        self.samples[j].lerp(&self.samples[j + 1], fr)
+        let n_max = (self.n_hairs - 1) as f32;
+        for n in 0..b.lanes() {
+            let (t, beyond) = (b.t[n], b.beyond[n]);
+            let (h, sp, off, toff) = (b.h[n], b.sp[n], b.off[n], b.toff[n]);
+            let near = !(t.abs() > self.reach || beyond > self.reach);
+            let scale = h * (1.0 + sp);
+            let common = off * self.mean_limp + toff;
+            // No bristle reaches beyond this lateral distance here.
+            let rho_max = self.r_max * h + 0.5;
+            let local = h * (1.0 + sp * (1.0 + self.spacing))
+                + off.abs() * (self.mean_limp + self.limp_var)
+                + toff.abs()
+                + rho_max;
+            let inside = !(t.abs() >= local || beyond >= rho_max);
+            // Nominal hair coordinate and the index window that can reach it.
+            let inv_scale = 1.0 / scale;
+            let ub = (t - common) * inv_scale;
+            let slack = (rho_max + 2.0 * h * sp * self.spacing + off.abs() * self.limp_var)
+                * inv_scale
+                * self.inv_spacing
+                + 0.95;
+            let fi = (ub + 1.0) * self.inv_spacing - 0.5;
+            let (lo_f, hi_f) = (fi - slack, fi + slack);
+            let window = !(hi_f.is_nan() || hi_f < 0.0 || lo_f > n_max);
+            b.ok[n] = near & inside & window;
+            b.lo[n] = lo_f;
+            b.hi[n] = hi_f;
+            b.scale[n] = scale;
+            b.common[n] = common;
+        }
     }
 
-    /// What the brush does at one pixel centre; `None` where it leaves no paint.
-    #[inline]
-    fn evaluate(&self, pp: RowPoint, grain: f32) -> Option<(f32, f32)> {
-        if pp.t.abs() > self.reach || pp.beyond > self.reach {
-            return None;
-        }
-        let smp = self.sample_at(pp.s);
-        let h = smp.h;
-        let scale = h * (1.0 + smp.sp);
-        let common = smp.off * self.mean_limp + smp.tilt_off;
-        // No bristle reaches beyond this lateral distance here.
-        let rho_max = self.r_max * h + 0.5;
-        let local = h * (1.0 + smp.sp * (1.0 + self.spacing))
-            + smp.off.abs() * (self.mean_limp + self.limp_var)
-            + smp.tilt_off.abs()
-            + rho_max;
-        if pp.t.abs() >= local || pp.beyond >= rho_max {
-            return None;
-        }
-        // Nominal hair coordinate and the index window that can reach it.
-        let inv_scale = 1.0 / scale;
-        let ub = (pp.t - common) * inv_scale;
-        let slack = (rho_max + 2.0 * h * smp.sp * self.spacing + smp.off.abs() * self.limp_var)
-            * inv_scale
-            * self.inv_spacing
-            + 0.95;
-        let fi = (ub + 1.0) * self.inv_spacing - 0.5;
-        let (lo_f, hi_f) = (fi - slack, fi + slack);
-        if hi_f.is_nan() || hi_f < 0.0 || lo_f > (self.n_hairs - 1) as f32 {
-            return None;
-        }
-        // Non-negative, so truncation is the floor.
-        let lo = lo_f.max(0.0) as usize;
-        let hi = (hi_f as usize + 1).min(self.n_hairs - 1);
-        if lo > hi {
-            return None;
-        }
-        let c = 0.15 + 0.85 * smp.p;
-        let b2 = pp.beyond * pp.beyond;
-        let (hh, hsp) = (f32x4::splat(h * h), f32x4::splat(h * smp.sp));
-        let hv = f32x4::splat(h);
-        let (off, toff, cum) = (
-            f32x4::splat(smp.off),
-            f32x4::splat(smp.tilt_off),
-            f32x4::splat(smp.cum),
-        );
-        let (tilt, flow, t, b2) = (
-            f32x4::splat(smp.tilt),
-            f32x4::splat(self.flow),
-            f32x4::splat(pp.t),
-            f32x4::splat(b2),
-        );
-        let (cv, zero, one, r2px) = (
-            f32x4::splat(c),
-            f32x4::ZERO,
-            f32x4::ONE,
-            f32x4::splat(PIXEL_R2),
-        );
-        let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
-        // Whole groups of hairs around the window; padding hairs never touch.
-        for g in &self.lanes[lo / LANES..=hi / LANES] {
-            let ti = hv * g.u + hsp * g.u2 + off * g.limp + toff;
-            let dt = t - ti;
-            let rho_sq = g.r2 * hh;
-            let rho2 = rho_sq + r2px;
-            let d2 = dt * dt + b2;
-            let load = g.load - g.dep * cum;
-            let touch = d2.cmp_lt(rho2) & load.cmp_gt(zero);
-            if touch.none() {
+    /// Phase 3: the bristles in each accepted pixel's window, four at a time as
+    /// `f32x4` lanes, branch-free; their contact, volume, load-weighted profile and
+    /// profile sums.
+    fn hairs(&self, b: &mut Block) {
+        let (zero, one, r2px) = (f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
+        let flow = f32x4::splat(self.flow);
+        for n in 0..b.n {
+            if !b.ok[n] {
                 continue;
             }
-            let inv = one / rho2;
-            // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
-            // share of the widened area.
-            let qd = one - d2 * inv;
-            let prof = touch.blend(qd * qd * (rho_sq * inv).sqrt(), zero);
-            let load = touch.blend(load, zero);
-            let side = (one + tilt * g.side).max(zero);
-            let k = prof * cv * g.weight * side;
-            a4 += k * (flow * load).min(one);
-            v4 += k * load;
-            lw4 += prof * load;
-            pw4 += prof;
+            // Non-negative, so truncation is the floor.
+            let lo = b.lo[n].max(0.0) as usize;
+            let hi = (b.hi[n] as usize + 1).min(self.n_hairs - 1);
+            if lo > hi {
+                b.ok[n] = false;
+                continue;
+            }
+            let (h, sp) = (b.h[n], b.sp[n]);
+            let c = 0.15 + 0.85 * b.p[n];
+            let b2 = b.beyond[n] * b.beyond[n];
+            let (hh, hsp) = (f32x4::splat(h * h), f32x4::splat(h * sp));
+            let hv = f32x4::splat(h);
+            let (off, toff, cum) = (
+                f32x4::splat(b.off[n]),
+                f32x4::splat(b.toff[n]),
+                f32x4::splat(b.cum[n]),
+            );
+            let (tilt, t, b2, cv) = (
+                f32x4::splat(b.tilt[n]),
+                f32x4::splat(b.t[n]),
+                f32x4::splat(b2),
+                f32x4::splat(c),
+            );
+            let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
+            // Whole groups of hairs around the window; padding hairs never touch.
+            for g in &self.lanes[lo / LANES..=hi / LANES] {
+                let ti = hv * g.u + hsp * g.u2 + off * g.limp + toff;
+                let dt = t - ti;
+                let rho_sq = g.r2 * hh;
+                let rho2 = rho_sq + r2px;
+                let d2 = dt * dt + b2;
+                let load = g.load - g.dep * cum;
+                let touch = d2.cmp_lt(rho2) & load.cmp_gt(zero);
+                if touch.none() {
+                    continue;
+                }
+                let inv = one / rho2;
+                // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
+                // share of the widened area.
+                let qd = one - d2 * inv;
+                let prof = touch.blend(qd * qd * (rho_sq * inv).sqrt(), zero);
+                let load = touch.blend(load, zero);
+                let side = (one + tilt * g.side).max(zero);
+                let k = prof * cv * g.weight * side;
+                a4 += k * (flow * load).min(one);
+                v4 += k * load;
+                lw4 += prof * load;
+                pw4 += prof;
+            }
+            b.a[n] = a4.reduce_add();
+            b.vsum[n] = v4.reduce_add();
+            b.lw[n] = lw4.reduce_add();
+            b.pw[n] = pw4.reduce_add();
         }
-        let (a, vsum, lw, pw) = (
-            a4.reduce_add(),
-            v4.reduce_add(),
-            lw4.reduce_add(),
-            pw4.reduce_add(),
-        );
-        if a.is_nan() || a <= 0.0 {
-            return None;
+    }
+
+    /// Phase 4: grain gating, wet edge and the film volume, branch-free over the block;
+    /// pixels the brush leaves bare get `ok = false`.
+    fn epilogue(&self, b: &mut Block) {
+        for n in 0..b.lanes() {
+            let (a, vsum, lw, pw) = (b.a[n], b.vsum[n], b.lw[n], b.pw[n]);
+            let p = b.p[n];
+            let c = 0.15 + 0.85 * p;
+            let lmean = lw / pw;
+            // How deep into the tooth the brush reaches, and how deep this pixel lies.
+            let reach_depth =
+                self.grain_fill * (0.2 + 0.8 * p) * (0.25 + 0.75 * (1.5 * lmean).min(1.0));
+            let valley = (1.0 - b.grain[n]) * self.grain_response;
+            let e = ((valley - reach_depth + 0.04) * 12.5).clamp(0.0, 1.0);
+            let gf = 1.0 - e * e * (3.0 - 2.0 * e);
+            b.ok[n] &= !(a.is_nan() || a <= 0.0) & (gf > 0.0);
+            b.alpha[n] = a.min(1.0) * gf * self.opacity;
+            let flat = pw.min(1.0) * c * lmean;
+            let film = flat + (vsum - flat) * self.ridges;
+            b.volume[n] = self.thickness
+                * gf
+                * self.opacity
+                * (film + b.pile[n] * lmean.min(1.0) * pw.min(1.0));
         }
-        let lmean = lw / pw;
-        // How deep into the tooth the brush reaches, and how deep this pixel lies.
-        let reach_depth =
-            self.grain_fill * (0.2 + 0.8 * smp.p) * (0.25 + 0.75 * (1.5 * lmean).min(1.0));
-        let valley = (1.0 - grain) * self.grain_response;
-        let e = ((valley - reach_depth + 0.04) * 12.5).clamp(0.0, 1.0);
-        let gf = 1.0 - e * e * (3.0 - 2.0 * e);
-        if gf <= 0.0 {
-            return None;
-        }
-        let mut alpha = a.min(1.0) * gf * self.opacity;
         if self.wet_edge > 0.0 {
-            let e = ((pp.t - common).abs().max(pp.beyond)) / scale;
-            let edge = smoothstep(0.55, 0.9, e) * (1.0 - smoothstep(0.9, 1.15, e));
-            alpha = (alpha * (1.0 + self.wet_edge * edge)).min(1.0);
+            for n in 0..b.lanes() {
+                let e = ((b.t[n] - b.common[n]).abs().max(b.beyond[n])) / b.scale[n];
+                let edge = smoothstep(0.55, 0.9, e) * (1.0 - smoothstep(0.9, 1.15, e));
+                b.alpha[n] = (b.alpha[n] * (1.0 + self.wet_edge * edge)).min(1.0);
+            }
         }
-        let flat = pw.min(1.0) * c * lmean;
-        let film = flat + (vsum - flat) * self.ridges;
-        let volume =
-            self.thickness * gf * self.opacity * (film + smp.pile * lmean.min(1.0) * pw.min(1.0));
-        Some((alpha, volume))
+    }
+
+    /// Evaluates the block's pixels and lays their paint; empties the block.
+    fn flush(&self, b: &mut Block, px: &mut crate::canvas::CanvasFields, lay: &Lay) {
+        if b.n == 0 {
+            return;
+        }
+        self.prologue(b);
+        self.hairs(b);
+        self.epilogue(b);
+        for n in 0..b.n {
+            if b.ok[n] {
+                px.lay(
+                    b.idx[n],
+                    &Lay {
+                        coverage: b.alpha[n],
+                        volume: b.volume[n],
+                        ..*lay
+                    },
+                );
+            }
+        }
+        b.n = 0;
+    }
+}
+
+/// Pixels evaluated together (see [`Block`]).
+const BLOCK: usize = 64;
+
+/// Up to [`BLOCK`] candidate pixels of one row, structure-of-arrays, evaluated in
+/// phases ([`PreparedBristle::prologue`], [`PreparedBristle::hairs`],
+/// [`PreparedBristle::epilogue`]) so that the per-pixel scalar work vectorises across
+/// pixels while the bristle sums vectorise across hairs. Every pixel's arithmetic is its
+/// own; which pixels share a block changes nothing.
+struct Block {
+    n: usize,
+    idx: [usize; BLOCK],
+    s: [f32; BLOCK],
+    t: [f32; BLOCK],
+    beyond: [f32; BLOCK],
+    grain: [f32; BLOCK],
+    p: [f32; BLOCK],
+    h: [f32; BLOCK],
+    sp: [f32; BLOCK],
+    off: [f32; BLOCK],
+    toff: [f32; BLOCK],
+    tilt: [f32; BLOCK],
+    cum: [f32; BLOCK],
+    pile: [f32; BLOCK],
+    ok: [bool; BLOCK],
+    lo: [f32; BLOCK],
+    hi: [f32; BLOCK],
+    scale: [f32; BLOCK],
+    common: [f32; BLOCK],
+    a: [f32; BLOCK],
+    vsum: [f32; BLOCK],
+    lw: [f32; BLOCK],
+    pw: [f32; BLOCK],
+    alpha: [f32; BLOCK],
+    volume: [f32; BLOCK],
+}
+
+impl Block {
+    /// The pixels the vectorised phases run over: `n` rounded up to a multiple of 8
+    /// (the lanes past `n` hold stale values that are computed and never used).
+    fn lanes(&self) -> usize {
+        (self.n + 7) & !7
+    }
+
+    fn new() -> Block {
+        let z = [0.0; BLOCK];
+        Block {
+            n: 0,
+            idx: [0; BLOCK],
+            s: z,
+            t: z,
+            beyond: z,
+            grain: z,
+            p: z,
+            h: z,
+            sp: z,
+            off: z,
+            toff: z,
+            tilt: z,
+            cum: z,
+            pile: z,
+            ok: [false; BLOCK],
+            lo: z,
+            hi: z,
+            scale: z,
+            common: z,
+            a: z,
+            vsum: z,
+            lw: z,
+            pw: z,
+            alpha: z,
+            volume: z,
+        }
     }
 }
 
@@ -589,6 +716,7 @@ impl PreparedStroke for PreparedBristle {
         let mut spans = Vec::with_capacity(self.frame.segment_count());
         let mut row = RowNearest::default();
         let reach2 = 2.0 * self.reach * self.reach;
+        let mut block = Block::new();
         for y in y0..y1 {
             let yc = y as f32 + 0.5;
             self.frame.row_spans(yc, self.span_reach, &mut spans);
@@ -611,17 +739,18 @@ impl PreparedStroke for PreparedBristle {
                 }
                 let p = self.frame.row_point(&row, k);
                 let i = base + k;
-                if let Some((alpha, volume)) = self.evaluate(p, px.grain[i]) {
-                    px.lay(
-                        i,
-                        &Lay {
-                            coverage: alpha,
-                            volume,
-                            ..lay
-                        },
-                    );
+                let n = block.n;
+                block.idx[n] = i;
+                block.s[n] = p.s;
+                block.t[n] = p.t;
+                block.beyond[n] = p.beyond;
+                block.grain[n] = px.grain[i];
+                block.n += 1;
+                if block.n == BLOCK {
+                    self.flush(&mut block, &mut px, &lay);
                 }
             }
         }
+        self.flush(&mut block, &mut px, &lay);
     }
 }
