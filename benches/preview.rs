@@ -4,15 +4,16 @@
 //! as often as in the demo itself.
 //!
 //! Measures, separately and together: building the frame's stroke stream (meshes,
-//! visibility, stroke building, sorting), painting it with the `stamp` model through the
-//! preview's reusable tiles, the production `composite::paint` on the same stream (fresh
-//! canvases every frame) for comparison, and reading the picture out as window pixels.
-//! Prints the stroke count first.
+//! visibility, stroke building, sorting), painting it with the `stamp` model on the fast
+//! raster and, for comparison, on the old path (the production canvas in reusable
+//! tiles), and reading the picture out as window pixels. Prints the stroke count first
+//! and, last, the median frame total (stream + paint) against the 40 ms target and the
+//! old path's, with their ratio.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impasto::preview::{Preview, PreviewOptions, TilePainter};
+use impasto::preview::{Preview, PreviewOptions, StampRaster, TilePainter};
 use impasto::scene::Scene;
 
 /// Demo densities times this paints about 20,000 strokes at frame 3.
@@ -76,6 +77,11 @@ fn workload(c: &mut Criterion, fine: bool) {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut preview =
         Preview::new(scene(dir.path(), fine), PreviewOptions::default()).expect("preview");
+    let exact = PreviewOptions {
+        exact_stamp: true,
+        ..Default::default()
+    };
+    let mut old = Preview::new(scene(dir.path(), fine), exact).expect("preview");
     let (stream, stats) = preview.stream(FRAME, None, None).expect("stream");
     let area: f64 = stream
         .strokes
@@ -102,19 +108,26 @@ fn workload(c: &mut Criterion, fine: bool) {
     g.bench_function("stream", |b| {
         b.iter(|| preview.stream(FRAME, None, None).expect("stream"))
     });
+    let mut raster = StampRaster::new(64);
+    g.bench_function("paint_fast_raster", |b| {
+        b.iter(|| raster.paint(&stream).expect("paint"))
+    });
     let mut painter = TilePainter::new(64);
-    g.bench_function("paint_stamp_reused_tiles", |b| {
+    g.bench_function("paint_stamp_reused_tiles_old", |b| {
         b.iter(|| painter.paint(&stream).expect("paint"))
     });
-    g.bench_function("paint_stamp_composite", |b| {
-        b.iter(|| impasto::composite::paint(&stream, &Default::default()).expect("paint"))
-    });
     let mut buf = Vec::new();
-    g.bench_function("to_window_pixels", |b| {
+    g.bench_function("to_window_pixels_fast", |b| {
+        b.iter(|| raster.write_rgb32(&mut buf))
+    });
+    g.bench_function("to_window_pixels_old", |b| {
         b.iter(|| painter.write_rgb32(&mut buf))
     });
     g.bench_function("frame_stream_and_paint", |b| {
         b.iter(|| preview.render(FRAME, None).expect("frame"))
+    });
+    g.bench_function("frame_stream_and_paint_old", |b| {
+        b.iter(|| old.render(FRAME, None).expect("frame"))
     });
     let half = PreviewOptions {
         scale: 0.5,
@@ -125,6 +138,33 @@ fn workload(c: &mut Criterion, fine: bool) {
         b.iter(|| small.render(FRAME, None).expect("frame"))
     });
     g.finish();
+
+    // The frame total against the issue's target and the old path, in the same run.
+    let median = |p: &mut Preview| {
+        let mut t: Vec<(f64, f64, f64)> = (0..9)
+            .map(|_| {
+                let s = p.render(FRAME, None).expect("frame");
+                (s.t_stream + s.t_paint, s.t_stream, s.t_paint)
+            })
+            .collect();
+        t.sort_by(|a, b| a.0.total_cmp(&b.0));
+        t[t.len() / 2]
+    };
+    let (new, new_s, new_p) = median(&mut preview);
+    let (was, was_s, was_p) = median(&mut old);
+    eprintln!(
+        "{name}: frame (stream + paint) median {:.1} ms (stream {:.1}, paint {:.1}) against \
+         the 40 ms target: {}; old path (exact stamp canvas) {:.1} ms (stream {:.1}, paint \
+         {:.1}), {:.1}× faster",
+        new * 1e3,
+        new_s * 1e3,
+        new_p * 1e3,
+        if new <= 0.040 { "met" } else { "NOT met" },
+        was * 1e3,
+        was_s * 1e3,
+        was_p * 1e3,
+        was / new
+    );
 }
 
 criterion_group!(benches, bench);

@@ -272,6 +272,64 @@ impl PathFrame {
         }
     }
 
+    /// [`PathFrame::nearest_row`] for brushes that need only the distance, the arc length
+    /// and the pressure (the stamp): per pixel, the squared distance to the nearest
+    /// segment and, at that segment's foot point, [`RowPoint::s`] and the pressure
+    /// [`PathFrame::pressure_on`] gives for [`RowPoint::frac`] (the same expressions, so
+    /// the same values). Doing it in the segment pass saves a per-pixel segment lookup.
+    /// Pixels no span holds get an infinite distance.
+    pub fn nearest_row_foot(
+        &self,
+        yc: f32,
+        spans: &[RowSpan],
+        x0: i32,
+        x1: i32,
+        out: &mut RowFoot,
+    ) {
+        let n = (x1 - x0).max(0) as usize;
+        out.x0 = x0;
+        out.d2.clear();
+        out.d2.resize(n, f32::INFINITY);
+        out.s.clear();
+        out.s.resize(n, 0.0);
+        out.pressure.clear();
+        out.pressure.resize(n, 0.0);
+        for sp in spans {
+            let a = ((sp.lo - 0.5).ceil().max(x0 as f32) as i32).max(x0);
+            let b = (((sp.hi - 0.5).floor() + 1.0).min(x1 as f32) as i32).min(x1);
+            if a >= b {
+                continue;
+            }
+            let seg = &self.segs[sp.seg];
+            let (dx, dy, len) = (seg.dir.x, seg.dir.y, seg.len);
+            let ry = yc - seg.a.y;
+            let (al_c, pp_c) = (ry * dy, dx * ry);
+            let ax = seg.a.x - 0.5;
+            let (s0, p0, dp, inv_len) = (seg.s0, seg.p0, seg.p1 - seg.p0, seg.inv_len);
+            let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
+            let d2s = &mut out.d2[ia..ib];
+            let ss = &mut out.s[ia..ib];
+            let ps = &mut out.pressure[ia..ib];
+            // Branch-free so that it vectorises.
+            for (j, xi) in (a..b).enumerate() {
+                let rx = xi as f32 - ax;
+                let along = rx * dx + al_c;
+                let perp = pp_c - dy * rx;
+                let u = along.max(0.0).min(len);
+                let e = along - u;
+                let d2 = e * e + perp * perp;
+                let better = d2 < d2s[j];
+                d2s[j] = if better { d2 } else { d2s[j] };
+                ss[j] = if better { s0 + u } else { ss[j] };
+                ps[j] = if better {
+                    p0 + dp * (u * inv_len)
+                } else {
+                    ps[j]
+                };
+            }
+        }
+    }
+
     /// The stroke-space position of row pixel `k` of `row` (which must have a segment).
     #[inline]
     pub fn row_point(&self, row: &RowNearest, k: usize) -> RowPoint {
@@ -329,6 +387,19 @@ pub struct RowNearest {
 impl RowNearest {
     /// Marks a pixel that no segment's range holds.
     pub const NONE: u32 = u32::MAX;
+}
+
+/// Per-pixel results of one row from [`PathFrame::nearest_row_foot`].
+#[derive(Clone, Debug, Default)]
+pub struct RowFoot {
+    /// Absolute x of the first pixel.
+    pub x0: i32,
+    /// Squared distance to the nearest segment (infinite where no span holds the pixel).
+    pub d2: Vec<f32>,
+    /// Arc length of the foot point on the nearest segment.
+    pub s: Vec<f32>,
+    /// Interpolated pressure at the foot point.
+    pub pressure: Vec<f32>,
 }
 
 /// What [`PathFrame::row_point`] returns: the fields of [`PathPoint`] a brush needs.

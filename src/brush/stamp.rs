@@ -8,7 +8,7 @@
 use glam::Vec2;
 
 use super::bristle::{safe_bounds, sanitized_points};
-use super::path::{span_columns, PathFrame, RowNearest, Taper};
+use super::path::{span_columns, PathFrame, RowFoot, RowSpan, Taper};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -17,31 +17,44 @@ use crate::strokes::Stroke;
 /// The stamp model.
 pub struct Stamp;
 
-struct PreparedStamp {
-    frame: PathFrame,
-    bounds: (i32, i32, i32, i32),
-    reach: f32,
-    half_width: f32,
-    feather: f32,
-    taper: f32,
-    spread: f32,
-    opacity: f32,
-    thickness: f32,
-    wetness: f32,
-    ks: [f32; BANDS],
-    depth: f32,
+/// The stamp's footprint of one stroke: where it lands and with what coverage, and the
+/// film it lays. The production stamp and the preview's fast raster both paint with it,
+/// so they cover exactly the same pixels by exactly the same amounts.
+#[derive(Clone, Debug)]
+pub struct StampShape {
+    /// The stroke path in stroke space.
+    pub frame: PathFrame,
+    /// Conservative absolute pixel bounds `(x0, y0, x1, y1)`, high end exclusive.
+    pub bounds: (i32, i32, i32, i32),
+    /// Distance from the path beyond which coverage is exactly 0, pixels.
+    pub reach: f32,
+    /// Half the brush width at full pressure, pixels (at least 0.5).
+    pub half_width: f32,
+    /// Width of the edge ramp, pixels.
+    pub feather: f32,
+    /// The pressure taper at the ends.
+    pub taper: Taper,
+    /// How much pressure narrows the stroke, `[0, 1]`.
+    pub spread: f32,
+    /// Peak coverage, `[0, 1]`.
+    pub opacity: f32,
+    /// Paint volume per unit coverage, height units.
+    pub thickness: f32,
+    /// Wetness of the laid film, `[0, 1]`.
+    pub wetness: f32,
 }
 
-impl BrushModel for Stamp {
-    fn name(&self) -> &'static str {
-        "stamp"
-    }
+/// Scratch buffers for [`StampShape::row_coverage`], reused from row to row.
+#[derive(Clone, Debug, Default)]
+pub struct StampRow {
+    spans: Vec<RowSpan>,
+    foot: RowFoot,
+    cov: Vec<f32>,
+}
 
-    fn description(&self) -> &'static str {
-        "anti-aliased tapered ribbon; fast, for previews"
-    }
-
-    fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke> {
+impl StampShape {
+    /// The footprint of `stroke` under `params`.
+    pub fn new(stroke: &Stroke, params: &BrushParams) -> StampShape {
         let clean = Stroke {
             points: sanitized_points(stroke),
             ..stroke.clone()
@@ -80,17 +93,83 @@ impl BrushModel for Stamp {
         } else {
             0.0
         };
-        Box::new(PreparedStamp {
-            frame: PathFrame::new(&clean),
+        let frame = PathFrame::new(&clean);
+        StampShape {
+            taper: Taper::new(frame.length, params.taper),
+            frame,
             bounds: safe_bounds(lo, hi, reach),
             reach,
             half_width,
             feather,
-            taper: params.taper,
             spread: params.pressure_spread,
             opacity: (params.opacity * op).clamp(0.0, 1.0),
             thickness: params.thickness,
             wetness: params.wetness,
+        }
+    }
+
+    /// The coverage (opacity included) of the pixels of row `y` within columns
+    /// `x0..x1`: the first column of the part the stroke can reach and one value per
+    /// pixel from there, 0 where it does not cover. `None` if it reaches none of them.
+    /// Each value depends only on the pixel's own position.
+    pub fn row_coverage<'a>(
+        &self,
+        y: i32,
+        x0: i32,
+        x1: i32,
+        row: &'a mut StampRow,
+    ) -> Option<(i32, &'a [f32])> {
+        let yc = y as f32 + 0.5;
+        self.frame.row_spans(yc, self.reach, &mut row.spans);
+        if row.spans.is_empty() {
+            return None;
+        }
+        let (rx0, rx1) = span_columns(&row.spans, x0, x1)?;
+        self.frame
+            .nearest_row_foot(yc, &row.spans, rx0, rx1, &mut row.foot);
+        let inv_feather = 1.0 / self.feather;
+        let half_feather = 0.5 * self.feather;
+        let reach2 = self.reach * self.reach;
+        let f = &row.foot;
+        row.cov.clear();
+        row.cov.resize(f.d2.len(), 0.0);
+        let (hw, spread, opacity, taper) = (self.half_width, self.spread, self.opacity, self.taper);
+        let cells = f.d2.iter().zip(&f.s).zip(&f.pressure);
+        // Branch-free so that it vectorises.
+        for (out, ((&d2, &s), &p)) in row.cov.iter_mut().zip(cells) {
+            let pressure = p.clamp(0.0, 1.0);
+            let w = hw * (1.0 - spread + spread * pressure) * taper.at(s);
+            let dist = d2.sqrt();
+            let e = ((dist - w + half_feather) * inv_feather).clamp(0.0, 1.0);
+            let cov = 1.0 - e * e * (3.0 - 2.0 * e);
+            *out = if (d2 <= reach2) & (cov > 1e-4) {
+                cov * opacity
+            } else {
+                0.0
+            };
+        }
+        Some((rx0, &row.cov))
+    }
+}
+
+struct PreparedStamp {
+    shape: StampShape,
+    ks: [f32; BANDS],
+    depth: f32,
+}
+
+impl BrushModel for Stamp {
+    fn name(&self) -> &'static str {
+        "stamp"
+    }
+
+    fn description(&self) -> &'static str {
+        "anti-aliased tapered ribbon; fast, for previews"
+    }
+
+    fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke> {
+        Box::new(PreparedStamp {
+            shape: StampShape::new(stroke, params),
             ks: *Pigment::from_linear_rgb(stroke.color).ks(),
             depth: if stroke.depth.is_finite() {
                 stroke.depth
@@ -103,14 +182,15 @@ impl BrushModel for Stamp {
 
 impl PreparedStroke for PreparedStamp {
     fn bounds(&self) -> (i32, i32, i32, i32) {
-        self.bounds
+        self.shape.bounds
     }
 
     fn paint(&self, canvas: &mut Canvas) {
-        let (bx0, by0, bx1, by1) = self.bounds;
+        let sh = &self.shape;
+        let (bx0, by0, bx1, by1) = sh.bounds;
         let (cx0, cy0, cx1, cy1) = canvas.bounds();
         let (x0, y0, x1, y1) = (bx0.max(cx0), by0.max(cy0), bx1.min(cx1), by1.min(cy1));
-        if self.opacity <= 0.0 || x0 >= x1 || y0 >= y1 {
+        if sh.opacity <= 0.0 || x0 >= x1 || y0 >= y1 {
             return;
         }
         let (canvas_x0, canvas_y0) = (canvas.x0, canvas.y0);
@@ -121,49 +201,26 @@ impl PreparedStroke for PreparedStamp {
             volume: 0.0,
             pickup: 0.0,
             lift: 0.0,
-            wetness: self.wetness,
+            wetness: sh.wetness,
             depth: self.depth,
         };
-        let inv_feather = 1.0 / self.feather;
-        let half_feather = 0.5 * self.feather;
-        let reach2 = self.reach * self.reach;
-        let taper = Taper::new(self.frame.length, self.taper);
-        let mut spans = Vec::with_capacity(self.frame.segment_count());
-        let mut row = RowNearest::default();
+        let mut row = StampRow::default();
         for y in y0..y1 {
-            let yc = y as f32 + 0.5;
-            self.frame.row_spans(yc, self.reach, &mut spans);
-            if spans.is_empty() {
-                continue;
-            }
-            let Some((rx0, rx1)) = span_columns(&spans, x0, x1) else {
+            let Some((rx0, cov)) = sh.row_coverage(y, x0, x1, &mut row) else {
                 continue;
             };
-            self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
             let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
-            for k in 0..row.seg.len() {
-                if row.seg[k] == RowNearest::NONE || row.d2[k] > reach2 {
-                    continue;
+            for (k, &c) in cov.iter().enumerate() {
+                if c > 0.0 {
+                    px.lay(
+                        base + k,
+                        &Lay {
+                            coverage: c,
+                            volume: c * sh.thickness,
+                            ..lay
+                        },
+                    );
                 }
-                let p = self.frame.row_point(&row, k);
-                let pressure = self.frame.pressure_on(p.seg, p.frac).clamp(0.0, 1.0);
-                let w =
-                    self.half_width * (1.0 - self.spread + self.spread * pressure) * taper.at(p.s);
-                let dist = row.d2[k].sqrt();
-                let e = ((dist - w + half_feather) * inv_feather).clamp(0.0, 1.0);
-                let cov = 1.0 - e * e * (3.0 - 2.0 * e);
-                if cov <= 1e-4 {
-                    continue;
-                }
-                let cov = cov * self.opacity;
-                px.lay(
-                    base + k,
-                    &Lay {
-                        coverage: cov,
-                        volume: cov * self.thickness,
-                        ..lay
-                    },
-                );
             }
         }
     }

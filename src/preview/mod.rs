@@ -19,7 +19,9 @@
 pub mod error;
 pub mod orbit;
 pub mod painter;
+pub mod raster;
 pub mod scale;
+pub mod srgb;
 pub mod watch;
 pub mod window;
 
@@ -28,8 +30,10 @@ use std::time::Instant;
 pub use error::PreviewError;
 pub use orbit::ViewControl;
 pub use painter::TilePainter;
+pub use raster::StampRaster;
 
 use crate::camera::Camera;
+use crate::output::FramePasses;
 use crate::render::{FrameStats, RenderOptions, Renderer};
 use crate::scene::Scene;
 use crate::strokes::StrokeStream;
@@ -43,6 +47,9 @@ pub struct PreviewOptions {
     pub brush_model: String,
     /// Compositor tile side, pixels, 1–4096. Default 64. The picture does not depend on it.
     pub tile_size: u32,
+    /// Paint the `stamp` model with the production canvas (Kubelka–Munk bands, height)
+    /// instead of the fast linear-RGB raster. Default false.
+    pub exact_stamp: bool,
 }
 
 impl Default for PreviewOptions {
@@ -51,6 +58,7 @@ impl Default for PreviewOptions {
             scale: 1.0,
             brush_model: "stamp".into(),
             tile_size: 64,
+            exact_stamp: false,
         }
     }
 }
@@ -73,6 +81,9 @@ pub struct Preview {
     /// The preview settings.
     pub opts: PreviewOptions,
     painter: TilePainter,
+    raster: StampRaster,
+    /// Whether the last frame went to the fast raster (else to the painter).
+    fast: bool,
 }
 
 impl Preview {
@@ -91,10 +102,13 @@ impl Preview {
             return Err(PreviewError::TileSize(opts.tile_size));
         }
         let painter = TilePainter::new(opts.tile_size);
+        let raster = StampRaster::new(opts.tile_size);
         Ok(Preview {
             renderer: Renderer::new(scene)?,
             opts,
             painter,
+            raster,
+            fast: false,
         })
     }
 
@@ -155,7 +169,13 @@ impl Preview {
         let (stream, stats) = self.stream(frame, cam, model)?;
         let t_stream = t0.elapsed().as_secs_f64();
         let t1 = Instant::now();
-        self.painter.paint(&stream)?;
+        let model = model.unwrap_or(&self.opts.brush_model);
+        self.fast = model == "stamp" && !self.opts.exact_stamp;
+        if self.fast {
+            self.raster.paint(&stream)?;
+        } else {
+            self.painter.paint(&stream)?;
+        }
         Ok(PreviewStats {
             frame: stats,
             t_stream,
@@ -163,8 +183,44 @@ impl Preview {
         })
     }
 
-    /// The canvas holding the last painted frame.
+    /// The production-path canvas (the last frame painted with a model other than the
+    /// fast stamp).
     pub fn painter(&self) -> &TilePainter {
         &self.painter
+    }
+
+    /// The fast stamp raster (the last frame painted with it).
+    pub fn raster(&self) -> &StampRaster {
+        &self.raster
+    }
+
+    /// Size in pixels of the last painted frame.
+    pub fn painted_size(&self) -> (u32, u32) {
+        if self.fast {
+            (self.raster.width(), self.raster.height())
+        } else {
+            (self.painter.width(), self.painter.height())
+        }
+    }
+
+    /// The last painted frame as `0x00RRGGBB` sRGB words (see
+    /// [`StampRaster::write_rgb32`]).
+    pub fn write_rgb32(&self, out: &mut Vec<u32>) {
+        if self.fast {
+            self.raster.write_rgb32(out)
+        } else {
+            self.painter.write_rgb32(out)
+        }
+    }
+
+    /// The last painted frame as output passes: the fast raster's flat picture, or the
+    /// production canvas shaded with the scene's impasto settings.
+    pub fn passes(&self) -> Result<FramePasses, PreviewError> {
+        if self.fast {
+            return Ok(self.raster.passes());
+        }
+        let canvas = self.painter.to_canvas();
+        let shade = &self.renderer.scene.file.impasto;
+        Ok(FramePasses::from_canvas(&canvas, shade).map_err(crate::Error::from)?)
     }
 }

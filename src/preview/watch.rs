@@ -217,16 +217,11 @@ pub fn render_to_file(
         ))
         .into());
     }
-    let shade = scene.file.impasto.clone();
     let mut preview = Preview::new(scene, opts.clone())?;
     let stats = preview.render(frame, None)?;
-    let canvas = preview.painter().to_canvas();
-    crate::output::write_frame(
-        &canvas,
-        &shade,
-        out,
-        &crate::output::OutputOptions::default(),
-    )?;
+    let passes = preview.passes()?;
+    crate::output::write_passes(&passes, out, &crate::output::OutputOptions::default())
+        .map_err(crate::Error::from)?;
     let (w, h) = preview.size();
     let msg = format!(
         "frame {frame}: {} strokes, {w}×{h}, in {:.0} ms (strokes {:.0} ms, paint {:.0} ms) -> {}",

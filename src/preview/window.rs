@@ -99,7 +99,7 @@ pub fn run(mut preview: Preview, cfg: &WindowConfig) -> Result<(), PreviewError>
         } else {
             // The painter's size: a reloaded scene may have a new canvas size, which the
             // window then stretches to its own.
-            let (pw, ph) = (preview.painter().width(), preview.painter().height());
+            let (pw, ph) = preview.painted_size();
             window
                 .update_with_buffer(&buf, pw as usize, ph as usize)
                 .map_err(|e| PreviewError::Window(e.to_string()))?;
@@ -222,7 +222,7 @@ fn render(preview: &mut Preview, st: &State, buf: &mut Vec<u32>, window: &mut Wi
     let t = Instant::now();
     match preview.render_with(st.frame, cam.as_ref(), model) {
         Ok(stats) => {
-            preview.painter().write_rgb32(buf);
+            preview.write_rgb32(buf);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let line = format!(
                 "frame {} [{label}]: {} strokes in {ms:.0} ms (strokes {:.0} ms, paint {:.0} ms)",

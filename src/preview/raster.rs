@@ -1,0 +1,310 @@
+//! The preview's fast raster for the `stamp` model: the stamp's exact footprint, a
+//! lighter paint film.
+//!
+//! The production stamp lays paint into a full [`crate::canvas::Canvas`]: eight
+//! Kubelka–Munk bands, volume, wetness, height, coverage and depth per pixel, and the
+//! look-development loop only ever shows the colour. This raster keeps what the picture
+//! needs, five numbers per pixel: linear RGB, the paint volume and its wetness.
+//!
+//! - **Where and how much** is the production stamp's: every stroke is turned into a
+//!   [`StampShape`] and its per-row coverage comes from [`StampShape::row_coverage`], the
+//!   very function the production stamp paints with (distance to the path, pressure,
+//!   taper, feather, opacity). No pixel is covered here that the final frame's stamp
+//!   would not cover, and by the same amount.
+//! - **How much of the new paint shows** is also the production rule: the share of the
+//!   new film over the wet paint under it, `a·(v + f) / (v + V·w + f)` (coverage `a`, the
+//!   new volume `v`, the volume `V` and wetness `w` already there), with the same volume
+//!   and wetness updates, so wet paint resists being covered exactly as in
+//!   [`crate::canvas::CanvasFields::lay`].
+//! - **The colour mix** is where it differs: the new colour is mixed in linear RGB
+//!   (`c + (load − c)·share`) instead of in K/S per band. A single film over the ground
+//!   reads the same; partial mixes of two paints come out lighter and less saturated
+//!   than the subtractive Kubelka–Munk mix. The difference on the bench scene is
+//!   measured by a test (`tests/preview_raster.rs`) with a documented bound.
+//!
+//! There is no height, so no impasto lighting, and no depth or coverage pass; a preview
+//! file is the unshaded picture. Tiles are kept between frames and cleared as they are
+//! painted; strokes are binned into tiles in painting order and tiles paint in parallel.
+//! Each pixel's value depends only on the strokes over it, in order, so the picture is
+//! bit-identical for any tile size and thread count (tested).
+
+use ndarray::{Array2, Array3};
+use rayon::prelude::*;
+
+use crate::brush::stamp::{StampRow, StampShape};
+use crate::output::FramePasses;
+use crate::pigment::{rgb_of_ks, Pigment};
+use crate::strokes::StrokeStream;
+
+use super::srgb::Srgb8;
+use super::PreviewError;
+
+/// The volume term that keeps the film share finite on a dry or bare pixel; must equal
+/// the canvas's own mixing film (`canvas::MIX_FILM`) for the share to match production.
+const MIX_FILM: f32 = 0.05;
+
+/// One stroke ready for the raster.
+struct FastStroke {
+    shape: StampShape,
+    /// Linear RGB of the stroke's paint as the canvas would show it.
+    rgb: [f32; 3],
+}
+
+/// One tile: planar fields, `w × h`, row-major.
+#[derive(Default)]
+struct Tile {
+    x0: i32,
+    y0: i32,
+    w: usize,
+    h: usize,
+    r: Vec<f32>,
+    g: Vec<f32>,
+    b: Vec<f32>,
+    volume: Vec<f32>,
+    wetness: Vec<f32>,
+}
+
+impl Tile {
+    fn clear(&mut self, ground: [f32; 3]) {
+        let n = self.w * self.h;
+        for (v, c) in [(&mut self.r, 0), (&mut self.g, 1), (&mut self.b, 2)] {
+            v.clear();
+            v.resize(n, ground[c]);
+        }
+        self.volume.clear();
+        self.volume.resize(n, 0.0);
+        self.wetness.clear();
+        self.wetness.resize(n, 0.0);
+    }
+
+    fn paint(&mut self, s: &FastStroke, row: &mut StampRow) {
+        let sh = &s.shape;
+        let (bx0, by0, bx1, by1) = sh.bounds;
+        let (tx1, ty1) = (self.x0 + self.w as i32, self.y0 + self.h as i32);
+        let (x0, y0) = (bx0.max(self.x0), by0.max(self.y0));
+        let (x1, y1) = (bx1.min(tx1), by1.min(ty1));
+        if sh.opacity <= 0.0 || x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        let [lr, lg, lb] = s.rgb;
+        let thickness = sh.thickness;
+        let lw = sh.wetness.clamp(0.0, 1.0);
+        for y in y0..y1 {
+            let Some((rx0, cov)) = sh.row_coverage(y, x0, x1, row) else {
+                continue;
+            };
+            let n = cov.len();
+            let i0 = (y - self.y0) as usize * self.w + (rx0 - self.x0) as usize;
+            let film = self.volume[i0..i0 + n]
+                .iter_mut()
+                .zip(self.wetness[i0..i0 + n].iter_mut());
+            let colour = self.r[i0..i0 + n]
+                .iter_mut()
+                .zip(self.g[i0..i0 + n].iter_mut())
+                .zip(self.b[i0..i0 + n].iter_mut());
+            // Branch-free: a pixel with coverage 0 is left exactly as it was.
+            for ((&c, (vol, wet)), ((r, g), b)) in cov.iter().zip(film).zip(colour) {
+                // As `CanvasFields::lay` with the stamp's lay (no pickup, no lift).
+                let a = c.min(1.0);
+                let v = (a * thickness).min(1e6);
+                let (v0, w0) = (*vol, *wet);
+                *wet = w0 + (lw - w0) * a;
+                let share = a * (v + MIX_FILM) / (v + v0 * w0 + MIX_FILM);
+                *vol = v0 + v;
+                *r += (lr - *r) * share;
+                *g += (lg - *g) * share;
+                *b += (lb - *b) * share;
+            }
+        }
+    }
+}
+
+/// Reusable tiles of one raster size, painted with the stamp footprint in linear RGB.
+pub struct StampRaster {
+    tile: u32,
+    width: u32,
+    height: u32,
+    tiles: Vec<Tile>,
+    tiles_x: usize,
+    ground: [f32; 3],
+}
+
+impl StampRaster {
+    /// A raster with square tiles of side `tile` pixels (1–4096).
+    pub fn new(tile: u32) -> StampRaster {
+        StampRaster {
+            tile: tile.clamp(1, 4096),
+            width: 0,
+            height: 0,
+            tiles: Vec::new(),
+            tiles_x: 0,
+            ground: [0.0; 3],
+        }
+    }
+
+    /// Raster width, pixels (0 before the first frame).
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Raster height, pixels (0 before the first frame).
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Lays out tiles for the stream's raster size (kept if it did not change).
+    fn layout(&mut self, stream: &StrokeStream) {
+        let ground_ks = *Pigment::from_linear_rgb(stream.canvas.ground).ks();
+        self.ground = rgb_of_ks(&ground_ks);
+        if self.width == stream.width && self.height == stream.height && !self.tiles.is_empty() {
+            return;
+        }
+        let (w, h, ts) = (stream.width as i32, stream.height as i32, self.tile as i32);
+        let (tx, ty) = ((w + ts - 1) / ts, (h + ts - 1) / ts);
+        self.tiles = (0..tx * ty)
+            .map(|t| {
+                let (x0, y0) = ((t % tx) * ts, (t / tx) * ts);
+                Tile {
+                    x0,
+                    y0,
+                    w: ts.min(w - x0) as usize,
+                    h: ts.min(h - y0) as usize,
+                    ..Default::default()
+                }
+            })
+            .collect();
+        self.tiles_x = tx as usize;
+        self.width = stream.width;
+        self.height = stream.height;
+    }
+
+    /// Paints `stream` (in its order) over bare ground. Every brush's parameters are
+    /// used, but every stroke is painted with the stamp footprint whatever its model.
+    pub fn paint(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
+        self.layout(stream);
+        let strokes: Vec<FastStroke> = stream
+            .strokes
+            .par_iter()
+            .map(|s| {
+                let preset = stream.brushes.get(s.brush).ok_or_else(|| {
+                    crate::Error::Invalid(format!(
+                        "stroke {} names brush #{} of {}",
+                        s.id,
+                        s.brush,
+                        stream.brushes.len()
+                    ))
+                })?;
+                Ok(FastStroke {
+                    shape: StampShape::new(s, &preset.params),
+                    rgb: rgb_of_ks(Pigment::from_linear_rgb(s.color).ks()),
+                })
+            })
+            .collect::<Result<_, crate::Error>>()?;
+        let (w, h, ts) = (self.width as i32, self.height as i32, self.tile as i32);
+        let tx = self.tiles_x as i32;
+        let mut bins: Vec<Vec<u32>> = vec![Vec::new(); self.tiles.len()];
+        for (i, s) in strokes.iter().enumerate() {
+            let (x0, y0, x1, y1) = s.shape.bounds;
+            let (x0, y0, x1, y1) = (x0.max(0), y0.max(0), x1.min(w), y1.min(h));
+            if x0 >= x1 || y0 >= y1 {
+                continue;
+            }
+            for j in y0 / ts..=(y1 - 1) / ts {
+                for k in x0 / ts..=(x1 - 1) / ts {
+                    bins[(j * tx + k) as usize].push(i as u32);
+                }
+            }
+        }
+        let ground = self.ground;
+        self.tiles
+            .par_iter_mut()
+            .zip(bins.par_iter())
+            .for_each_init(StampRow::default, |row, (tile, bin)| {
+                tile.clear(ground);
+                for &i in bin {
+                    tile.paint(&strokes[i as usize], row);
+                }
+            });
+        Ok(())
+    }
+
+    /// The picture as linear RGB, row-major `width × height`.
+    pub fn to_linear_rgb(&self) -> Vec<[f32; 3]> {
+        let w = self.width as usize;
+        let mut out = vec![[0.0; 3]; w * self.height as usize];
+        for t in &self.tiles {
+            for r in 0..t.h {
+                let dst = (t.y0 as usize + r) * w + t.x0 as usize;
+                for c in 0..t.w {
+                    let i = r * t.w + c;
+                    out[dst + c] = [t.r[i], t.g[i], t.b[i]];
+                }
+            }
+        }
+        out
+    }
+
+    /// Writes the picture as `0x00RRGGBB` sRGB words (row-major, `width × height`), the
+    /// format of a window's frame buffer; rows in parallel.
+    pub fn write_rgb32(&self, out: &mut Vec<u32>) {
+        let (w, h) = (self.width as usize, self.height as usize);
+        out.resize(w * h, 0);
+        if w == 0 {
+            return;
+        }
+        let lut = Srgb8::get();
+        let ts = self.tile as usize;
+        out.par_chunks_mut(w * ts)
+            .enumerate()
+            .for_each(|(j, band)| {
+                for t in &self.tiles[j * self.tiles_x..(j + 1) * self.tiles_x] {
+                    for r in 0..t.h {
+                        let dst = &mut band[r * w + t.x0 as usize..][..t.w];
+                        let i = r * t.w;
+                        let (rr, gg, bb) = (&t.r[i..i + t.w], &t.g[i..i + t.w], &t.b[i..i + t.w]);
+                        for (c, px) in dst.iter_mut().enumerate() {
+                            *px = lut.pack(rr[c], gg[c], bb[c]);
+                        }
+                    }
+                }
+            });
+    }
+
+    /// The picture as an 8-bit sRGB image.
+    pub fn to_rgb8(&self) -> image::RgbImage {
+        let mut buf = Vec::new();
+        self.write_rgb32(&mut buf);
+        let mut img = image::RgbImage::new(self.width, self.height);
+        for (px, v) in img.pixels_mut().zip(buf) {
+            *px = image::Rgb([(v >> 16) as u8, (v >> 8) as u8, v as u8]);
+        }
+        img
+    }
+
+    /// The picture as output passes for writing a file: the unshaded colour, opaque,
+    /// flat (no height, so no relief), with no depth.
+    pub fn passes(&self) -> FramePasses {
+        let (w, h) = (self.width.max(1) as usize, self.height.max(1) as usize);
+        let rgb = self.to_linear_rgb();
+        let mut flat = Array3::zeros((h, w, 3));
+        for (i, px) in rgb.iter().enumerate() {
+            for c in 0..3 {
+                flat[[i / w, i % w, c]] = px[c];
+            }
+        }
+        let mut normal = Array3::zeros((h, w, 3));
+        normal.slice_mut(ndarray::s![.., .., 2]).fill(1.0);
+        FramePasses {
+            x0: 0,
+            y0: 0,
+            full_width: w as u32,
+            full_height: h as u32,
+            rgb: flat,
+            alpha: Array2::ones((h, w)),
+            depth: Array2::from_elem((h, w), f32::INFINITY),
+            height: Array2::zeros((h, w)),
+            normal,
+            motion: None,
+        }
+    }
+}
