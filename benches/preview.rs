@@ -108,7 +108,7 @@ fn workload(c: &mut Criterion, fine: bool) {
     g.bench_function("stream", |b| {
         b.iter(|| preview.stream(FRAME, None, None).expect("stream"))
     });
-    let mut raster = StampRaster::new(64);
+    let mut raster = StampRaster::new(128);
     g.bench_function("paint_fast_raster", |b| {
         b.iter(|| raster.paint(&stream).expect("paint"))
     });
@@ -139,32 +139,51 @@ fn workload(c: &mut Criterion, fine: bool) {
     });
     g.finish();
 
-    // The frame total against the issue's target and the old path, in the same run.
-    let median = |p: &mut Preview| {
-        let mut t: Vec<(f64, f64, f64)> = (0..9)
+    // The frame total against the issue's target and the old path, in the same run. On a
+    // shared machine the wall time depends on what else runs, so the process CPU time
+    // per frame is printed too (from /proc; the frame uses every core, so on an idle
+    // machine with N cores the wall time is about CPU time / N).
+    let measure = |p: &mut Preview| {
+        let n = 15;
+        let cpu0 = cpu_seconds();
+        let mut t: Vec<(f64, f64, f64)> = (0..n)
             .map(|_| {
                 let s = p.render(FRAME, None).expect("frame");
                 (s.t_stream + s.t_paint, s.t_stream, s.t_paint)
             })
             .collect();
+        let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) / n as f64);
         t.sort_by(|a, b| a.0.total_cmp(&b.0));
-        t[t.len() / 2]
+        (t[t.len() / 2], cpu.unwrap_or(f64::NAN))
     };
-    let (new, new_s, new_p) = median(&mut preview);
-    let (was, was_s, was_p) = median(&mut old);
+    let ((new, new_s, new_p), new_cpu) = measure(&mut preview);
+    let ((was, was_s, was_p), was_cpu) = measure(&mut old);
     eprintln!(
-        "{name}: frame (stream + paint) median {:.1} ms (stream {:.1}, paint {:.1}) against \
-         the 40 ms target: {}; old path (exact stamp canvas) {:.1} ms (stream {:.1}, paint \
-         {:.1}), {:.1}× faster",
+        "{name}: frame (stream + paint) median {:.1} ms (stream {:.1}, paint {:.1}; CPU \
+         {:.1} ms) against the 40 ms target: {}; old path (exact stamp canvas) {:.1} ms \
+         (stream {:.1}, paint {:.1}; CPU {:.1} ms): {:.1}× faster (CPU {:.1}×)",
         new * 1e3,
         new_s * 1e3,
         new_p * 1e3,
+        new_cpu * 1e3,
         if new <= 0.040 { "met" } else { "NOT met" },
         was * 1e3,
         was_s * 1e3,
         was_p * 1e3,
-        was / new
+        was_cpu * 1e3,
+        was / new,
+        was_cpu / new_cpu
     );
+}
+
+/// User + system CPU seconds of this process so far (Linux `/proc/self/stat`, in clock
+/// ticks of 1/100 s), or `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 criterion_group!(benches, bench);

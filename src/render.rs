@@ -233,7 +233,8 @@ impl Renderer {
 
         let t1 = Instant::now();
         let refs: Vec<&Mesh> = meshes.iter().collect();
-        let zbuf = DepthBuffer::render(cam, &refs);
+        // Stroke building asks only for depth.
+        let zbuf = DepthBuffer::render_depth(cam, &refs);
         stats.t_visibility = t1.elapsed().as_secs_f64();
 
         let t2 = Instant::now();

@@ -54,6 +54,20 @@ pub struct Stroke {
 }
 
 impl Stroke {
+    /// An empty stroke, only to fill a slot while strokes are being moved.
+    fn placeholder() -> Stroke {
+        Stroke {
+            id: 0,
+            points: Vec::new(),
+            width: 0.0,
+            color: [0.0; 3],
+            opacity: 0.0,
+            depth: 0.0,
+            brush: 0,
+            seed: 0,
+        }
+    }
+
     /// Total path length in pixels.
     pub fn length(&self) -> f32 {
         self.points
@@ -106,7 +120,21 @@ pub fn sort_in_layers(strokes: &mut [Stroke], bucket: f32) {
         let u = (s.seed >> 40) as f64 / (1u64 << 24) as f64;
         s.depth as f64 + bucket as f64 * u
     };
-    strokes.sort_by(|a, b| key(b).total_cmp(&key(a)).then(a.id.cmp(&b.id)));
+    // Each key once, and the strokes moved once: sort (key, id, index) triples with the
+    // same stable comparison, then apply the permutation.
+    let mut order: Vec<(f64, StrokeId, usize)> = strokes
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (key(s), s.id, i))
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let mut taken: Vec<Option<Stroke>> = strokes
+        .iter_mut()
+        .map(|s| Some(std::mem::replace(s, Stroke::placeholder())))
+        .collect();
+    for (dst, &(_, _, i)) in strokes.iter_mut().zip(&order) {
+        *dst = taken[i].take().expect("each index once");
+    }
 }
 
 /// One frame's strokes with everything a paint back end needs to paint them. This is the

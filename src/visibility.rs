@@ -57,6 +57,16 @@ struct ScreenTri {
 impl DepthBuffer {
     /// Rasterises `meshes` (scene space) as seen by `camera`.
     pub fn render(camera: &Camera, meshes: &[&Mesh]) -> DepthBuffer {
+        Self::render_with(camera, meshes, true)
+    }
+
+    /// [`DepthBuffer::render`] without the surface points: the same depths, for callers
+    /// that only ask for depth (stroke building). [`DepthBuffer::hit`] then finds none.
+    pub fn render_depth(camera: &Camera, meshes: &[&Mesh]) -> DepthBuffer {
+        Self::render_with(camera, meshes, false)
+    }
+
+    fn render_with(camera: &Camera, meshes: &[&Mesh], with_hits: bool) -> DepthBuffer {
         let (w, h) = (camera.width as usize, camera.height as usize);
         let mut tris: Vec<ScreenTri> = Vec::new();
         for (oi, mesh) in meshes.iter().enumerate() {
@@ -81,19 +91,53 @@ impl DepthBuffer {
             bary: [0.0; 3],
         };
         let mut depth = vec![f32::INFINITY; w * h];
-        let mut hits = vec![bare; w * h];
+        let mut hits = if with_hits {
+            vec![bare; w * h]
+        } else {
+            Vec::new()
+        };
         let band_len = BAND * w.max(1);
-        depth
-            .par_chunks_mut(band_len)
-            .zip(hits.par_chunks_mut(band_len))
-            .enumerate()
-            .for_each(|(band, (rows, hit_rows))| {
-                let y0 = band * BAND;
-                let y1 = y0 + rows.len() / w.max(1);
-                for tri in &tris {
-                    raster_tri(tri, w, y0, y1, rows, hit_rows);
-                }
-            });
+        // Which bands each triangle's pixel rows can touch (as `raster_tri` clips them),
+        // so a band visits only its own triangles, still in order.
+        let n_bands = h.div_ceil(BAND);
+        let mut bins: Vec<Vec<u32>> = vec![Vec::new(); n_bands];
+        for (i, tri) in tris.iter().enumerate() {
+            let lo = tri.px[0].y.min(tri.px[1].y).min(tri.px[2].y);
+            let hi = tri.px[0].y.max(tri.px[1].y).max(tri.px[2].y);
+            if !(lo.is_finite() && hi.is_finite()) {
+                // Let every band decide (raster_tri rejects what it cannot draw).
+                bins.iter_mut().for_each(|b| b.push(i as u32));
+                continue;
+            }
+            let ys = (lo - 0.5).ceil().max(0.0);
+            let ye = ((hi - 0.5).floor() + 1.0).min(h as f32);
+            if ys >= ye {
+                continue;
+            }
+            let (b0, b1) = (ys as usize / BAND, (ye as usize - 1) / BAND);
+            for b in &mut bins[b0..=b1.min(n_bands - 1)] {
+                b.push(i as u32);
+            }
+        }
+        let rows_of = |band: usize, rows: &mut [f32], hit_rows: &mut [SurfaceHit]| {
+            let y0 = band * BAND;
+            let y1 = y0 + rows.len() / w.max(1);
+            for &i in &bins[band] {
+                raster_tri(&tris[i as usize], w, y0, y1, rows, hit_rows);
+            }
+        };
+        if with_hits {
+            depth
+                .par_chunks_mut(band_len)
+                .zip(hits.par_chunks_mut(band_len))
+                .enumerate()
+                .for_each(|(band, (rows, hit_rows))| rows_of(band, rows, hit_rows));
+        } else {
+            depth
+                .par_chunks_mut(band_len)
+                .enumerate()
+                .for_each(|(band, rows)| rows_of(band, rows, &mut []));
+        }
         DepthBuffer {
             width: camera.width,
             height: camera.height,
@@ -112,7 +156,9 @@ impl DepthBuffer {
 
     /// The surface point seen at pixel `(x, y)`, if any.
     pub fn hit(&self, x: u32, y: u32) -> Option<SurfaceHit> {
-        let h = self.hits[y as usize * self.width as usize + x as usize];
+        let h = *self
+            .hits
+            .get(y as usize * self.width as usize + x as usize)?;
         (h.object != NO_OBJECT).then_some(h)
     }
 
@@ -204,6 +250,9 @@ fn raster_tri(
                 let z = 1.0 / inv_z;
                 if z < rows[base + x] {
                     rows[base + x] = z;
+                    if hits.is_empty() {
+                        continue; // depth only
+                    }
                     // Perspective-correct weights of the corners, then of the face.
                     let (p0, p1, p2) = (w0 * za * z, w1 * zb * z, w2 * zc * z);
                     let bary = tri.bary[0] * p0 + tri.bary[1] * p1 + tri.bary[2] * p2;

@@ -168,11 +168,13 @@ impl PathFrame {
     /// which no point of each segment's `reach`-capsule lies, as `(lo, hi, segment)` in
     /// segment order. A pixel whose centre x is in no range is farther than `reach` from
     /// the whole path. The ranges are conservative (they may be a little wide).
+    #[inline]
     pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
         self.row_spans_by(yc, |_| reach, out)
     }
 
     /// [`PathFrame::row_spans`] with a reach per segment: `reach(i)` for segment `i`.
+    #[inline]
     pub fn row_spans_by(&self, yc: f32, reach: impl Fn(usize) -> f32, out: &mut Vec<RowSpan>) {
         out.clear();
         for (i, seg) in self.segs.iter().enumerate() {
@@ -278,6 +280,7 @@ impl PathFrame {
     /// [`PathFrame::pressure_on`] gives for [`RowPoint::frac`] (the same expressions, so
     /// the same values). Doing it in the segment pass saves a per-pixel segment lookup.
     /// Pixels no span holds get an infinite distance.
+    #[inline(always)]
     pub fn nearest_row_foot(
         &self,
         yc: f32,
@@ -295,8 +298,10 @@ impl PathFrame {
         out.pressure.clear();
         out.pressure.resize(n, 0.0);
         for sp in spans {
-            let a = ((sp.lo - 0.5).ceil().max(x0 as f32) as i32).max(x0);
-            let b = (((sp.hi - 0.5).floor() + 1.0).min(x1 as f32) as i32).min(x1);
+            // `ceil`/`floor` without a libm call (SSE2 has no rounding instruction); exact
+            // for the finite, clamped coordinates of a path.
+            let a = ((-fast_floor(0.5 - sp.lo)).max(x0 as f32) as i32).max(x0);
+            let b = ((fast_floor(sp.hi - 0.5) + 1.0).min(x1 as f32) as i32).min(x1);
             if a >= b {
                 continue;
             }
@@ -307,25 +312,45 @@ impl PathFrame {
             let ax = seg.a.x - 0.5;
             let (s0, p0, dp, inv_len) = (seg.s0, seg.p0, seg.p1 - seg.p0, seg.inv_len);
             let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
-            let d2s = &mut out.d2[ia..ib];
-            let ss = &mut out.s[ia..ib];
-            let ps = &mut out.pressure[ia..ib];
-            // Branch-free so that it vectorises.
-            for (j, xi) in (a..b).enumerate() {
+            // Lane `xi` of the segment: its squared distance, and the foot point's arc
+            // length and pressure.
+            let lane = |xi: i32| {
                 let rx = xi as f32 - ax;
                 let along = rx * dx + al_c;
                 let perp = pp_c - dy * rx;
                 let u = along.max(0.0).min(len);
                 let e = along - u;
-                let d2 = e * e + perp * perp;
-                let better = d2 < d2s[j];
-                d2s[j] = if better { d2 } else { d2s[j] };
-                ss[j] = if better { s0 + u } else { ss[j] };
-                ps[j] = if better {
-                    p0 + dp * (u * inv_len)
-                } else {
-                    ps[j]
-                };
+                (e * e + perp * perp, s0 + u, p0 + dp * (u * inv_len))
+            };
+            let (d2s, ss, ps) = (
+                &mut out.d2[ia..ib],
+                &mut out.s[ia..ib],
+                &mut out.pressure[ia..ib],
+            );
+            // Fixed-size chunks on local arrays, so that the selects become blends and
+            // the chunk vectorises; every lane computes what the scalar tail does.
+            const L: usize = 8;
+            let full = d2s.len() / L * L;
+            for c in (0..full).step_by(L) {
+                let mut d: [f32; L] = d2s[c..c + L].try_into().expect("chunk");
+                let mut sv: [f32; L] = ss[c..c + L].try_into().expect("chunk");
+                let mut pv: [f32; L] = ps[c..c + L].try_into().expect("chunk");
+                for l in 0..L {
+                    let (d2, s, p) = lane(a + (c + l) as i32);
+                    let better = d2 < d[l];
+                    sv[l] = if better { s } else { sv[l] };
+                    pv[l] = if better { p } else { pv[l] };
+                    d[l] = if better { d2 } else { d[l] };
+                }
+                d2s[c..c + L].copy_from_slice(&d);
+                ss[c..c + L].copy_from_slice(&sv);
+                ps[c..c + L].copy_from_slice(&pv);
+            }
+            for j in full..d2s.len() {
+                let (d2, s, p) = lane(a + j as i32);
+                if d2 < d2s[j] {
+                    (d2s[j], ss[j], ps[j]) = (d2, s, p);
+                }
             }
         }
     }
@@ -495,6 +520,7 @@ impl Taper {
 
 /// The pixel columns `[x0, x1)` of a row that the union of `spans` can reach, clipped to
 /// the paint bounds `[bx0, bx1)`; `None` when nothing is left.
+#[inline]
 pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)> {
     let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
     let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);

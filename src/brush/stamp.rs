@@ -112,6 +112,7 @@ impl StampShape {
     /// `x0..x1`: the first column of the part the stroke can reach and one value per
     /// pixel from there, 0 where it does not cover. `None` if it reaches none of them.
     /// Each value depends only on the pixel's own position.
+    #[inline(always)]
     pub fn row_coverage<'a>(
         &self,
         y: i32,
@@ -134,19 +135,35 @@ impl StampShape {
         row.cov.clear();
         row.cov.resize(f.d2.len(), 0.0);
         let (hw, spread, opacity, taper) = (self.half_width, self.spread, self.opacity, self.taper);
-        let cells = f.d2.iter().zip(&f.s).zip(&f.pressure);
-        // Branch-free so that it vectorises.
-        for (out, ((&d2, &s), &p)) in row.cov.iter_mut().zip(cells) {
+        let lane = |d2: f32, s: f32, p: f32| {
             let pressure = p.clamp(0.0, 1.0);
             let w = hw * (1.0 - spread + spread * pressure) * taper.at(s);
             let dist = d2.sqrt();
             let e = ((dist - w + half_feather) * inv_feather).clamp(0.0, 1.0);
             let cov = 1.0 - e * e * (3.0 - 2.0 * e);
-            *out = if (d2 <= reach2) & (cov > 1e-4) {
+            if (d2 <= reach2) & (cov > 1e-4) {
                 cov * opacity
             } else {
                 0.0
-            };
+            }
+        };
+        // Fixed-size chunks on local arrays so that the lanes vectorise; the tail
+        // computes the same expressions one by one.
+        const L: usize = 8;
+        let n = f.d2.len();
+        let full = n / L * L;
+        for c in (0..full).step_by(L) {
+            let d: [f32; L] = f.d2[c..c + L].try_into().expect("chunk");
+            let sv: [f32; L] = f.s[c..c + L].try_into().expect("chunk");
+            let pv: [f32; L] = f.pressure[c..c + L].try_into().expect("chunk");
+            let mut o = [0.0f32; L];
+            for l in 0..L {
+                o[l] = lane(d[l], sv[l], pv[l]);
+            }
+            row.cov[c..c + L].copy_from_slice(&o);
+        }
+        for k in full..n {
+            row.cov[k] = lane(f.d2[k], f.s[k], f.pressure[k]);
         }
         Some((rx0, &row.cov))
     }

@@ -45,7 +45,7 @@ pub struct PreviewOptions {
     pub scale: f32,
     /// Brush model every stroke is painted with. Default `"stamp"`.
     pub brush_model: String,
-    /// Compositor tile side, pixels, 1–4096. Default 64. The picture does not depend on it.
+    /// Compositor tile side, pixels, 1–4096. Default 128. The picture does not depend on it.
     pub tile_size: u32,
     /// Paint the `stamp` model with the production canvas (Kubelka–Munk bands, height)
     /// instead of the fast linear-RGB raster. Default false.
@@ -57,7 +57,7 @@ impl Default for PreviewOptions {
         PreviewOptions {
             scale: 1.0,
             brush_model: "stamp".into(),
-            tile_size: 64,
+            tile_size: 128,
             exact_stamp: false,
         }
     }

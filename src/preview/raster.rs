@@ -65,6 +65,7 @@ struct Tile {
 }
 
 impl Tile {
+    #[inline(always)]
     fn clear(&mut self, ground: [f32; 3]) {
         let n = self.w * self.h;
         for (v, c) in [(&mut self.r, 0), (&mut self.g, 1), (&mut self.b, 2)] {
@@ -77,6 +78,7 @@ impl Tile {
         self.wetness.resize(n, 0.0);
     }
 
+    #[inline(always)]
     fn paint(&mut self, s: &FastStroke, row: &mut StampRow) {
         let sh = &s.shape;
         let (bx0, by0, bx1, by1) = sh.bounds;
@@ -119,6 +121,54 @@ impl Tile {
     }
 }
 
+/// Clears `tile` and paints the strokes of its bin in order.
+#[inline(always)]
+fn paint_bin_body(
+    tile: &mut Tile,
+    bin: &[u32],
+    strokes: &[FastStroke],
+    row: &mut StampRow,
+    ground: [f32; 3],
+) {
+    tile.clear(ground);
+    for &i in bin {
+        tile.paint(&strokes[i as usize], row);
+    }
+}
+
+/// [`paint_bin_body`] compiled for AVX2: twice the lanes in the row loops. IEEE
+/// arithmetic gives the same bits either way (Rust never fuses a multiply and an add),
+/// which a test checks against the portable build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn paint_bin_avx2(
+    tile: &mut Tile,
+    bin: &[u32],
+    strokes: &[FastStroke],
+    row: &mut StampRow,
+    ground: [f32; 3],
+) {
+    paint_bin_body(tile, bin, strokes, row, ground)
+}
+
+fn paint_bin(
+    tile: &mut Tile,
+    bin: &[u32],
+    strokes: &[FastStroke],
+    row: &mut StampRow,
+    ground: [f32; 3],
+    portable: bool,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if !portable && std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, the only requirement of `paint_bin_avx2`.
+        unsafe { paint_bin_avx2(tile, bin, strokes, row, ground) };
+        return;
+    }
+    let _ = portable;
+    paint_bin_body(tile, bin, strokes, row, ground)
+}
+
 /// Reusable tiles of one raster size, painted with the stamp footprint in linear RGB.
 pub struct StampRaster {
     tile: u32,
@@ -127,6 +177,7 @@ pub struct StampRaster {
     tiles: Vec<Tile>,
     tiles_x: usize,
     ground: [f32; 3],
+    portable: bool,
 }
 
 impl StampRaster {
@@ -139,7 +190,15 @@ impl StampRaster {
             tiles: Vec::new(),
             tiles_x: 0,
             ground: [0.0; 3],
+            portable: false,
         }
+    }
+
+    /// Never uses the AVX2 build of the tile loop even where the CPU has it (for the test
+    /// that both builds paint the same bits).
+    pub fn portable(mut self) -> StampRaster {
+        self.portable = true;
+        self
     }
 
     /// Raster width, pixels (0 before the first frame).
@@ -220,10 +279,7 @@ impl StampRaster {
             .par_iter_mut()
             .zip(bins.par_iter())
             .for_each_init(StampRow::default, |row, (tile, bin)| {
-                tile.clear(ground);
-                for &i in bin {
-                    tile.paint(&strokes[i as usize], row);
-                }
+                paint_bin(tile, bin, &strokes, row, ground, self.portable)
             });
         Ok(())
     }
