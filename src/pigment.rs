@@ -33,7 +33,8 @@ pub const BANDS: usize = 8;
 pub const WAVELENGTHS: [f32; BANDS] = [410.0, 450.0, 490.0, 530.0, 570.0, 610.0, 650.0, 690.0];
 
 /// Smallest reflectance kept (black), so that `K/S` stays finite.
-const R_MIN: f32 = 1e-3;
+/// The smallest reflectance a band may have, so that `K/S` stays finite.
+pub const R_MIN: f32 = 1e-3;
 
 /// A paint colour as Kubelka–Munk `K/S` per spectral band.
 #[derive(Clone, Copy, Debug, PartialEq)]

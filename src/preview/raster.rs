@@ -4,7 +4,8 @@
 //! The production stamp lays paint into a full [`crate::canvas::Canvas`]: eight
 //! Kubelka–Munk bands, volume, wetness, height, coverage and depth per pixel, and the
 //! look-development loop only ever shows the colour. This raster keeps what the picture
-//! needs, five numbers per pixel: linear RGB, the paint volume and its wetness.
+//! needs, five numbers per pixel: colour as three `K/S` values, the paint volume and its
+//! wetness.
 //!
 //! - **Where and how much** is the production stamp's: every stroke is turned into a
 //!   [`StampShape`] and its per-row coverage comes from [`StampShape::row_coverage`], the
@@ -16,11 +17,13 @@
 //!   new volume `v`, the volume `V` and wetness `w` already there), with the same volume
 //!   and wetness updates, so wet paint resists being covered exactly as in
 //!   [`crate::canvas::CanvasFields::lay`].
-//! - **The colour mix** is where it differs: the new colour is mixed in linear RGB
-//!   (`c + (load − c)·share`) instead of in K/S per band. A single film over the ground
-//!   reads the same; partial mixes of two paints come out lighter and less saturated
-//!   than the subtractive Kubelka–Munk mix. The difference on the bench scene is
-//!   measured by a test (`tests/preview_raster.rs`) with a documented bound.
+//! - **The colour mix** is where it differs: paint is still mixed subtractively, as
+//!   Kubelka–Munk `K/S` (`k + (load − k)·share`), but per RGB channel (three "bands",
+//!   each channel's reflectance taken as its own spectrum) instead of over the eight
+//!   spectral bands of [`crate::pigment`]. A single film over the ground reads the same;
+//!   mixes of two paints differ a little in hue and lightness. The difference on the
+//!   bench scene is measured by a test (`tests/preview_raster.rs`) with a documented
+//!   bound.
 //!
 //! There is no height, so no impasto lighting, and no depth or coverage pass; a preview
 //! file is the unshaded picture. Tiles are kept between frames and cleared as they are
@@ -33,7 +36,7 @@ use rayon::prelude::*;
 
 use crate::brush::stamp::{StampRow, StampShape};
 use crate::output::FramePasses;
-use crate::pigment::{rgb_of_ks, Pigment};
+use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::strokes::StrokeStream;
 
 use super::srgb::Srgb8;
@@ -43,14 +46,26 @@ use super::PreviewError;
 /// the canvas's own mixing film (`canvas::MIX_FILM`) for the share to match production.
 const MIX_FILM: f32 = 0.05;
 
+/// Per-channel `K/S` of a linear RGB colour (the mixing space of the raster).
+#[inline]
+fn ks3(rgb: [f32; 3]) -> [f32; 3] {
+    rgb.map(|c| ks_of_reflectance(R_MIN + (1.0 - R_MIN) * c.clamp(0.0, 1.0)))
+}
+
+/// Linear RGB of per-channel `K/S` (the inverse of [`ks3`], clamped to `[0, 1]`).
+#[inline]
+fn rgb3(ks: [f32; 3]) -> [f32; 3] {
+    ks.map(|k| ((reflectance_of_ks(k) - R_MIN) / (1.0 - R_MIN)).clamp(0.0, 1.0))
+}
+
 /// One stroke ready for the raster.
 struct FastStroke {
     shape: StampShape,
-    /// Linear RGB of the stroke's paint as the canvas would show it.
-    rgb: [f32; 3],
+    /// Per-channel `K/S` of the stroke's paint as the canvas would show it.
+    ks: [f32; 3],
 }
 
-/// One tile: planar fields, `w × h`, row-major.
+/// One tile: planar fields, `w × h`, row-major; `r`, `g`, `b` hold per-channel `K/S`.
 #[derive(Default)]
 struct Tile {
     x0: i32,
@@ -88,7 +103,7 @@ impl Tile {
         if sh.opacity <= 0.0 || x0 >= x1 || y0 >= y1 {
             return;
         }
-        let [lr, lg, lb] = s.rgb;
+        let [lr, lg, lb] = s.ks;
         let thickness = sh.thickness;
         let lw = sh.wetness.clamp(0.0, 1.0);
         for y in y0..y1 {
@@ -255,7 +270,7 @@ impl StampRaster {
                 })?;
                 Ok(FastStroke {
                     shape: StampShape::new(s, &preset.params),
-                    rgb: rgb_of_ks(Pigment::from_linear_rgb(s.color).ks()),
+                    ks: ks3(rgb_of_ks(Pigment::from_linear_rgb(s.color).ks())),
                 })
             })
             .collect::<Result<_, crate::Error>>()?;
@@ -274,7 +289,7 @@ impl StampRaster {
                 }
             }
         }
-        let ground = self.ground;
+        let ground = ks3(self.ground);
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
@@ -284,16 +299,27 @@ impl StampRaster {
         Ok(())
     }
 
+    /// Linear RGB of pixel `i` of tile `t`: bare ground shows the ground colour exactly.
+    #[inline]
+    fn colour(&self, ground_ks: [f32; 3], t: &Tile, i: usize) -> [f32; 3] {
+        let ks = [t.r[i], t.g[i], t.b[i]];
+        if ks == ground_ks {
+            self.ground
+        } else {
+            rgb3(ks)
+        }
+    }
+
     /// The picture as linear RGB, row-major `width × height`.
     pub fn to_linear_rgb(&self) -> Vec<[f32; 3]> {
         let w = self.width as usize;
         let mut out = vec![[0.0; 3]; w * self.height as usize];
+        let gk = ks3(self.ground);
         for t in &self.tiles {
             for r in 0..t.h {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
-                    let i = r * t.w + c;
-                    out[dst + c] = [t.r[i], t.g[i], t.b[i]];
+                    out[dst + c] = self.colour(gk, t, r * t.w + c);
                 }
             }
         }
@@ -309,6 +335,7 @@ impl StampRaster {
             return;
         }
         let lut = Srgb8::get();
+        let gk = ks3(self.ground);
         let ts = self.tile as usize;
         out.par_chunks_mut(w * ts)
             .enumerate()
@@ -316,10 +343,9 @@ impl StampRaster {
                 for t in &self.tiles[j * self.tiles_x..(j + 1) * self.tiles_x] {
                     for r in 0..t.h {
                         let dst = &mut band[r * w + t.x0 as usize..][..t.w];
-                        let i = r * t.w;
-                        let (rr, gg, bb) = (&t.r[i..i + t.w], &t.g[i..i + t.w], &t.b[i..i + t.w]);
                         for (c, px) in dst.iter_mut().enumerate() {
-                            *px = lut.pack(rr[c], gg[c], bb[c]);
+                            let [r, g, b] = self.colour(gk, t, r * t.w + c);
+                            *px = lut.pack(r, g, b);
                         }
                     }
                 }

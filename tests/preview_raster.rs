@@ -1,0 +1,152 @@
+//! The fast stamp raster: bit-identical for any tile size, thread count and CPU build;
+//! covers exactly the pixels the production stamp covers; and its colour differs from the
+//! production stamp (Kubelka–Munk canvas) by no more than the documented amount on the
+//! bench scene.
+
+use impasto::preview::{Preview, PreviewOptions, StampRaster};
+use impasto::scene::Scene;
+use impasto::strokes::StrokeStream;
+
+/// The bench scene (`benches/preview.rs`): the demo at `w × h` with six times the
+/// densities and strokes √6 times smaller.
+fn bench_scene(dir: &std::path::Path, w: u32, h: u32) -> Scene {
+    let opts = impasto::demo::DemoOptions {
+        width: w,
+        height: h,
+        ..Default::default()
+    };
+    let path = impasto::demo::write_demo(dir, &opts).unwrap();
+    let mut v: toml::Table = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for o in v["objects"].clone().as_array().unwrap().iter().enumerate() {
+        let (i, o) = o;
+        let d = o["density"]
+            .as_float()
+            .or(o["density"].as_integer().map(|i| i as f64))
+            .unwrap();
+        let t = v.get_mut("objects").unwrap().as_array_mut().unwrap()[i]
+            .as_table_mut()
+            .unwrap();
+        t.insert("density".into(), (d * 6.0).into());
+        for key in ["width", "length"] {
+            for (_, x) in t.get_mut(key).unwrap().as_table_mut().unwrap().iter_mut() {
+                if let Some(f) = x.as_float() {
+                    *x = (f / 6f64.sqrt()).into();
+                }
+            }
+        }
+    }
+    std::fs::write(&path, toml::to_string(&v).unwrap()).unwrap();
+    Scene::load(&path).unwrap()
+}
+
+fn stream(scene: Scene, frame: i64) -> StrokeStream {
+    let p = Preview::new(scene, PreviewOptions::default()).unwrap();
+    p.stream(frame, None, None).unwrap().0
+}
+
+fn bits(r: &StampRaster) -> Vec<u32> {
+    r.to_linear_rgb()
+        .iter()
+        .flat_map(|p| p.map(f32::to_bits))
+        .collect()
+}
+
+#[test]
+fn same_bits_for_any_tile_size_thread_count_and_cpu_build() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = stream(bench_scene(dir.path(), 320, 180), 3);
+    assert!(s.strokes.len() > 1000, "{}", s.strokes.len());
+    let mut reference = StampRaster::new(128);
+    reference.paint(&s).unwrap();
+    let want = bits(&reference);
+    for tile in [1, 7, 64, 4096] {
+        let mut r = StampRaster::new(tile);
+        r.paint(&s).unwrap();
+        assert!(bits(&r) == want, "tile {tile}");
+    }
+    let mut portable = StampRaster::new(50).portable();
+    portable.paint(&s).unwrap();
+    assert!(bits(&portable) == want, "portable build");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let one = pool.install(|| {
+        let mut r = StampRaster::new(33);
+        r.paint(&s).unwrap();
+        bits(&r)
+    });
+    assert!(one == want, "one thread");
+    // A reused raster paints a second frame as a fresh one does.
+    let s2 = stream(bench_scene(dir.path(), 320, 180), 6);
+    reference.paint(&s2).unwrap();
+    let mut fresh = StampRaster::new(128);
+    fresh.paint(&s2).unwrap();
+    assert!(bits(&reference) == bits(&fresh), "reused tiles are cleared");
+    assert!(bits(&reference) != want, "frames differ");
+}
+
+/// Per-pixel colour difference in 8-bit sRGB over the pixels `keep` selects, the largest
+/// of the three channels: (mean, 95th percentile, max).
+fn difference(a: &image::RgbImage, b: &image::RgbImage, keep: &[bool]) -> (f64, u8, u8) {
+    let mut d: Vec<u8> = a
+        .pixels()
+        .zip(b.pixels())
+        .zip(keep)
+        .filter(|(_, &k)| k)
+        .map(|((p, q), _)| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap())
+        .collect();
+    let mean = d.iter().map(|&v| v as f64).sum::<f64>() / d.len() as f64;
+    d.sort_unstable();
+    (mean, d[d.len() * 95 / 100], d[d.len() - 1])
+}
+
+/// Measured on the bench scene at 1280×720 (19,516 strokes, about 9 layers), frame 3,
+/// over the 470,695 painted pixels: mean 2.26, 95th percentile 4, max 93 codes (the max
+/// is where strongly different paints mix; per-channel K/S is not the spectral mix).
+/// A plain linear-RGB mix measured mean 8.3, p95 25 on the same pixels. The bounds leave
+/// a small margin over the measurement so that a change in either model shows up here.
+const MEAN_BOUND: f64 = 3.0;
+const P95_BOUND: u8 = 6;
+
+#[test]
+fn picture_is_close_to_the_production_stamp_on_the_bench_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = stream(bench_scene(dir.path(), 1280, 720), 3);
+    assert!(s.strokes.len() > 19_000, "{}", s.strokes.len());
+    let mut fast = StampRaster::new(128);
+    fast.paint(&s).unwrap();
+    let ours = fast.to_rgb8();
+    let canvas = impasto::composite::paint(&s, &Default::default()).unwrap();
+    let theirs = canvas.to_srgb8();
+    // Same footprint: where the production stamp laid nothing, the raster shows the bare
+    // ground exactly, and vice versa.
+    let cov = canvas.coverage.as_slice().unwrap();
+    let ground = theirs.get_pixel(0, 0).0;
+    let mut bare = 0;
+    for (i, (p, q)) in ours.pixels().zip(theirs.pixels()).enumerate() {
+        if cov[i] == 0.0 {
+            bare += 1;
+            assert_eq!(p, q, "bare pixel {i}");
+        }
+    }
+    let painted: Vec<bool> = cov.iter().map(|&c| c > 0.0).collect();
+    let (mean, p95, max) = difference(&ours, &theirs, &painted);
+    eprintln!(
+        "fast raster vs production stamp over the {} painted pixels: mean {mean:.2}, \
+         p95 {p95}, max {max} codes ({bare} bare pixels equal)",
+        painted.len() - bare
+    );
+    assert!(
+        mean <= MEAN_BOUND,
+        "mean difference {mean:.2} > {MEAN_BOUND}"
+    );
+    assert!(p95 <= P95_BOUND, "95th percentile {p95} > {P95_BOUND}");
+    // The bounds are meaningful: a blank canvas is far from the painting.
+    let blank = image::RgbImage::from_pixel(ours.width(), ours.height(), image::Rgb(ground));
+    let (blank_mean, _, _) = difference(&blank, &theirs, &painted);
+    assert!(
+        blank_mean > 4.0 * MEAN_BOUND,
+        "blank canvas differs by only {blank_mean:.2}"
+    );
+}
