@@ -55,9 +55,17 @@ pub struct StampRow {
 impl StampShape {
     /// The footprint of `stroke` under `params`.
     pub fn new(stroke: &Stroke, params: &BrushParams) -> StampShape {
+        // Only the sanitised points are needed (cloning the stroke would copy its
+        // points just to drop them).
         let clean = Stroke {
             points: sanitized_points(stroke),
-            ..stroke.clone()
+            id: stroke.id,
+            width: stroke.width,
+            color: stroke.color,
+            opacity: stroke.opacity,
+            depth: stroke.depth,
+            brush: stroke.brush,
+            seed: stroke.seed,
         };
         let w = if stroke.width.is_finite() {
             stroke.width
