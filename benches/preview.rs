@@ -4,15 +4,16 @@
 //! as often as in the demo itself.
 //!
 //! Measures, separately and together: building the frame's stroke stream (meshes,
-//! visibility, stroke building, sorting), painting it with the `stamp` model through the
-//! preview's reusable tiles, the production `composite::paint` on the same stream (fresh
-//! canvases every frame) for comparison, and reading the picture out as window pixels.
-//! Prints the stroke count first.
+//! visibility, stroke building, sorting), painting it with the `stamp` model on the fast
+//! raster and, for comparison, on the old path (the production canvas in reusable
+//! tiles), and reading the picture out as window pixels. Prints the stroke count first
+//! and, last, the median frame total (stream + paint) against the 40 ms target and the
+//! old path's, with their ratio.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impasto::preview::{Preview, PreviewOptions, TilePainter};
+use impasto::preview::{Preview, PreviewOptions, StampRaster, TilePainter};
 use impasto::scene::Scene;
 
 /// Demo densities times this paints about 20,000 strokes at frame 3.
@@ -76,6 +77,11 @@ fn workload(c: &mut Criterion, fine: bool) {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut preview =
         Preview::new(scene(dir.path(), fine), PreviewOptions::default()).expect("preview");
+    let exact = PreviewOptions {
+        exact_stamp: true,
+        ..Default::default()
+    };
+    let mut old = Preview::new(scene(dir.path(), fine), exact).expect("preview");
     let (stream, stats) = preview.stream(FRAME, None, None).expect("stream");
     let area: f64 = stream
         .strokes
@@ -102,19 +108,26 @@ fn workload(c: &mut Criterion, fine: bool) {
     g.bench_function("stream", |b| {
         b.iter(|| preview.stream(FRAME, None, None).expect("stream"))
     });
+    let mut raster = StampRaster::new(128);
+    g.bench_function("paint_fast_raster", |b| {
+        b.iter(|| raster.paint(&stream).expect("paint"))
+    });
     let mut painter = TilePainter::new(64);
-    g.bench_function("paint_stamp_reused_tiles", |b| {
+    g.bench_function("paint_stamp_reused_tiles_old", |b| {
         b.iter(|| painter.paint(&stream).expect("paint"))
     });
-    g.bench_function("paint_stamp_composite", |b| {
-        b.iter(|| impasto::composite::paint(&stream, &Default::default()).expect("paint"))
-    });
     let mut buf = Vec::new();
-    g.bench_function("to_window_pixels", |b| {
+    g.bench_function("to_window_pixels_fast", |b| {
+        b.iter(|| raster.write_rgb32(&mut buf))
+    });
+    g.bench_function("to_window_pixels_old", |b| {
         b.iter(|| painter.write_rgb32(&mut buf))
     });
     g.bench_function("frame_stream_and_paint", |b| {
         b.iter(|| preview.render(FRAME, None).expect("frame"))
+    });
+    g.bench_function("frame_stream_and_paint_old", |b| {
+        b.iter(|| old.render(FRAME, None).expect("frame"))
     });
     let half = PreviewOptions {
         scale: 0.5,
@@ -125,6 +138,52 @@ fn workload(c: &mut Criterion, fine: bool) {
         b.iter(|| small.render(FRAME, None).expect("frame"))
     });
     g.finish();
+
+    // The frame total against the issue's target and the old path, in the same run. On a
+    // shared machine the wall time depends on what else runs, so the process CPU time
+    // per frame is printed too (from /proc; the frame uses every core, so on an idle
+    // machine with N cores the wall time is about CPU time / N).
+    let measure = |p: &mut Preview| {
+        let n = 15;
+        let cpu0 = cpu_seconds();
+        let mut t: Vec<(f64, f64, f64)> = (0..n)
+            .map(|_| {
+                let s = p.render(FRAME, None).expect("frame");
+                (s.t_stream + s.t_paint, s.t_stream, s.t_paint)
+            })
+            .collect();
+        let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) / n as f64);
+        t.sort_by(|a, b| a.0.total_cmp(&b.0));
+        (t[t.len() / 2], cpu.unwrap_or(f64::NAN))
+    };
+    let ((new, new_s, new_p), new_cpu) = measure(&mut preview);
+    let ((was, was_s, was_p), was_cpu) = measure(&mut old);
+    eprintln!(
+        "{name}: frame (stream + paint) median {:.1} ms (stream {:.1}, paint {:.1}; CPU \
+         {:.1} ms) against the 40 ms target: {}; old path (exact stamp canvas) {:.1} ms \
+         (stream {:.1}, paint {:.1}; CPU {:.1} ms): {:.1}× faster (CPU {:.1}×)",
+        new * 1e3,
+        new_s * 1e3,
+        new_p * 1e3,
+        new_cpu * 1e3,
+        if new <= 0.040 { "met" } else { "NOT met" },
+        was * 1e3,
+        was_s * 1e3,
+        was_p * 1e3,
+        was_cpu * 1e3,
+        was / new,
+        was_cpu / new_cpu
+    );
+}
+
+/// User + system CPU seconds of this process so far (Linux `/proc/self/stat`, in clock
+/// ticks of 1/100 s), or `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 criterion_group!(benches, bench);

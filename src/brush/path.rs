@@ -172,6 +172,7 @@ impl PathFrame {
     /// the hull of the chords of its two end disks and of its body (the points whose foot
     /// lies on the segment and whose lateral distance is at most `reach`). The ranges are
     /// exact up to a small margin for rounding, so they may be a hair wide, never short.
+    #[inline]
     pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
         out.clear();
         if !(reach >= 0.0) {
@@ -299,6 +300,87 @@ impl PathFrame {
         }
     }
 
+    /// [`PathFrame::nearest_row`] for brushes that need only the distance, the arc length
+    /// and the pressure (the stamp): per pixel, the squared distance to the nearest
+    /// segment and, at that segment's foot point, [`RowPoint::s`] and the pressure
+    /// [`PathFrame::pressure_on`] gives for [`RowPoint::frac`] (the same expressions, so
+    /// the same values). Doing it in the segment pass saves a per-pixel segment lookup.
+    /// Pixels no span holds get an infinite distance.
+    #[inline(always)]
+    pub fn nearest_row_foot(
+        &self,
+        yc: f32,
+        spans: &[RowSpan],
+        x0: i32,
+        x1: i32,
+        out: &mut RowFoot,
+    ) {
+        let n = (x1 - x0).max(0) as usize;
+        out.x0 = x0;
+        out.d2.clear();
+        out.d2.resize(n, f32::INFINITY);
+        out.s.clear();
+        out.s.resize(n, 0.0);
+        out.pressure.clear();
+        out.pressure.resize(n, 0.0);
+        for sp in spans {
+            // `ceil`/`floor` without a libm call (SSE2 has no rounding instruction); exact
+            // for the finite, clamped coordinates of a path.
+            let a = ((-fast_floor(0.5 - sp.lo)).max(x0 as f32) as i32).max(x0);
+            let b = ((fast_floor(sp.hi - 0.5) + 1.0).min(x1 as f32) as i32).min(x1);
+            if a >= b {
+                continue;
+            }
+            let seg = &self.segs[sp.seg];
+            let (dx, dy, len) = (seg.dir.x, seg.dir.y, seg.len);
+            let ry = yc - seg.a.y;
+            let (al_c, pp_c) = (ry * dy, dx * ry);
+            let ax = seg.a.x - 0.5;
+            let (s0, p0, dp, inv_len) = (seg.s0, seg.p0, seg.p1 - seg.p0, seg.inv_len);
+            let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
+            // Lane `xi` of the segment: its squared distance, and the foot point's arc
+            // length and pressure.
+            let lane = |xi: i32| {
+                let rx = xi as f32 - ax;
+                let along = rx * dx + al_c;
+                let perp = pp_c - dy * rx;
+                let u = along.max(0.0).min(len);
+                let e = along - u;
+                (e * e + perp * perp, s0 + u, p0 + dp * (u * inv_len))
+            };
+            let (d2s, ss, ps) = (
+                &mut out.d2[ia..ib],
+                &mut out.s[ia..ib],
+                &mut out.pressure[ia..ib],
+            );
+            // Fixed-size chunks on local arrays, so that the selects become blends and
+            // the chunk vectorises; every lane computes what the scalar tail does.
+            const L: usize = 8;
+            let full = d2s.len() / L * L;
+            for c in (0..full).step_by(L) {
+                let mut d: [f32; L] = d2s[c..c + L].try_into().expect("chunk");
+                let mut sv: [f32; L] = ss[c..c + L].try_into().expect("chunk");
+                let mut pv: [f32; L] = ps[c..c + L].try_into().expect("chunk");
+                for l in 0..L {
+                    let (d2, s, p) = lane(a + (c + l) as i32);
+                    let better = d2 < d[l];
+                    sv[l] = if better { s } else { sv[l] };
+                    pv[l] = if better { p } else { pv[l] };
+                    d[l] = if better { d2 } else { d[l] };
+                }
+                d2s[c..c + L].copy_from_slice(&d);
+                ss[c..c + L].copy_from_slice(&sv);
+                ps[c..c + L].copy_from_slice(&pv);
+            }
+            for j in full..d2s.len() {
+                let (d2, s, p) = lane(a + j as i32);
+                if d2 < d2s[j] {
+                    (d2s[j], ss[j], ps[j]) = (d2, s, p);
+                }
+            }
+        }
+    }
+
     /// The stroke-space position of row pixel `k` of `row` (which must have a segment).
     #[inline]
     pub fn row_point(&self, row: &RowNearest, k: usize) -> RowPoint {
@@ -356,6 +438,19 @@ pub struct RowNearest {
 impl RowNearest {
     /// Marks a pixel that no segment's range holds.
     pub const NONE: u32 = u32::MAX;
+}
+
+/// Per-pixel results of one row from [`PathFrame::nearest_row_foot`].
+#[derive(Clone, Debug, Default)]
+pub struct RowFoot {
+    /// Absolute x of the first pixel.
+    pub x0: i32,
+    /// Squared distance to the nearest segment (infinite where no span holds the pixel).
+    pub d2: Vec<f32>,
+    /// Arc length of the foot point on the nearest segment.
+    pub s: Vec<f32>,
+    /// Interpolated pressure at the foot point.
+    pub pressure: Vec<f32>,
 }
 
 /// What [`PathFrame::row_point`] returns: the fields of [`PathPoint`] a brush needs.
@@ -457,6 +552,7 @@ impl Taper {
 
 /// The pixel columns `[x0, x1)` of a row that the union of `spans` can reach, clipped to
 /// the paint bounds `[bx0, bx1)`; `None` when nothing is left.
+#[inline]
 pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)> {
     let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
     let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
