@@ -29,6 +29,16 @@ struct Segment {
     tilt1: f32,
     /// `1 / len`, or 0 for a zero-length segment.
     inv_len: f32,
+    /// The end point `a + dir · len`.
+    b: Vec2,
+    /// `1 / dir.x` and `1 / dir.y`, or 0 where that component is (nearly) 0.
+    inv_dir: Vec2,
+}
+
+/// `1 / v` per component, 0 where `|v| < 1e-12` (so callers test the component, not this).
+fn inv_or_zero(v: Vec2) -> Vec2 {
+    let f = |c: f32| if c.abs() < 1e-12 { 0.0 } else { 1.0 / c };
+    Vec2::new(f(v.x), f(v.y))
 }
 
 /// A stroke path prepared for `(s, t)` queries.
@@ -81,6 +91,8 @@ impl PathFrame {
                 tilt0: w[0].tilt,
                 tilt1: w[1].tilt,
                 inv_len: 1.0 / len,
+                b: w[1].pos,
+                inv_dir: inv_or_zero(d / len),
             });
             s += len;
         }
@@ -96,6 +108,8 @@ impl PathFrame {
                 tilt0: p.map_or(0.0, |p| p.tilt),
                 tilt1: p.map_or(0.0, |p| p.tilt),
                 inv_len: 0.0,
+                b: p.map_or(Vec2::ZERO, |p| p.pos),
+                inv_dir: Vec2::new(1.0, 0.0),
             });
         }
         PathFrame { segs, length: s }
@@ -180,8 +194,11 @@ impl PathFrame {
         }
         let r2 = reach * reach;
         for (i, seg) in self.segs.iter().enumerate() {
+            let b = seg.b;
+            if yc < seg.a.y.min(b.y) - reach || yc > seg.a.y.max(b.y) + reach {
+                continue;
+            }
             let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-            let b = seg.a + seg.dir * seg.len;
             for end in [seg.a, b] {
                 let dy = yc - end.y;
                 let q = r2 - dy * dy;
@@ -196,20 +213,20 @@ impl PathFrame {
             let ry = yc - seg.a.y;
             let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
             let mut empty = false;
-            let mut clip = |k: f32, c: f32, lo_v: f32, hi_v: f32| {
+            let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
                 // lo_v <= k·X + c <= hi_v
                 if k.abs() < 1e-12 {
                     if c < lo_v || c > hi_v {
                         empty = true;
                     }
                 } else {
-                    let (p, q) = ((lo_v - c) / k, (hi_v - c) / k);
+                    let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
                     x0 = x0.max(p.min(q));
                     x1 = x1.min(p.max(q));
                 }
             };
-            clip(dx, ry * dy, 0.0, seg.len);
-            clip(-dy, dx * ry, -reach, reach);
+            clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
+            clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
             if !empty && x0 <= x1 && x0.is_finite() && x1.is_finite() {
                 lo = lo.min(seg.a.x + x0);
                 hi = hi.max(seg.a.x + x1);
