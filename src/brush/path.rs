@@ -308,7 +308,7 @@ impl PathFrame {
                 let rx = xi as f32 - ax;
                 let along = rx * dx + al_c;
                 let perp = pp_c - dy * rx;
-                let e = along - along.max(0.0).min(len);
+                let e = along - clamp_foot(along, len);
                 let d2 = e * e + perp * perp;
                 let better = d2 < *d2o;
                 *so = if better { id } else { *so };
@@ -361,7 +361,7 @@ impl PathFrame {
                 let rx = xi as f32 - ax;
                 let along = rx * dx + al_c;
                 let perp = pp_c - dy * rx;
-                let u = along.max(0.0).min(len);
+                let u = clamp_foot(along, len);
                 let e = along - u;
                 (e * e + perp * perp, s0 + u, p0 + dp * (u * inv_len))
             };
@@ -408,7 +408,7 @@ impl PathFrame {
         let rx = (row.x0 + k as i32) as f32 - (seg.a.x - 0.5);
         let along = rx * seg.dir.x + ry * seg.dir.y;
         let mut t = seg.dir.x * ry - seg.dir.y * rx;
-        let u = along.max(0.0).min(seg.len);
+        let u = clamp_foot(along, seg.len);
         let last = i + 1 == self.segs.len();
         let beyond = if i == 0 && along < 0.0 {
             -along
@@ -495,6 +495,19 @@ pub struct RowSpan {
     pub hi: f32,
     /// Segment index.
     pub seg: usize,
+}
+
+/// `along` clamped to `[0, len]` by plain comparisons, which compile to one `max` and one
+/// `min` instruction (and vectorise to `maxps`/`minps`); equal to
+/// `along.max(0.0).min(len)` for every non-NaN `along`.
+#[inline(always)]
+pub fn clamp_foot(along: f32, len: f32) -> f32 {
+    let u = if along > 0.0 { along } else { 0.0 };
+    if u < len {
+        u
+    } else {
+        len
+    }
 }
 
 /// `x.floor()` for finite `x` well inside the i32 range, without a libm call.
