@@ -48,6 +48,7 @@ pub mod preview;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod simd;
 pub mod strokes;
 pub mod visibility;
 

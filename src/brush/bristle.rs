@@ -437,6 +437,7 @@ impl PreparedBristle {
     /// rejections and the bristle index window, for every pixel of the block. Written
     /// branch-free over fixed-size arrays so that it vectorises; a rejected pixel gets
     /// `ok = false` and its other values are never used.
+    #[inline(always)]
     fn prologue(&self, b: &mut Block) {
         let last = self.samples.len() - 1;
         for n in 0..b.n {
@@ -493,6 +494,7 @@ impl PreparedBristle {
     /// Phase 3: the bristles in each accepted pixel's window, four at a time as
     /// `f32x4` lanes, branch-free; their contact, volume, load-weighted profile and
     /// profile sums.
+    #[inline(always)]
     fn hairs(&self, b: &mut Block) {
         let (zero, one, r2px) = (f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
         let flow = f32x4::splat(self.flow);
@@ -558,6 +560,7 @@ impl PreparedBristle {
 
     /// Phase 4: grain gating, wet edge and the film volume, branch-free over the block;
     /// pixels the brush leaves bare get `ok = false`.
+    #[inline(always)]
     fn epilogue(&self, b: &mut Block) {
         for n in 0..b.lanes() {
             let (a, vsum, lw, pw) = (b.a[n], b.vsum[n], b.lw[n], b.pw[n]);
@@ -589,6 +592,7 @@ impl PreparedBristle {
     }
 
     /// Evaluates the block's pixels and lays their paint; empties the block.
+    #[inline(always)]
     fn flush(&self, b: &mut Block, px: &mut crate::canvas::CanvasFields, lay: &Lay) {
         if b.n == 0 {
             return;
@@ -693,6 +697,27 @@ impl PreparedStroke for PreparedBristle {
     }
 
     fn paint(&self, canvas: &mut Canvas) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::use_avx2() {
+            // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement.
+            unsafe { self.paint_avx2(canvas) };
+            return;
+        }
+        self.paint_body(canvas)
+    }
+}
+
+impl PreparedBristle {
+    /// [`PreparedBristle::paint_body`] compiled for AVX2 (see [`crate::simd`]): the same
+    /// bits, more lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn paint_avx2(&self, canvas: &mut Canvas) {
+        self.paint_body(canvas)
+    }
+
+    #[inline(always)]
+    fn paint_body(&self, canvas: &mut Canvas) {
         if self.opacity <= 0.0 {
             return;
         }

@@ -276,6 +276,7 @@ impl PathFrame {
     /// among those of `spans` (from [`PathFrame::row_spans`] for the same row) whose
     /// range holds the pixel centre, into `out`. Ties go to the lowest segment index, as
     /// in [`PathFrame::locate_among`]; pixels no span holds get [`RowNearest::NONE`].
+    #[inline(always)]
     pub fn nearest_row(&self, yc: f32, spans: &[RowSpan], x0: i32, x1: i32, out: &mut RowNearest) {
         let n = (x1 - x0).max(0) as usize;
         out.x0 = x0;

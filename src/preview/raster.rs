@@ -175,8 +175,9 @@ fn paint_bin(
     portable: bool,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if !portable && std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, the only requirement of `paint_bin_avx2`.
+    if !portable && crate::simd::use_avx2() {
+        // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement of
+        // `paint_bin_avx2`.
         unsafe { paint_bin_avx2(tile, bin, strokes, row, ground) };
         return;
     }
