@@ -199,3 +199,90 @@ fn bad_specs_and_patterns_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(err(&out).contains("s.0001.exr"), "{}", err(&out));
 }
+
+/// Counts the pixels of `png` with colour `rgb`, by column.
+fn columns_with(png: &Path, rgb: [u8; 3]) -> (usize, Vec<usize>) {
+    let img = image::open(png).unwrap().to_rgb8();
+    assert_eq!((img.width() as usize, img.height() as usize), (W, H));
+    let mut cols = vec![0; W];
+    for (x, _, p) in img.enumerate_pixels() {
+        if p.0 == rgb {
+            cols[x as usize] += 1;
+        }
+    }
+    (cols.iter().sum(), cols)
+}
+
+#[test]
+fn pop_map_marks_exactly_the_popping_and_occluded_pixels() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for f in 1..=3 {
+        write_frame(
+            &d.join(format!("good.{f:04}.exr")),
+            f,
+            [1.0, 0.0],
+            false,
+            None,
+        );
+        write_frame(
+            &d.join(format!("still.{f:04}.exr")),
+            f,
+            [0.0, 0.0],
+            false,
+            None,
+        );
+    }
+    // Correct vectors: nothing pops, and the last column (whose target is off-frame) is
+    // occluded, all of it and nothing else.
+    let maps = d.join("maps/good.####.png");
+    let good = d.join("good.####.exr");
+    let args = [good.to_str().unwrap(), "--frames", "1-3", "--json"];
+    let out = run(&[&args[..], &["--pop-map", maps.to_str().unwrap()]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", err(&out));
+    for f in [1, 2] {
+        let png = d.join(format!("maps/good.{f:04}.png"));
+        assert_eq!(columns_with(&png, impasto::coherence::popmap::POP).0, 0);
+        let (n, cols) = columns_with(&png, impasto::coherence::popmap::OCCLUDED);
+        assert_eq!((n, cols[W - 1]), (H, H), "{cols:?}");
+    }
+    assert!(
+        !d.join("maps/good.0003.png").exists(),
+        "frame 3 has no pair"
+    );
+
+    // Zero vectors on moving content: the red pixels are exactly the JSON's count.
+    let maps = d.join("still-pop.{frame:04}.png");
+    let still = d.join("still.####.exr");
+    let args = [still.to_str().unwrap(), "--frames", "1-3", "--json"];
+    let out = run(&[&args[..], &["--pop-map", maps.to_str().unwrap()]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", err(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for (k, f) in [1, 2].into_iter().enumerate() {
+        let popping = v["pairs"][k]["popping"].as_u64().unwrap() as usize;
+        assert!(popping > 0, "the moving texture pops somewhere");
+        let png = d.join(format!("still-pop.{f:04}.png"));
+        assert_eq!(
+            columns_with(&png, impasto::coherence::popmap::POP).0,
+            popping
+        );
+    }
+
+    // A pattern without a placeholder, or not a PNG, is refused before anything runs.
+    for bad in ["pop.png", "pop.####.exr"] {
+        let p = d.join(bad);
+        let out = run(&[
+            good.to_str().unwrap(),
+            "--frames",
+            "1-3",
+            "--pop-map",
+            p.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            err(&out).contains("--pop-map") && err(&out).contains("PNG"),
+            "{}",
+            err(&out)
+        );
+    }
+}

@@ -4,12 +4,16 @@
 //! Exit codes follow [`crate::cli`]: 0 on success, 2 for bad input (malformed frame
 //! spec, pattern without a frame placeholder, missing frame files or channels, frames
 //! of different sizes, no consecutive pair), checked before anything is printed.
+//! `--pop-map` writes, per pair, a PNG of where frame t pops (see
+//! [`crate::coherence::popmap`]), atomically, named by frame t.
 
 use clap::Args;
 
 use super::{CmdResult, Failure};
-use crate::coherence::{evaluate_sequence, WarpConfig};
-use crate::frames::FrameSpec;
+use crate::coherence::{
+    evaluate_sequence, evaluate_sequence_with_maps, pop_map_image, CoherenceError, WarpConfig,
+};
+use crate::frames::{expand_pattern, pattern_has_frame, FrameSpec};
 
 /// Arguments of `impasto coherence`.
 #[derive(Debug, Args)]
@@ -34,6 +38,29 @@ pub struct CoherenceArgs {
     /// Compensated change (max linear-RGB channel difference) above which a pixel pops.
     #[arg(long, default_value_t = WarpConfig::default().pop_threshold, value_name = "DELTA")]
     pub pop_threshold: f32,
+    /// Also write a PNG per pair showing where frame t pops (red), holds (grey), is
+    /// occluded (blue) or bare (black); a pattern with `####` or `{frame:04}` ending in
+    /// `.png`, named by frame t, e.g. 'out/pop.####.png'.
+    #[arg(long, value_name = "PATTERN")]
+    pub pop_map: Option<String>,
+}
+
+/// Writes one pop map PNG atomically.
+fn write_pop_map(path: &std::path::Path, img: &image::RgbImage) -> Result<(), CoherenceError> {
+    let fail = |message: String| CoherenceError::Write {
+        path: path.to_path_buf(),
+        message,
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
+    }
+    let staged = crate::output::atomic::stage(path, None, |sink| {
+        img.write_to(sink, image::ImageFormat::Png)
+            .map_err(|e| crate::output::OutputError::invalid(path, e.to_string()))
+    })
+    .map_err(|e| fail(e.to_string()))?;
+    staged.commit().map_err(|e| fail(e.to_string()))?;
+    Ok(())
 }
 
 fn opt(v: Option<f64>, digits: usize, scale: f64) -> String {
@@ -65,7 +92,30 @@ pub fn run(a: CoherenceArgs) -> CmdResult {
         depth_tolerance_without_motion_z: a.depth_tolerance_without_motion_z,
         pop_threshold: a.pop_threshold,
     };
-    let report = evaluate_sequence(&a.pattern, &frames, &cfg).map_err(Failure::input)?;
+    let report = match &a.pop_map {
+        None => evaluate_sequence(&a.pattern, &frames, &cfg).map_err(Failure::input)?,
+        Some(map) => {
+            let png = std::path::Path::new(map)
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            if !pattern_has_frame(map) || !png {
+                return Err(Failure::input(anyhow::anyhow!(
+                    "--pop-map `{map}`: expected a PNG path pattern with `####` or `{{frame:04}}`, e.g. 'out/pop.####.png'"
+                )));
+            }
+            let mut sink = |f: i64, frame: &crate::coherence::MotionFrame, classes: &[_]| {
+                let path = std::path::PathBuf::from(expand_pattern(map, f));
+                write_pop_map(&path, &pop_map_image(frame, classes))
+            };
+            evaluate_sequence_with_maps(&a.pattern, &frames, &cfg, &mut sink).map_err(|e| {
+                if matches!(e, CoherenceError::Write { .. }) {
+                    Failure::runtime(e)
+                } else {
+                    Failure::input(e)
+                }
+            })?
+        }
+    };
     if a.json {
         let text = serde_json::to_string_pretty(&report).map_err(Failure::runtime)?;
         println!("{text}");

@@ -13,14 +13,16 @@
 //! numbers are good enough (targets belong to tests and docs).
 
 pub mod frame;
+pub mod popmap;
 pub mod sequence;
 pub mod warp;
 
 use std::path::PathBuf;
 
 pub use frame::MotionFrame;
-pub use sequence::{evaluate_sequence, PairReport, SequenceReport};
-pub use warp::{warping_error, PairStats, WarpConfig};
+pub use popmap::pop_map_image;
+pub use sequence::{evaluate_sequence, evaluate_sequence_with_maps, PairReport, SequenceReport};
+pub use warp::{warping_error, warping_error_with_map, PairStats, PixelClass, WarpConfig};
 
 /// Everything that can go wrong while measuring coherence.
 #[derive(Debug, thiserror::Error)]
@@ -76,6 +78,14 @@ pub enum CoherenceError {
     /// The pattern has no frame placeholder.
     #[error("pattern `{0}` has no frame placeholder; expected `####` or `{{frame:04}}`")]
     NoPlaceholder(String),
+    /// A pop map could not be written.
+    #[error("{}: cannot write the pop map: {message}", path.display())]
+    Write {
+        /// The pop map file.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
     /// Frame files that do not exist.
     #[error("missing frame files: {}", .0.join(", "))]
     MissingFrames(Vec<String>),

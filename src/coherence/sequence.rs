@@ -10,7 +10,10 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::{warping_error, CoherenceError, MotionFrame, PairStats, WarpConfig};
+use super::{
+    warping_error, warping_error_with_map, CoherenceError, MotionFrame, PairStats, PixelClass,
+    WarpConfig,
+};
 use crate::frames::{expand_pattern, pattern_has_frame};
 
 /// One frame pair's result.
@@ -52,6 +55,31 @@ pub fn evaluate_sequence(
     frames: &[i64],
     cfg: &WarpConfig,
 ) -> Result<SequenceReport, CoherenceError> {
+    run_pairs(pattern, frames, cfg, None)
+}
+
+/// What [`evaluate_sequence_with_maps`] hands over for each pair: frame t's number, the
+/// frame, and its per-pixel classes.
+pub type MapSink<'a> =
+    dyn FnMut(i64, &MotionFrame, &[PixelClass]) -> Result<(), CoherenceError> + 'a;
+
+/// [`evaluate_sequence`], also handing every pair's pixel classes to `on_map` (called
+/// in frame order, once per pair, with frame t).
+pub fn evaluate_sequence_with_maps(
+    pattern: &str,
+    frames: &[i64],
+    cfg: &WarpConfig,
+    on_map: &mut MapSink,
+) -> Result<SequenceReport, CoherenceError> {
+    run_pairs(pattern, frames, cfg, Some(on_map))
+}
+
+fn run_pairs(
+    pattern: &str,
+    frames: &[i64],
+    cfg: &WarpConfig,
+    mut on_map: Option<&mut MapSink>,
+) -> Result<SequenceReport, CoherenceError> {
     if !pattern_has_frame(pattern) {
         return Err(CoherenceError::NoPlaceholder(pattern.to_string()));
     }
@@ -82,7 +110,14 @@ pub fn evaluate_sequence(
             _ => MotionFrame::read_exr(&path(a))?,
         };
         let second = MotionFrame::read_exr(&path(b))?;
-        let stats = warping_error(&first, &second, cfg).map_err(|e| match e {
+        let measured = match on_map.as_deref_mut() {
+            Some(sink) => warping_error_with_map(&first, &second, cfg).and_then(|(st, map)| {
+                sink(a, &first, &map)?;
+                Ok(st)
+            }),
+            None => warping_error(&first, &second, cfg),
+        };
+        let stats = measured.map_err(|e| match e {
             CoherenceError::SizeMismatch {
                 first_size,
                 second_size,

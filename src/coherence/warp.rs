@@ -70,6 +70,20 @@ pub struct PairStats {
     pub popping_fraction: Option<f64>,
 }
 
+/// What the warping error made of one pixel of frame t (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum PixelClass {
+    /// Not painted (coverage below `painted_alpha`).
+    #[default]
+    Bare,
+    /// Painted but left out: its target is off-frame, unpainted or fails the depth test.
+    Occluded,
+    /// Compared, and its compensated change is within the pop threshold.
+    Steady,
+    /// Compared, and its compensated change exceeds the pop threshold.
+    Pops,
+}
+
 #[derive(Default, Clone, Copy)]
 struct RowSum {
     painted: u64,
@@ -84,6 +98,27 @@ pub fn warping_error(
     next: &MotionFrame,
     cfg: &WarpConfig,
 ) -> Result<PairStats, CoherenceError> {
+    measure(t, next, cfg, None)
+}
+
+/// [`warping_error`], also classifying every pixel of frame `t` (row-major,
+/// `width × height`): where it pops, where it is steady, where it was left out.
+pub fn warping_error_with_map(
+    t: &MotionFrame,
+    next: &MotionFrame,
+    cfg: &WarpConfig,
+) -> Result<(PairStats, Vec<PixelClass>), CoherenceError> {
+    let mut map = vec![PixelClass::Bare; t.width * t.height];
+    let stats = measure(t, next, cfg, Some(&mut map))?;
+    Ok((stats, map))
+}
+
+fn measure(
+    t: &MotionFrame,
+    next: &MotionFrame,
+    cfg: &WarpConfig,
+    map: Option<&mut [PixelClass]>,
+) -> Result<PairStats, CoherenceError> {
     t.validate()?;
     next.validate()?;
     if (t.width, t.height) != (next.width, next.height) {
@@ -94,10 +129,17 @@ pub fn warping_error(
             second_size: (next.width, next.height),
         });
     }
-    let rows: Vec<RowSum> = (0..t.height)
-        .into_par_iter()
-        .map(|y| row_sum(t, next, cfg, y))
-        .collect();
+    let rows: Vec<RowSum> = match map {
+        Some(map) if t.width > 0 => map
+            .par_chunks_mut(t.width)
+            .enumerate()
+            .map(|(y, row)| row_sum(t, next, cfg, y, Some(row)))
+            .collect(),
+        _ => (0..t.height)
+            .into_par_iter()
+            .map(|y| row_sum(t, next, cfg, y, None))
+            .collect(),
+    };
     let mut s = RowSum::default();
     for r in rows {
         s.painted += r.painted;
@@ -121,16 +163,21 @@ pub fn warping_error(
     })
 }
 
-fn row_sum(t: &MotionFrame, next: &MotionFrame, cfg: &WarpConfig, y: usize) -> RowSum {
+fn row_sum(
+    t: &MotionFrame,
+    next: &MotionFrame,
+    cfg: &WarpConfig,
+    y: usize,
+    mut classes: Option<&mut [PixelClass]>,
+) -> RowSum {
     let (w, h) = (t.width, t.height);
     let mut s = RowSum::default();
     for x in 0..w {
         let i = y * w + x;
-        if t.alpha[i].is_nan() || t.alpha[i] < cfg.painted_alpha {
-            continue;
-        }
-        s.painted += 1;
-        if let Some(sample) = target(t, next, cfg, x, y, w, h) {
+        let class = if t.alpha[i].is_nan() || t.alpha[i] < cfg.painted_alpha {
+            PixelClass::Bare
+        } else if let Some(sample) = target(t, next, cfg, x, y, w, h) {
+            s.painted += 1;
             let o = t.rgb[i];
             let mut e = 0.0f64;
             let mut linf = 0.0f32;
@@ -143,7 +190,16 @@ fn row_sum(t: &MotionFrame, next: &MotionFrame, cfg: &WarpConfig, y: usize) -> R
             s.err += e;
             if linf > cfg.pop_threshold {
                 s.popping += 1;
+                PixelClass::Pops
+            } else {
+                PixelClass::Steady
             }
+        } else {
+            s.painted += 1;
+            PixelClass::Occluded
+        };
+        if let Some(row) = classes.as_deref_mut() {
+            row[x] = class;
         }
     }
     s
