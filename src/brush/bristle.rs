@@ -762,13 +762,12 @@ impl PreparedBristle {
                 if d2 > reach2 || d2 >= self.seg_cut2[sg as usize] {
                     continue;
                 }
-                let p = self.frame.row_point(&row, k);
                 let i = base + k;
                 let n = block.n;
                 block.idx[n] = i;
-                block.s[n] = p.s;
-                block.t[n] = p.t;
-                block.beyond[n] = p.beyond;
+                block.s[n] = row.s[k];
+                block.t[n] = row.t[k];
+                block.beyond[n] = row.beyond[k];
                 block.grain[n] = px.grain[i];
                 block.n += 1;
                 if block.n == BLOCK {

@@ -274,8 +274,11 @@ impl PathFrame {
 impl PathFrame {
     /// For pixels `x0..x1` of the row whose centres lie at `y = yc`, the nearest segment
     /// among those of `spans` (from [`PathFrame::row_spans`] for the same row) whose
-    /// range holds the pixel centre, into `out`. Ties go to the lowest segment index, as
-    /// in [`PathFrame::locate_among`]; pixels no span holds get [`RowNearest::NONE`].
+    /// range holds the pixel centre, into `out`, with the pixel's stroke-space position
+    /// on it (`s`, `t`, `beyond`, as [`PathFrame::locate`] defines them). Ties go to the
+    /// lowest segment index, as in [`PathFrame::locate_among`]; pixels no span holds get
+    /// [`RowNearest::NONE`]. Every lane is computed branch-free from its own centre, so
+    /// the pass vectorises and no value depends on where the row starts.
     #[inline(always)]
     pub fn nearest_row(&self, yc: f32, spans: &[RowSpan], x0: i32, x1: i32, out: &mut RowNearest) {
         let n = (x1 - x0).max(0) as usize;
@@ -284,7 +287,12 @@ impl PathFrame {
         out.d2.resize(n, f32::INFINITY);
         out.seg.clear();
         out.seg.resize(n, RowNearest::NONE);
+        for v in [&mut out.s, &mut out.t, &mut out.beyond] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
         out.yc = yc;
+        let last_seg = self.segs.len() - 1;
         for sp in spans {
             // Pixels whose centre `x + 0.5` lies in `[lo, hi]`.
             // Clamped near the row first, which changes no result and keeps the
@@ -297,23 +305,55 @@ impl PathFrame {
                 continue;
             }
             let seg = &self.segs[sp.seg];
-            let (dx, dy, len) = (seg.dir.x, seg.dir.y, seg.len);
+            let (dx, dy, len, s0) = (seg.dir.x, seg.dir.y, seg.len, seg.s0);
             let ry = yc - seg.a.y;
             let (al_c, pp_c) = (ry * dy, dx * ry);
             let ax = seg.a.x - 0.5;
             let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
             let id = sp.seg as u32;
-            // Branch-free so that it vectorises.
-            let cells = out.d2[ia..ib].iter_mut().zip(out.seg[ia..ib].iter_mut());
-            for (xi, (d2o, so)) in (a..).zip(cells) {
+            let (first, last) = (sp.seg == 0, sp.seg == last_seg);
+            let cells = out.d2[ia..ib]
+                .iter_mut()
+                .zip(out.seg[ia..ib].iter_mut())
+                .zip(out.s[ia..ib].iter_mut())
+                .zip(out.t[ia..ib].iter_mut())
+                .zip(out.beyond[ia..ib].iter_mut());
+            for (xi, ((((d2o, so), s_o), t_o), b_o)) in (a..).zip(cells) {
                 let rx = xi as f32 - ax;
                 let along = rx * dx + al_c;
                 let perp = pp_c - dy * rx;
-                let e = along - clamp_foot(along, len);
+                let u = clamp_foot(along, len);
+                let e = along - u;
                 let d2 = e * e + perp * perp;
+                // Past the path's ends, `beyond` is the distance along it; in the outer
+                // wedge of a bend, `t` is the signed radial distance from the joint (a
+                // round join) and `beyond` is 0.
+                let before = first & (along < 0.0);
+                let after = last & (along > len);
+                let wedge = !before & !after & ((along < 0.0) | (along > len));
+                let r = d2.sqrt();
+                let t = if wedge {
+                    if perp < 0.0 {
+                        -r
+                    } else {
+                        r
+                    }
+                } else {
+                    perp
+                };
+                let beyond = if before {
+                    -along
+                } else if after {
+                    along - len
+                } else {
+                    0.0
+                };
                 let better = d2 < *d2o;
                 *so = if better { id } else { *so };
                 *d2o = if better { d2 } else { *d2o };
+                *s_o = if better { s0 + u } else { *s_o };
+                *t_o = if better { t } else { *t_o };
+                *b_o = if better { beyond } else { *b_o };
             }
         }
     }
@@ -398,46 +438,6 @@ impl PathFrame {
             }
         }
     }
-
-    /// The stroke-space position of row pixel `k` of `row` (which must have a segment).
-    #[inline]
-    pub fn row_point(&self, row: &RowNearest, k: usize) -> RowPoint {
-        let i = row.seg[k] as usize;
-        let seg = &self.segs[i];
-        // Exactly the expressions of `nearest_row`.
-        let ry = row.yc - seg.a.y;
-        let rx = (row.x0 + k as i32) as f32 - (seg.a.x - 0.5);
-        let along = rx * seg.dir.x + ry * seg.dir.y;
-        let mut t = seg.dir.x * ry - seg.dir.y * rx;
-        let u = clamp_foot(along, seg.len);
-        let last = i + 1 == self.segs.len();
-        let beyond = if i == 0 && along < 0.0 {
-            -along
-        } else if last && along > seg.len {
-            along - seg.len
-        } else {
-            if along < 0.0 || along > seg.len {
-                // The outer wedge of a bend: a round join about the joint.
-                let r = row.d2[k].sqrt();
-                t = if t < 0.0 { -r } else { r };
-            }
-            0.0
-        };
-        RowPoint {
-            s: seg.s0 + u,
-            t,
-            beyond,
-            seg: i,
-            frac: u * seg.inv_len,
-        }
-    }
-
-    /// Interpolated pressure of segment `seg` at fraction `frac` of its length.
-    #[inline]
-    pub fn pressure_on(&self, seg: usize, frac: f32) -> f32 {
-        let g = &self.segs[seg];
-        g.p0 + (g.p1 - g.p0) * frac
-    }
 }
 
 /// Per-pixel nearest-segment results of one row; see [`PathFrame::nearest_row`].
@@ -449,6 +449,12 @@ pub struct RowNearest {
     pub d2: Vec<f32>,
     /// Nearest segment index, or [`RowNearest::NONE`].
     pub seg: Vec<u32>,
+    /// Arc length of the foot point on the nearest segment (see [`PathPoint::s`]).
+    pub s: Vec<f32>,
+    /// Signed lateral offset (see [`PathPoint::t`]).
+    pub t: Vec<f32>,
+    /// Distance beyond the path's ends (see [`PathPoint::beyond`]).
+    pub beyond: Vec<f32>,
     /// Centre y of the row.
     pub yc: f32,
 }
@@ -469,21 +475,6 @@ pub struct RowFoot {
     pub s: Vec<f32>,
     /// Interpolated pressure at the foot point.
     pub pressure: Vec<f32>,
-}
-
-/// What [`PathFrame::row_point`] returns: the fields of [`PathPoint`] a brush needs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RowPoint {
-    /// Arc length, clamped to the path.
-    pub s: f32,
-    /// Signed lateral offset (see [`PathPoint::t`]).
-    pub t: f32,
-    /// Distance beyond the path's ends (see [`PathPoint::beyond`]).
-    pub beyond: f32,
-    /// Segment index.
-    pub seg: usize,
-    /// Fraction of the segment's length at the foot point.
-    pub frac: f32,
 }
 
 /// A conservative x range of one segment's capsule on one pixel row; see
