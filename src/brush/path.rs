@@ -360,10 +360,10 @@ impl PathFrame {
 
     /// [`PathFrame::nearest_row`] for brushes that need only the distance, the arc length
     /// and the pressure (the stamp): per pixel, the squared distance to the nearest
-    /// segment and, at that segment's foot point, [`RowPoint::s`] and the pressure
-    /// [`PathFrame::pressure_on`] gives for [`RowPoint::frac`] (the same expressions, so
-    /// the same values). Doing it in the segment pass saves a per-pixel segment lookup.
-    /// Pixels no span holds get an infinite distance.
+    /// segment and, at that segment's foot point, the arc length (as in
+    /// [`RowNearest::s`]) and the pressure interpolated along the segment. Doing it in the
+    /// segment pass saves a per-pixel segment lookup. Pixels no span holds get an infinite
+    /// distance.
     #[inline(always)]
     pub fn nearest_row_foot(
         &self,
@@ -625,6 +625,34 @@ mod tests {
     }
 
     proptest! {
+        /// The row pass gives every pixel the stroke-space position `locate` defines (up
+        /// to rounding), wherever the row and its pixel range start.
+        #[test]
+        fn row_pass_agrees_with_locate(
+            pts in proptest::collection::vec((-30.0f32..30.0, -30.0f32..30.0), 2..6),
+            yc in -35.0f32..35.0, start in -40i32..-30, reach in 1.0f32..12.0,
+        ) {
+            let f = frame(&pts);
+            let mut spans = Vec::new();
+            f.row_spans(yc, reach, &mut spans);
+            let mut row = RowNearest::default();
+            f.nearest_row(yc, &spans, start, 40, &mut row);
+            for k in 0..row.seg.len() {
+                if row.seg[k] == RowNearest::NONE || row.d2[k] > reach * reach {
+                    continue;
+                }
+                let q = Vec2::new((start + k as i32) as f32 + 0.5, yc);
+                let p = f.locate(q);
+                let tol = 2e-3;
+                prop_assert!((p.s - row.s[k]).abs() < tol, "s {} vs {} at {q}", p.s, row.s[k]);
+                prop_assert!((p.beyond - row.beyond[k]).abs() < tol, "beyond at {q}");
+                // The distance to the path is the same even where a tie picks another
+                // segment with the opposite lateral sign.
+                let (d_row, d_loc) = (row.t[k].hypot(row.beyond[k]), p.t.hypot(p.beyond));
+                prop_assert!((d_row - d_loc).abs() < tol, "distance {d_row} vs {d_loc} at {q}");
+            }
+        }
+
         /// Every point of a row within `reach` of a segment lies in that segment's span,
         /// and every span end is within `reach` (plus the rounding margin) of it: the
         /// spans are the capsules' chords, neither short nor loose.
