@@ -10,11 +10,14 @@
 //! thread's CPU time, which is what the wall time would be on an otherwise idle machine,
 //! and the speed-up the division of the work allows (all threads' CPU / busiest).
 //! `cargo bench --bench frame -- nomatch` prints only these one-run figures.
+//! The criterion group measures each configuration twice: a fresh canvas per frame
+//! (`composite::paint`), and `…/batch`, a `Compositor` that reuses the previous frame's
+//! canvas memory and grain as a batch render does.
 
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impasto::composite::{paint, CompositeOptions};
+use impasto::composite::{paint, CompositeOptions, Compositor};
 use impasto::shade::{self, ShadeConfig};
 use impasto::strokes::StrokeStream;
 
@@ -64,6 +67,15 @@ fn reset_peak() {
 fn frame(stream: &StrokeStream, cfg: &ShadeConfig) -> usize {
     let canvas = paint(stream, &CompositeOptions::default()).expect("paint");
     let shaded = shade::shade(&canvas, cfg).expect("shade");
+    std::hint::black_box(shaded.rgb.len())
+}
+
+/// One frame of a batch render, as `impasto render` paints it: the compositor keeps the
+/// previous frame's canvas memory and grain (`Renderer::recycle`).
+fn batch_frame(comp: &mut Compositor, stream: &StrokeStream, cfg: &ShadeConfig) -> usize {
+    let canvas = comp.paint(stream).expect("paint");
+    let shaded = shade::shade(&canvas, cfg).expect("shade");
+    comp.recycle(canvas);
     std::hint::black_box(shaded.rgb.len())
 }
 
@@ -133,6 +145,10 @@ fn bench(c: &mut Criterion) {
                 .expect("pool");
             g.bench_function(format!("{name}/{threads}t"), |b| {
                 b.iter(|| pool.install(|| frame(stream, &cfg)))
+            });
+            let mut comp = Compositor::default();
+            g.bench_function(format!("{name}/{threads}t/batch"), |b| {
+                b.iter(|| pool.install(|| batch_frame(&mut comp, stream, &cfg)))
             });
         }
     }

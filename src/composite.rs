@@ -21,12 +21,18 @@
 //! or a serial assembly pass. Memory is the frame canvas, the grain, the tiles of the
 //! bands in flight (about one band per thread), the prepared strokes, and the bins,
 //! whose size is the number of (stroke, tile) overlaps.
+//!
+//! A [`Compositor`] does the same and keeps the frame canvas (with its grain) between
+//! frames: a batch render hands each finished canvas back with [`Compositor::recycle`],
+//! so the next frame of the same size neither maps fresh memory nor recomputes the
+//! grain. Every value of a recycled canvas is overwritten, so the result is the same
+//! bytes as [`paint`] (tested).
 
 use ndarray::{s, Array2, Array3};
 use rayon::prelude::*;
 
 use crate::brush::{model_by_name, PreparedStroke};
-use crate::canvas::{grain_field, Canvas};
+use crate::canvas::{grain_field, Canvas, GrainConfig};
 use crate::error::{Error, Result};
 use crate::pigment::BANDS;
 use crate::strokes::StrokeStream;
@@ -101,6 +107,64 @@ pub fn paint_reference(stream: &StrokeStream) -> Result<Canvas> {
 /// The tiled, parallel compositor. Bit-identical to [`paint_reference`] for any tile size
 /// and thread count.
 pub fn paint(stream: &StrokeStream, opts: &CompositeOptions) -> Result<Canvas> {
+    Compositor::new(*opts).paint(stream)
+}
+
+/// The tiled compositor with the frame canvas kept between frames (see the module docs).
+#[derive(Debug, Default)]
+pub struct Compositor {
+    /// Tiling settings.
+    pub opts: CompositeOptions,
+    /// A finished canvas handed back; only its memory is reused.
+    spare: Option<Canvas>,
+    /// The last frame's grain, with the settings and size it was computed for.
+    grain: Option<(GrainConfig, (usize, usize), Array2<f32>)>,
+}
+
+impl Compositor {
+    /// A compositor with nothing kept yet.
+    pub fn new(opts: CompositeOptions) -> Compositor {
+        Compositor {
+            opts,
+            spare: None,
+            grain: None,
+        }
+    }
+
+    /// Hands back a whole-frame canvas so that the next frame of the same size reuses its
+    /// memory. Its values do not matter: every one is overwritten.
+    pub fn recycle(&mut self, canvas: Canvas) {
+        self.spare = Some(canvas);
+    }
+
+    /// Paints `stream`: the same bytes as [`paint`], reusing a recycled canvas of the same
+    /// size and the grain of the last frame when its settings are the same.
+    pub fn paint(&mut self, stream: &StrokeStream) -> Result<Canvas> {
+        let size = (stream.height as usize, stream.width as usize);
+        let cfg = stream.canvas.grain;
+        let cached = matches!(&self.grain, Some((c, s, _)) if *c == cfg && *s == size);
+        if !cached {
+            let g = grain_field(&cfg, (0, 0, size.1, size.0));
+            self.grain = Some((cfg, size, g));
+        }
+        let grain = &self.grain.as_ref().expect("grain was just cached").2;
+        let spare = self.spare.take().filter(|c| {
+            c.volume.dim() == size
+                && c.pigment.dim() == (size.0, size.1, BANDS)
+                && [&c.wetness, &c.height, &c.coverage, &c.depth]
+                    .iter()
+                    .all(|f| f.dim() == size)
+        });
+        paint_into(stream, &self.opts, grain, spare)
+    }
+}
+
+fn paint_into(
+    stream: &StrokeStream,
+    opts: &CompositeOptions,
+    grain: &Array2<f32>,
+    spare: Option<Canvas>,
+) -> Result<Canvas> {
     if !(1..=4096).contains(&opts.tile_size) {
         return Err(Error::Invalid(format!(
             "tile size {} is outside 1–4096 pixels",
@@ -130,20 +194,35 @@ pub fn paint(stream: &StrokeStream, opts: &CompositeOptions) -> Result<Canvas> {
     // into its own rows of the frame, so bands run in parallel with no lock, and at most
     // one band of tiles per thread is alive besides the frame.
     let (wu, hu) = (w as usize, h as usize);
-    let grain = grain_field(&stream.canvas.grain, (0, 0, wu, hu));
-    // Every value is overwritten by a tile, so the frame starts as (lazily mapped) zeros.
-    let mut frame = Canvas {
-        x0: 0,
-        y0: 0,
-        full_width: stream.width,
-        full_height: stream.height,
-        pigment: Array3::zeros((hu, wu, BANDS)),
-        volume: Array2::zeros((hu, wu)),
-        wetness: Array2::zeros((hu, wu)),
-        height: Array2::zeros((hu, wu)),
-        grain: Array2::zeros((0, 0)),
-        coverage: Array2::zeros((hu, wu)),
-        depth: Array2::zeros((hu, wu)),
+    let mut frame = match spare {
+        // Every value is overwritten below: the tiles write every pixel of every field
+        // but the grain, which is copied in.
+        Some(mut c) => {
+            c.x0 = 0;
+            c.y0 = 0;
+            c.full_width = stream.width;
+            c.full_height = stream.height;
+            if c.grain.dim() == grain.dim() {
+                c.grain.assign(grain);
+            } else {
+                c.grain = grain.clone();
+            }
+            c
+        }
+        // A new frame starts as (lazily mapped) zeros.
+        None => Canvas {
+            x0: 0,
+            y0: 0,
+            full_width: stream.width,
+            full_height: stream.height,
+            pigment: Array3::zeros((hu, wu, BANDS)),
+            volume: Array2::zeros((hu, wu)),
+            wetness: Array2::zeros((hu, wu)),
+            height: Array2::zeros((hu, wu)),
+            grain: grain.clone(),
+            coverage: Array2::zeros((hu, wu)),
+            depth: Array2::zeros((hu, wu)),
+        },
     };
     if wu > 0 && hu > 0 {
         let f = frame.fields();
@@ -200,6 +279,5 @@ pub fn paint(stream: &StrokeStream, opts: &CompositeOptions) -> Result<Canvas> {
                 }
             });
     }
-    frame.grain = grain;
     Ok(frame)
 }

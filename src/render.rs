@@ -93,6 +93,8 @@ pub struct Renderer {
     objects: Vec<ObjectState>,
     brushes: Vec<crate::brush::BrushPreset>,
     scene_diagonal: f32,
+    /// The compositor, with the canvas memory handed back by [`Renderer::recycle`].
+    compositor: std::sync::Mutex<crate::composite::Compositor>,
 }
 
 impl Renderer {
@@ -136,6 +138,7 @@ impl Renderer {
             objects,
             brushes,
             scene_diagonal,
+            compositor: Default::default(),
         })
     }
 
@@ -343,9 +346,28 @@ impl Renderer {
     ) -> Result<(Canvas, StrokeStream, FrameStats)> {
         let (stream, mut stats) = self.stroke_stream(frame, opts)?;
         let t = Instant::now();
-        let canvas = crate::composite::paint(&stream, &opts.composite)?;
+        let canvas = {
+            // A poisoned lock only means another frame panicked mid-paint; the compositor
+            // holds no state a frame's bytes depend on, so carry on with it.
+            let mut c = self
+                .compositor
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            c.opts = opts.composite;
+            c.paint(&stream)?
+        };
         stats.t_paint = t.elapsed().as_secs_f64();
         Ok((canvas, stream, stats))
+    }
+
+    /// Hands a canvas from [`Renderer::render`] back once it is written, so that the next
+    /// frame reuses its memory (and the grain) instead of mapping a fresh canvas. The
+    /// output does not depend on whether or when this is called.
+    pub fn recycle(&self, canvas: Canvas) {
+        self.compositor
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .recycle(canvas);
     }
 
     /// The depth buffer of `frame`'s meshes (the painted objects' silhouettes).

@@ -207,6 +207,8 @@ fn render_frame(
     let t_write = Instant::now();
     let written = write_passes(&passes, path, &job.out_opts)?;
     let t_write = t_write.elapsed().as_secs_f64();
+    drop(passes);
+    job.renderer.recycle(canvas);
     let (rss_kb, peak_rss_kb) = memory_kb();
     Ok(FrameRecord {
         culled_visibility: stats.culled_backface + stats.culled_hidden,
