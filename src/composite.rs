@@ -81,6 +81,33 @@ pub fn prepare(stream: &StrokeStream) -> Result<Vec<Box<dyn PreparedStroke>>> {
         .collect()
 }
 
+/// Bins strokes into square tiles of side `tile` over a `width × height` canvas: for each
+/// tile (row-major), the indices of the strokes whose conservative `bounds` (absolute
+/// pixels, exclusive high end) touch it, in stroke order. Strokes entirely off the canvas
+/// are in no bin.
+pub fn bin_strokes(
+    bounds: impl Iterator<Item = (i32, i32, i32, i32)>,
+    width: u32,
+    height: u32,
+    tile: u32,
+) -> Vec<Vec<u32>> {
+    let (w, h, ts) = (width as i32, height as i32, tile.max(1) as i32);
+    let (tx, ty) = ((w + ts - 1) / ts, (h + ts - 1) / ts);
+    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); (tx * ty).max(0) as usize];
+    for (i, (x0, y0, x1, y1)) in bounds.enumerate() {
+        let (x0, y0, x1, y1) = (x0.max(0), y0.max(0), x1.min(w), y1.min(h));
+        if x0 >= x1 || y0 >= y1 {
+            continue;
+        }
+        for j in y0 / ts..=(y1 - 1) / ts {
+            for k in x0 / ts..=(x1 - 1) / ts {
+                bins[(j * tx + k) as usize].push(i as u32);
+            }
+        }
+    }
+    bins
+}
+
 /// The single-threaded painter's-algorithm reference: every stroke, in order, on one canvas.
 pub fn paint_reference(stream: &StrokeStream) -> Result<Canvas> {
     let mut canvas = Canvas::new(&stream.canvas, stream.width, stream.height);
@@ -174,21 +201,13 @@ fn paint_into(
     let prepared = prepare(stream)?;
     let (w, h) = (stream.width as i32, stream.height as i32);
     let ts = opts.tile_size as i32;
-    let (tx, ty) = ((w + ts - 1) / ts, (h + ts - 1) / ts);
-    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); (tx * ty) as usize];
-    for (i, p) in prepared.iter().enumerate() {
-        let (x0, y0, x1, y1) = p.bounds();
-        let (x0, y0) = (x0.max(0), y0.max(0));
-        let (x1, y1) = (x1.min(w), y1.min(h));
-        if x0 >= x1 || y0 >= y1 {
-            continue;
-        }
-        for j in y0 / ts..=(y1 - 1) / ts {
-            for k in x0 / ts..=(x1 - 1) / ts {
-                bins[(j * tx + k) as usize].push(i as u32);
-            }
-        }
-    }
+    let tx = (w + ts - 1) / ts;
+    let bins = bin_strokes(
+        prepared.iter().map(|p| p.bounds()),
+        stream.width,
+        stream.height,
+        opts.tile_size,
+    );
     // The grain is computed once for the frame and cut into tiles. The frame is split
     // into bands one tile high; each band paints its tiles (in parallel) and copies them
     // into its own rows of the frame, so bands run in parallel with no lock, and at most

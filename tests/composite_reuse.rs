@@ -1,23 +1,12 @@
 //! A `Compositor` that reuses the previous frame's canvas gives the same bytes as a fresh
 //! `composite::paint`, across streams of different content, sizes and grain settings.
 
-use impasto::bench::{stream, Workload};
-use impasto::brush::PresetLibrary;
 use impasto::canvas::{Canvas, GrainKind};
 use impasto::composite::{paint, CompositeOptions, Compositor};
-use impasto::strokes::StrokeStream;
 
-fn workload(preset: &str, n: usize, w: u32, h: u32) -> StrokeStream {
-    let lib = PresetLibrary::builtin();
-    let wl = Workload {
-        strokes: n,
-        width: w,
-        height: h,
-        stroke_width: 12.0,
-        threads: 1,
-    };
-    stream(&wl, lib.get(preset).expect("preset"))
-}
+#[path = "../benches/common/workload.rs"]
+mod workload;
+use workload::workload;
 
 fn same(a: &Canvas, b: &Canvas, what: &str) {
     assert_eq!(a.bounds(), b.bounds(), "{what}: bounds");

@@ -87,21 +87,12 @@ impl TilePainter {
     pub fn paint(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
         self.prepare_tiles(stream);
         let prepared = crate::composite::prepare(stream)?;
-        let (w, h, ts) = (self.width as i32, self.height as i32, self.tile as i32);
-        let tx = self.tiles_x as i32;
-        let mut bins: Vec<Vec<u32>> = vec![Vec::new(); self.tiles.len()];
-        for (i, p) in prepared.iter().enumerate() {
-            let (x0, y0, x1, y1) = p.bounds();
-            let (x0, y0, x1, y1) = (x0.max(0), y0.max(0), x1.min(w), y1.min(h));
-            if x0 >= x1 || y0 >= y1 {
-                continue;
-            }
-            for j in y0 / ts..=(y1 - 1) / ts {
-                for k in x0 / ts..=(x1 - 1) / ts {
-                    bins[(j * tx + k) as usize].push(i as u32);
-                }
-            }
-        }
+        let bins = crate::composite::bin_strokes(
+            prepared.iter().map(|p| p.bounds()),
+            self.width,
+            self.height,
+            self.tile,
+        );
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
@@ -164,11 +155,7 @@ impl TilePainter {
     pub fn to_rgb8(&self) -> image::RgbImage {
         let mut buf = Vec::new();
         self.write_rgb32(&mut buf);
-        let mut img = image::RgbImage::new(self.width, self.height);
-        for (px, v) in img.pixels_mut().zip(buf) {
-            *px = image::Rgb([(v >> 16) as u8, (v >> 8) as u8, v as u8]);
-        }
-        img
+        super::srgb::image_of_words(self.width, self.height, &buf)
     }
 }
 
