@@ -402,20 +402,26 @@ impl Renderer {
         let (w, h) = (zbuf.width as usize, zbuf.height as usize);
         let mut m = ndarray::Array3::<f32>::zeros((h, w, 2));
         let mut known = ndarray::Array2::<bool>::from_elem((h, w), false);
-        for y in 0..h {
-            for x in 0..w {
-                let Some(hit) = zbuf.hit(x as u32, y as u32) else {
-                    continue;
-                };
-                let mesh = &next[hit.object as usize];
-                let [a, b, c] = mesh.corners(hit.face as usize);
-                let p = a * hit.bary[0] + b * hit.bary[1] + c * hit.bary[2];
-                if let Some(pr) = cam.project(p) {
-                    m[[y, x, 0]] = pr.pixel.x - (x as f32 + 0.5);
-                    m[[y, x, 1]] = pr.pixel.y - (y as f32 + 0.5);
-                    known[[y, x]] = true;
-                }
-            }
+        // Surface pixels, rows in parallel: each pixel is its own.
+        if let (Some(ms), Some(ks)) = (m.as_slice_mut(), known.as_slice_mut()) {
+            ms.par_chunks_mut(2 * w.max(1))
+                .zip(ks.par_chunks_mut(w.max(1)))
+                .enumerate()
+                .for_each(|(y, (mrow, krow))| {
+                    for x in 0..w {
+                        let Some(hit) = zbuf.hit(x as u32, y as u32) else {
+                            continue;
+                        };
+                        let mesh = &next[hit.object as usize];
+                        let [a, b, c] = mesh.corners(hit.face as usize);
+                        let p = a * hit.bary[0] + b * hit.bary[1] + c * hit.bary[2];
+                        if let Some(pr) = cam.project(p) {
+                            mrow[2 * x] = pr.pixel.x - (x as f32 + 0.5);
+                            mrow[2 * x + 1] = pr.pixel.y - (y as f32 + 0.5);
+                            krow[x] = true;
+                        }
+                    }
+                });
         }
         // Grow into uncovered pixels: a breadth-first search from every surface pixel (in
         // row-major order, neighbours left, right, up, down), at most 16 pixels out. Each
@@ -423,9 +429,18 @@ impl Renderer {
         // result is too.
         const RINGS: u8 = 16;
         let mut ring = ndarray::Array2::<u8>::zeros((h, w));
+        // A surface pixel whose four neighbours are all known does nothing when its turn
+        // comes, so only the edge of the known region is queued (in the same row-major
+        // order, which leaves the result unchanged).
+        let edge = |y: usize, x: usize| {
+            (x > 0 && !known[[y, x - 1]])
+                || (x + 1 < w && !known[[y, x + 1]])
+                || (y > 0 && !known[[y - 1, x]])
+                || (y + 1 < h && !known[[y + 1, x]])
+        };
         let mut queue: std::collections::VecDeque<(usize, usize)> = known
             .indexed_iter()
-            .filter(|(_, k)| **k)
+            .filter(|&((y, x), k)| *k && edge(y, x))
             .map(|((y, x), _)| (y, x))
             .collect();
         while let Some((y, x)) = queue.pop_front() {
