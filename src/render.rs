@@ -256,6 +256,7 @@ impl Renderer {
                 points: file.render.stroke_points.clamp(2, 64) as usize,
                 anchor: file.render.stroke_anchor,
                 facing_fade: file.render.facing_fade,
+                width_follows_surface: file.render.width_follows_surface,
                 goal: o
                     .spec
                     .matrix(frame)
@@ -516,6 +517,8 @@ struct StrokeContext<'a> {
     slack: f32,
     points: usize,
     anchor: f32,
+    /// `render.width_follows_surface`.
+    width_follows_surface: bool,
     facing_fade: f32,
     goal: Vec3,
     object: u32,
@@ -557,7 +560,22 @@ impl StrokeContext<'_> {
             let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
             q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
         }
-        let width = self.cam.pixels_at(p.width, anchor.depth);
+        let flat_width = self.cam.pixels_at(p.width, anchor.depth);
+        let width = if self.width_follows_surface {
+            // The world-space width laid across the surface, perpendicular to the
+            // stroke, projected; at least a fifth of the flat width, so that strokes
+            // seen edge-on keep a trace while they fade.
+            let across = n.cross(dir).normalize_or_zero() * (0.5 * p.width);
+            match (
+                self.cam.project(pos - across),
+                self.cam.project(pos + across),
+            ) {
+                (Some(a), Some(b)) => a.pixel.distance(b.pixel).max(0.2 * flat_width),
+                _ => flat_width,
+            }
+        } else {
+            flat_width
+        };
         let margin = width;
         let (w, h) = (self.cam.width as f32, self.cam.height as f32);
         let outside = pts.iter().all(|s| s.pos.x < -margin)

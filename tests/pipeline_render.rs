@@ -226,3 +226,49 @@ fn cesium_man_walk_renders_recognisably_on_three_frames() {
         assert!(iou >= 0.9, "frame {frame}: IoU = {iou:.3}");
     }
 }
+
+/// Median stroke width of frame 1, in pixels.
+fn median_width(r: &Renderer) -> f32 {
+    let (s, _) = r.stroke_stream(1, &RenderOptions::default()).unwrap();
+    assert!(s.strokes.len() > 20, "{} strokes", s.strokes.len());
+    let mut w: Vec<f32> = s.strokes.iter().map(|s| s.width).collect();
+    w.sort_by(f32::total_cmp);
+    w[w.len() / 2]
+}
+
+#[test]
+fn width_follows_the_surface_only_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "sq.obj", &square_obj(0.0, 0.0, 0.0, 1.0, 4));
+    // Vertical strokes (goal +Y, no jitter) on a square turned 60° about Y: the width
+    // lies across the turn, so it should foreshorten by cos 60° = 0.5.
+    let scene = |turn: f32, follow: bool| {
+        let toml = header(320, 240, (1, 1))
+            + &format!("[render]\nwidth_follows_surface = {follow}\n")
+            + &object(
+                "sq",
+                "sq.obj",
+                60.0,
+                &format!(
+                    "orientation = {{ goal = [0, 1, 0], jitter = 0 }}\ntransform = {{ keys = [{{ frame = 1, rotate = [0, {turn}, 0] }}] }}"
+                ),
+            );
+        renderer(dir.path(), &toml)
+    };
+    let flat_turned = median_width(&scene(60.0, false));
+    let follow_turned = median_width(&scene(60.0, true));
+    let flat_facing = median_width(&scene(0.0, false));
+    let follow_facing = median_width(&scene(0.0, true));
+    // Facing the camera, both widths agree (the projected width at the particle).
+    assert!(
+        (follow_facing / flat_facing - 1.0).abs() < 0.02,
+        "{follow_facing} vs {flat_facing}"
+    );
+    // Turned away, the flat width keeps its size and the following width halves.
+    assert!(
+        (flat_turned / flat_facing - 1.0).abs() < 0.1,
+        "{flat_turned} vs {flat_facing}"
+    );
+    let ratio = follow_turned / flat_turned;
+    assert!((0.42..=0.58).contains(&ratio), "ratio {ratio}");
+}

@@ -379,6 +379,14 @@ pub struct RenderSpec {
     /// swapping as the camera moves (0 sorts by exact depth). Default 0.02.
     #[serde(default = "default_order_tolerance")]
     pub order_tolerance: f32,
+    /// Whether a stroke's width follows the surface's slant across it: the width is the
+    /// projected length of the stroke's world-space width laid across the surface
+    /// (perpendicular to the stroke), so strokes narrow where the surface turns away,
+    /// instead of keeping the screen-space width that perspective alone gives (the
+    /// painterly "flat" look). Trades flatness for temporal coherence: stroke edges then
+    /// move with the surface (see docs/coherence.md). Default false.
+    #[serde(default)]
+    pub width_follows_surface: bool,
 }
 
 fn default_facing_fade() -> f32 {
@@ -407,6 +415,7 @@ impl Default for RenderSpec {
             stroke_anchor: 0.0,
             facing_fade: default_facing_fade(),
             order_tolerance: default_order_tolerance(),
+            width_follows_surface: false,
         }
     }
 }
