@@ -22,11 +22,11 @@
 //! bands in flight (about one band per thread), the prepared strokes, and the bins,
 //! whose size is the number of (stroke, tile) overlaps.
 //!
-//! A [`Compositor`] does the same and keeps the frame canvas (with its grain) between
-//! frames: a batch render hands each finished canvas back with [`Compositor::recycle`],
-//! so the next frame of the same size neither maps fresh memory nor recomputes the
-//! grain. Every value of a recycled canvas is overwritten, so the result is the same
-//! bytes as [`paint`] (tested).
+//! A [`Compositor`] does the same and keeps state between frames: the grain, recomputed
+//! only when its settings or the frame size change, and the memory of a finished canvas
+//! handed back with [`Compositor::recycle`], so a batch render does not map a fresh
+//! frame canvas every frame. Every value of a recycled canvas is overwritten, so the
+//! result is the same bytes as [`paint`] (tested).
 
 use ndarray::{s, Array2, Array3};
 use rayon::prelude::*;
