@@ -1,11 +1,12 @@
 //! `impasto preview --watch` as a child process: a valid edit re-renders, a broken edit
 //! prints its error and the process keeps running, fixing it renders again.
 
-use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
-use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+mod common;
+use common::{collect, count, wait_for};
 
 /// Kills the child when the test ends, however it ends.
 struct Guard(Child);
@@ -15,30 +16,6 @@ impl Drop for Guard {
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
-}
-
-/// Waits up to `secs` for `cond` on the collected stderr lines.
-fn wait_for(
-    lines: &Arc<Mutex<Vec<String>>>,
-    secs: u64,
-    what: &str,
-    cond: impl Fn(&[String]) -> bool,
-) {
-    let t = Instant::now();
-    while t.elapsed() < Duration::from_secs(secs) {
-        if cond(&lines.lock().unwrap()) {
-            return;
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    panic!(
-        "timed out waiting for {what}; stderr so far:\n{}",
-        lines.lock().unwrap().join("\n")
-    );
-}
-
-fn count(lines: &[String], needle: &str) -> usize {
-    lines.iter().filter(|l| l.contains(needle)).count()
 }
 
 /// Saves like an editor does: write a sibling, rename it over the file.
@@ -75,17 +52,7 @@ fn watch_rerenders_on_edits_and_survives_a_broken_one() {
         .spawn()
         .unwrap();
     let mut guard = Guard(child);
-    let lines = Arc::new(Mutex::new(Vec::new()));
-    let stderr = guard.0.stderr.take().unwrap();
-    let sink = lines.clone();
-    std::thread::spawn(move || {
-        for l in BufReader::new(stderr).lines().map_while(Result::ok) {
-            match sink.lock() {
-                Ok(mut v) => v.push(l),
-                Err(_) => break,
-            }
-        }
-    });
+    let lines = collect(guard.0.stderr.take().unwrap());
 
     wait_for(&lines, 60, "the first render", |l| {
         count(l, "watching ") == 1

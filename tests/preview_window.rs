@@ -4,14 +4,14 @@
 //! Needs the Debian packages `xvfb`, `xdotool` and `imagemagick` (for `import`). Without
 //! them the test skips with a note, except under `CI=true`, where it fails.
 
-use std::io::{BufRead, BufReader, Read};
+use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
-use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-type Lines = Arc<Mutex<Vec<String>>>;
+mod common;
+use common::{collect, count, wait_for};
 
 /// Kills the children (window first, then the X server) however the test ends.
 #[derive(Default)]
@@ -32,38 +32,6 @@ fn have(tool: &str) -> bool {
         .stdout(Stdio::null())
         .status()
         .is_ok_and(|s| s.success())
-}
-
-fn collect(r: impl Read + Send + 'static) -> Lines {
-    let lines: Lines = Arc::default();
-    let sink = lines.clone();
-    std::thread::spawn(move || {
-        for l in BufReader::new(r).lines().map_while(Result::ok) {
-            match sink.lock() {
-                Ok(mut v) => v.push(l),
-                Err(_) => break,
-            }
-        }
-    });
-    lines
-}
-
-fn wait_for(lines: &Lines, secs: u64, what: &str, cond: impl Fn(&[String]) -> bool) {
-    let t = Instant::now();
-    while t.elapsed() < Duration::from_secs(secs) {
-        if cond(&lines.lock().unwrap()) {
-            return;
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    panic!(
-        "timed out waiting for {what}; output so far:\n{}",
-        lines.lock().unwrap().join("\n")
-    );
-}
-
-fn count(lines: &[String], needle: &str) -> usize {
-    lines.iter().filter(|l| l.contains(needle)).count()
 }
 
 /// Runs an X client with a 20 s limit.

@@ -214,7 +214,8 @@ struct PreparedBristle {
     depth: f32,
 }
 
-fn finite_or(v: f32, d: f32) -> f32 {
+/// `v`, or `d` when `v` is NaN or infinite.
+pub(crate) fn finite_or(v: f32, d: f32) -> f32 {
     if v.is_finite() {
         v
     } else {
@@ -236,8 +237,22 @@ pub(crate) fn sanitized_points(stroke: &Stroke) -> Vec<StrokePoint> {
         .collect()
 }
 
+/// Pixel bounds of the box around `points` (the origin if there are none), widened by
+/// `reach`, in a safe i32 range.
+pub(crate) fn point_bounds(points: &[StrokePoint], reach: f32) -> (i32, i32, i32, i32) {
+    let (lo, hi) = if points.is_empty() {
+        (Vec2::ZERO, Vec2::ZERO)
+    } else {
+        points.iter().fold(
+            (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(p.pos), hi.max(p.pos)),
+        )
+    };
+    safe_bounds(lo, hi, reach)
+}
+
 /// Pixel bounds of a box around `[lo, hi]`, widened by `reach`, in a safe i32 range.
-pub(crate) fn safe_bounds(lo: Vec2, hi: Vec2, reach: f32) -> (i32, i32, i32, i32) {
+fn safe_bounds(lo: Vec2, hi: Vec2, reach: f32) -> (i32, i32, i32, i32) {
     let lim = 1.0e9_f32;
     let f = |v: f32| v.clamp(-lim, lim) as i32;
     (
@@ -259,11 +274,7 @@ impl BrushModel for Bristle {
 
     fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke> {
         let points = sanitized_points(stroke);
-        let clean = Stroke {
-            points,
-            ..stroke.clone()
-        };
-        let frame = PathFrame::new(&clean);
+        let frame = PathFrame::new(&points);
         let len = frame.length;
         let width = (finite_or(stroke.width, 0.0) * params.width_scale).clamp(0.0, MAX_WIDTH);
         let half = (width * 0.5).max(0.5);
@@ -384,17 +395,7 @@ impl BrushModel for Bristle {
                 }
             })
             .collect();
-        let mut lo = Vec2::splat(f32::INFINITY);
-        let mut hi = Vec2::splat(f32::NEG_INFINITY);
-        for p in &clean.points {
-            lo = lo.min(p.pos);
-            hi = hi.max(p.pos);
-        }
-        if clean.points.is_empty() {
-            lo = Vec2::ZERO;
-            hi = Vec2::ZERO;
-        }
-        let bounds = safe_bounds(lo, hi, reach);
+        let bounds = point_bounds(&points, reach);
         // A pixel is painted only by its nearest segment, and only when its squared
         // distance is below both `2 · reach²` and that segment's cut, so rows are
         // clipped to the largest of those radii (one radius for every segment, so the

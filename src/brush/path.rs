@@ -14,7 +14,7 @@
 
 use glam::Vec2;
 
-use crate::strokes::Stroke;
+use crate::strokes::StrokePoint;
 
 /// One path segment, with precomputed direction and arc length.
 #[derive(Clone, Copy, Debug)]
@@ -70,12 +70,12 @@ pub struct PathPoint {
 }
 
 impl PathFrame {
-    /// Builds the frame. Zero-length segments are dropped; a stroke whose points all
-    /// coincide becomes a single point with direction +x.
-    pub fn new(stroke: &Stroke) -> PathFrame {
-        let mut segs = Vec::with_capacity(stroke.points.len());
+    /// Builds the frame of a stroke path. Zero-length segments are dropped; a path whose
+    /// points all coincide becomes a single point with direction +x.
+    pub fn new(points: &[StrokePoint]) -> PathFrame {
+        let mut segs = Vec::with_capacity(points.len());
         let mut s = 0.0;
-        for w in stroke.points.windows(2) {
+        for w in points.windows(2) {
             let d = w[1].pos - w[0].pos;
             let len = d.length();
             if len.is_nan() || len <= 1e-4 || !len.is_finite() {
@@ -97,7 +97,7 @@ impl PathFrame {
             s += len;
         }
         if segs.is_empty() {
-            let p = stroke.points.first();
+            let p = points.first();
             segs.push(Segment {
                 a: p.map_or(Vec2::ZERO, |p| p.pos),
                 dir: Vec2::X,
@@ -587,11 +587,10 @@ pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::strokes::StrokePoint;
     use proptest::prelude::*;
 
     fn frame(pts: &[(f32, f32)]) -> PathFrame {
-        let points = pts
+        let points: Vec<StrokePoint> = pts
             .iter()
             .map(|&(x, y)| StrokePoint {
                 pos: Vec2::new(x, y),
@@ -599,16 +598,7 @@ mod tests {
                 tilt: 0.0,
             })
             .collect();
-        PathFrame::new(&Stroke {
-            id: Default::default(),
-            points,
-            width: 1.0,
-            color: [0.5; 3],
-            opacity: 1.0,
-            depth: 1.0,
-            brush: 0,
-            seed: 0,
-        })
+        PathFrame::new(&points)
     }
 
     #[test]

@@ -5,9 +5,7 @@
 //! edge softness from `hardness`. It lays a flat, even film: no bristles, no depletion,
 //! no grain, no pickup. It exists to be fast and to show exactly where strokes land.
 
-use glam::Vec2;
-
-use super::bristle::{safe_bounds, sanitized_points};
+use super::bristle::{finite_or, point_bounds, sanitized_points};
 use super::path::{span_columns, PathFrame, RowFoot, RowSpan, Taper};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
@@ -55,23 +53,8 @@ pub struct StampRow {
 impl StampShape {
     /// The footprint of `stroke` under `params`.
     pub fn new(stroke: &Stroke, params: &BrushParams) -> StampShape {
-        // Only the sanitised points are needed (cloning the stroke would copy its
-        // points just to drop them).
-        let clean = Stroke {
-            points: sanitized_points(stroke),
-            id: stroke.id,
-            width: stroke.width,
-            color: stroke.color,
-            opacity: stroke.opacity,
-            depth: stroke.depth,
-            brush: stroke.brush,
-            seed: stroke.seed,
-        };
-        let w = if stroke.width.is_finite() {
-            stroke.width
-        } else {
-            0.0
-        };
+        let points = sanitized_points(stroke);
+        let w = finite_or(stroke.width, 0.0);
         let width = (w * params.width_scale).clamp(0.0, 4096.0);
         let half_width = (width * 0.5).max(0.5);
         // Feather: at hardness 1 a one-pixel anti-aliasing ramp; at 0 half the width.
@@ -79,33 +62,19 @@ impl StampShape {
         // Coverage is exactly 0 beyond the widest half-width plus half the feather; the
         // pressure is linear along each segment, so its largest value is at a point.
         let spread = params.pressure_spread;
-        let p_max = clean
-            .points
+        let p_max = points
             .iter()
             .map(|p| p.pressure)
             .fold(0.0f32, f32::max)
             .clamp(0.0, 1.0);
         let w_max = half_width * (1.0 - spread + spread * p_max).max(1.0 - spread);
         let reach = w_max + 0.5 * feather + 0.01;
-        let mut lo = Vec2::splat(f32::INFINITY);
-        let mut hi = Vec2::splat(f32::NEG_INFINITY);
-        for p in &clean.points {
-            lo = lo.min(p.pos);
-            hi = hi.max(p.pos);
-        }
-        if clean.points.is_empty() {
-            (lo, hi) = (Vec2::ZERO, Vec2::ZERO);
-        }
-        let op = if stroke.opacity.is_finite() {
-            stroke.opacity
-        } else {
-            0.0
-        };
-        let frame = PathFrame::new(&clean);
+        let op = finite_or(stroke.opacity, 0.0);
+        let frame = PathFrame::new(&points);
         StampShape {
             taper: Taper::new(frame.length, params.taper),
             frame,
-            bounds: safe_bounds(lo, hi, reach),
+            bounds: point_bounds(&points, reach),
             reach,
             half_width,
             feather,
@@ -196,11 +165,7 @@ impl BrushModel for Stamp {
         Box::new(PreparedStamp {
             shape: StampShape::new(stroke, params),
             ks: *Pigment::from_linear_rgb(stroke.color).ks(),
-            depth: if stroke.depth.is_finite() {
-                stroke.depth
-            } else {
-                f32::MAX
-            },
+            depth: finite_or(stroke.depth, f32::MAX),
         })
     }
 }

@@ -194,6 +194,21 @@ struct Fail {
 
 type R<T> = Result<T, Fail>;
 
+/// `what` was expected after `prev`, but its line ended; `t` is the next token, on a
+/// later line. Reported at the end of `prev`, where the operand is missing.
+fn end_of_line(prev: &Token, t: &Token, what: &str) -> Fail {
+    Fail {
+        line: prev.line,
+        col: prev.end_col(),
+        message: format!(
+            "expected {what} after `{}`, found the end of the line (next is {} on line {})",
+            prev.text,
+            t.shown(),
+            t.line
+        ),
+    }
+}
+
 fn fail<T>(at: &Token, message: String) -> R<T> {
     Err(Fail {
         line: at.line,
@@ -303,16 +318,7 @@ impl<'a> Parser<'a> {
                     prev.text
                 ),
             }),
-            Some(t) if t.line != prev.line && is_known(&t) => Err(Fail {
-                line: prev.line,
-                col: prev.end_col(),
-                message: format!(
-                    "expected {what} after `{}`, found the end of the line (next is {} on line {})",
-                    prev.text,
-                    t.shown(),
-                    t.line
-                ),
-            }),
+            Some(t) if t.line != prev.line && is_known(&t) => Err(end_of_line(prev, &t, what)),
             Some(t) if is_known(&t) => fail(
                 &t,
                 format!(
@@ -333,16 +339,7 @@ impl<'a> Parser<'a> {
     fn mismatch<T>(&mut self, prev: &Token, t: &Token, what: &str) -> R<T> {
         if t.line != prev.line {
             self.pos -= 1;
-            return Err(Fail {
-                line: prev.line,
-                col: prev.end_col(),
-                message: format!(
-                    "expected {what} after `{}`, found the end of the line (next is {} on line {})",
-                    prev.text,
-                    t.shown(),
-                    t.line
-                ),
-            });
+            return Err(end_of_line(prev, t, what));
         }
         fail(
             t,

@@ -80,3 +80,42 @@ pub fn impasto(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// Lines a child process printed, collected as they arrive (see [`collect`]).
+pub type Lines = std::sync::Arc<std::sync::Mutex<Vec<String>>>;
+
+/// Collects the lines of `r` (a child's stdout or stderr) on a background thread.
+pub fn collect(r: impl std::io::Read + Send + 'static) -> Lines {
+    use std::io::BufRead;
+    let lines: Lines = Default::default();
+    let sink = lines.clone();
+    std::thread::spawn(move || {
+        for l in std::io::BufReader::new(r).lines().map_while(Result::ok) {
+            match sink.lock() {
+                Ok(mut v) => v.push(l),
+                Err(_) => break,
+            }
+        }
+    });
+    lines
+}
+
+/// Waits up to `secs` for `cond` on the collected lines; panics with them if it never holds.
+pub fn wait_for(lines: &Lines, secs: u64, what: &str, cond: impl Fn(&[String]) -> bool) {
+    let t = std::time::Instant::now();
+    while t.elapsed() < std::time::Duration::from_secs(secs) {
+        if cond(&lines.lock().unwrap()) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    panic!(
+        "timed out waiting for {what}; output so far:\n{}",
+        lines.lock().unwrap().join("\n")
+    );
+}
+
+/// How many of `lines` contain `needle`.
+pub fn count(lines: &[String], needle: &str) -> usize {
+    lines.iter().filter(|l| l.contains(needle)).count()
+}
