@@ -184,7 +184,8 @@ struct PreparedBristle {
     /// is sure to return `None` for a pixel whose nearest segment it is (a true upper
     /// bound, with margin, of `local² + rho_max²` over the segment's samples), so
     /// such pixels skip the stroke-space lookup. Purely a shortcut: it never changes
-    /// which pixels are painted or how.
+    /// which pixels are painted or how. One more entry, `-∞`, ends the table: the cut
+    /// of a pixel that no segment holds.
     seg_cut2: Vec<f32>,
     inv_ds: f32,
     samples: Vec<Sample>,
@@ -402,6 +403,9 @@ impl BrushModel for Bristle {
         // nearest segment of every pixel within it is among the row's spans).
         let cut_max = seg_cut2.iter().copied().fold(0.0f32, f32::max);
         let span_reach = (2.0f32.sqrt() * reach).min(cut_max.sqrt());
+        // The cut of "no segment" ([`RowNearest::NONE`], clamped to the last entry).
+        let mut seg_cut2 = seg_cut2;
+        seg_cut2.push(f32::NEG_INFINITY);
         Box::new(PreparedBristle {
             frame,
             bounds,
@@ -754,15 +758,14 @@ impl PreparedBristle {
             };
             self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
             let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
-            for k in 0..row.seg.len() {
+            for k in 0..row.len {
+                // Branch-free gather: every pixel is written to the next slot, and the
+                // slot is kept only if the pixel is within reach of its nearest segment
+                // (a pixel no span holds has an infinite distance and the `-∞` cut).
                 let sg = row.seg[k];
-                if sg == RowNearest::NONE {
-                    continue;
-                }
                 let d2 = row.d2[k];
-                if d2 > reach2 || d2 >= self.seg_cut2[sg as usize] {
-                    continue;
-                }
+                let cut = self.seg_cut2[(sg as usize).min(self.seg_cut2.len() - 1)];
+                let keep = !(d2 > reach2) & !(d2 >= cut);
                 let i = base + k;
                 let n = block.n;
                 block.idx[n] = i;
@@ -770,7 +773,7 @@ impl PreparedBristle {
                 block.t[n] = row.t[k];
                 block.beyond[n] = row.beyond[k];
                 block.grain[n] = px.grain[i];
-                block.n += 1;
+                block.n += keep as usize;
                 if block.n == BLOCK {
                     self.flush(&mut block, &mut px, &lay);
                 }

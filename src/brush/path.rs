@@ -282,14 +282,18 @@ impl PathFrame {
     #[inline(always)]
     pub fn nearest_row(&self, yc: f32, spans: &[RowSpan], x0: i32, x1: i32, out: &mut RowNearest) {
         let n = (x1 - x0).max(0) as usize;
+        // Every lane array is padded by a chunk, so a chunk that starts inside the row
+        // always fits; lanes past the row are never read.
+        let padded = n + ROW_CHUNK;
         out.x0 = x0;
+        out.len = n;
         out.d2.clear();
-        out.d2.resize(n, f32::INFINITY);
+        out.d2.resize(padded, f32::INFINITY);
         out.seg.clear();
-        out.seg.resize(n, RowNearest::NONE);
+        out.seg.resize(padded, RowNearest::NONE);
         for v in [&mut out.s, &mut out.t, &mut out.beyond] {
             v.clear();
-            v.resize(n, 0.0);
+            v.resize(padded, 0.0);
         }
         out.yc = yc;
         let last_seg = self.segs.len() - 1;
@@ -305,55 +309,23 @@ impl PathFrame {
                 continue;
             }
             let seg = &self.segs[sp.seg];
-            let (dx, dy, len, s0) = (seg.dir.x, seg.dir.y, seg.len, seg.s0);
-            let ry = yc - seg.a.y;
-            let (al_c, pp_c) = (ry * dy, dx * ry);
-            let ax = seg.a.x - 0.5;
+            let lane = SegLane {
+                dx: seg.dir.x,
+                dy: seg.dir.y,
+                len: seg.len,
+                s0: seg.s0,
+                al_c: (yc - seg.a.y) * seg.dir.y,
+                pp_c: seg.dir.x * (yc - seg.a.y),
+                ax: seg.a.x - 0.5,
+                id: sp.seg as u32,
+                first: sp.seg == 0,
+                last: sp.seg == last_seg,
+            };
             let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
-            let id = sp.seg as u32;
-            let (first, last) = (sp.seg == 0, sp.seg == last_seg);
-            let cells = out.d2[ia..ib]
-                .iter_mut()
-                .zip(out.seg[ia..ib].iter_mut())
-                .zip(out.s[ia..ib].iter_mut())
-                .zip(out.t[ia..ib].iter_mut())
-                .zip(out.beyond[ia..ib].iter_mut());
-            for (xi, ((((d2o, so), s_o), t_o), b_o)) in (a..).zip(cells) {
-                let rx = xi as f32 - ax;
-                let along = rx * dx + al_c;
-                let perp = pp_c - dy * rx;
-                let u = clamp_foot(along, len);
-                let e = along - u;
-                let d2 = e * e + perp * perp;
-                // Past the path's ends, `beyond` is the distance along it; in the outer
-                // wedge of a bend, `t` is the signed radial distance from the joint (a
-                // round join) and `beyond` is 0.
-                let before = first & (along < 0.0);
-                let after = last & (along > len);
-                let wedge = !before & !after & ((along < 0.0) | (along > len));
-                let r = d2.sqrt();
-                let t = if wedge {
-                    if perp < 0.0 {
-                        -r
-                    } else {
-                        r
-                    }
-                } else {
-                    perp
-                };
-                let beyond = if before {
-                    -along
-                } else if after {
-                    along - len
-                } else {
-                    0.0
-                };
-                let better = d2 < *d2o;
-                *so = if better { id } else { *so };
-                *d2o = if better { d2 } else { *d2o };
-                *s_o = if better { s0 + u } else { *s_o };
-                *t_o = if better { t } else { *t_o };
-                *b_o = if better { beyond } else { *b_o };
+            // Whole chunks from `ia`, masked to `[ia, ib)`: short spans (the usual case)
+            // then run as one or two vector passes instead of a scalar tail.
+            for c in (ia..ib).step_by(ROW_CHUNK) {
+                lane.chunk(a + (c - ia) as i32, ib - c, c, out);
             }
         }
     }
@@ -374,13 +346,16 @@ impl PathFrame {
         out: &mut RowFoot,
     ) {
         let n = (x1 - x0).max(0) as usize;
+        // Padded by a chunk, as in `nearest_row`; lanes past the row are never read.
+        let padded = n + ROW_CHUNK;
         out.x0 = x0;
+        out.len = n;
         out.d2.clear();
-        out.d2.resize(n, f32::INFINITY);
+        out.d2.resize(padded, f32::INFINITY);
         out.s.clear();
-        out.s.resize(n, 0.0);
+        out.s.resize(padded, 0.0);
         out.pressure.clear();
-        out.pressure.resize(n, 0.0);
+        out.pressure.resize(padded, 0.0);
         for sp in spans {
             // `ceil`/`floor` without a libm call (SSE2 has no rounding instruction); exact
             // for the finite, clamped coordinates of a path.
@@ -406,35 +381,26 @@ impl PathFrame {
                 let e = along - u;
                 (e * e + perp * perp, s0 + u, p0 + dp * (u * inv_len))
             };
-            let (d2s, ss, ps) = (
-                &mut out.d2[ia..ib],
-                &mut out.s[ia..ib],
-                &mut out.pressure[ia..ib],
-            );
-            // Fixed-size chunks on local arrays, so that the selects become blends and
-            // the chunk vectorises; every lane computes what the scalar tail does.
-            const L: usize = 8;
-            let full = d2s.len() / L * L;
-            for c in (0..full).step_by(L) {
-                let mut d: [f32; L] = d2s[c..c + L].try_into().expect("chunk");
-                let mut sv: [f32; L] = ss[c..c + L].try_into().expect("chunk");
-                let mut pv: [f32; L] = ps[c..c + L].try_into().expect("chunk");
+            // Whole chunks from `ia` on local arrays, masked to `[ia, ib)`, so that the
+            // selects become blends and a short span is one or two vector passes.
+            const L: usize = ROW_CHUNK;
+            for c in (ia..ib).step_by(L) {
+                let r = c..c + L;
+                let mut d: [f32; L] = out.d2[r.clone()].try_into().expect("chunk");
+                let mut sv: [f32; L] = out.s[r.clone()].try_into().expect("chunk");
+                let mut pv: [f32; L] = out.pressure[r.clone()].try_into().expect("chunk");
+                let valid = ib - c;
+                let xa = a + (c - ia) as i32;
                 for l in 0..L {
-                    let (d2, s, p) = lane(a + (c + l) as i32);
-                    let better = d2 < d[l];
+                    let (d2, s, p) = lane(xa + l as i32);
+                    let better = (l < valid) & (d2 < d[l]);
                     sv[l] = if better { s } else { sv[l] };
                     pv[l] = if better { p } else { pv[l] };
                     d[l] = if better { d2 } else { d[l] };
                 }
-                d2s[c..c + L].copy_from_slice(&d);
-                ss[c..c + L].copy_from_slice(&sv);
-                ps[c..c + L].copy_from_slice(&pv);
-            }
-            for j in full..d2s.len() {
-                let (d2, s, p) = lane(a + j as i32);
-                if d2 < d2s[j] {
-                    (d2s[j], ss[j], ps[j]) = (d2, s, p);
-                }
+                out.d2[r.clone()].copy_from_slice(&d);
+                out.s[r.clone()].copy_from_slice(&sv);
+                out.pressure[r].copy_from_slice(&pv);
             }
         }
     }
@@ -445,6 +411,9 @@ impl PathFrame {
 pub struct RowNearest {
     /// Absolute x of the first pixel.
     pub x0: i32,
+    /// Pixels in the row. The lane arrays are longer (padded by a chunk); entries past
+    /// `len` mean nothing.
+    pub len: usize,
     /// Squared distance to the nearest segment.
     pub d2: Vec<f32>,
     /// Nearest segment index, or [`RowNearest::NONE`].
@@ -464,11 +433,82 @@ impl RowNearest {
     pub const NONE: u32 = u32::MAX;
 }
 
+/// Pixels [`PathFrame::nearest_row`] evaluates together.
+const ROW_CHUNK: usize = 8;
+
+/// One segment's constants on one row, for [`PathFrame::nearest_row`].
+struct SegLane {
+    dx: f32,
+    dy: f32,
+    len: f32,
+    s0: f32,
+    al_c: f32,
+    pp_c: f32,
+    ax: f32,
+    id: u32,
+    first: bool,
+    last: bool,
+}
+
+impl SegLane {
+    /// The [`ROW_CHUNK`] pixels from `out` index `c` (absolute x `xa`), of which the
+    /// first `valid` belong to the span: each lane's stroke-space position on this
+    /// segment, kept where it is nearer than what the lane holds. Branch-free on local
+    /// arrays, so it compiles to blends.
+    #[inline(always)]
+    fn chunk(&self, xa: i32, valid: usize, c: usize, out: &mut RowNearest) {
+        const L: usize = ROW_CHUNK;
+        let r = c..c + L;
+        let mut d2o: [f32; L] = out.d2[r.clone()].try_into().expect("chunk");
+        let mut so: [u32; L] = out.seg[r.clone()].try_into().expect("chunk");
+        let mut s_o: [f32; L] = out.s[r.clone()].try_into().expect("chunk");
+        let mut t_o: [f32; L] = out.t[r.clone()].try_into().expect("chunk");
+        let mut b_o: [f32; L] = out.beyond[r.clone()].try_into().expect("chunk");
+        for l in 0..L {
+            let rx = (xa + l as i32) as f32 - self.ax;
+            let along = rx * self.dx + self.al_c;
+            let perp = self.pp_c - self.dy * rx;
+            let u = clamp_foot(along, self.len);
+            let e = along - u;
+            let d2 = e * e + perp * perp;
+            // Past the path's ends, `beyond` is the distance along it; in the outer
+            // wedge of a bend, `t` is the signed radial distance from the joint (a
+            // round join) and `beyond` is 0.
+            let before = self.first & (along < 0.0);
+            let after = self.last & (along > self.len);
+            let wedge = !before & !after & ((along < 0.0) | (along > self.len));
+            let r = d2.sqrt();
+            let signed = if perp < 0.0 { -r } else { r };
+            let t = if wedge { signed } else { perp };
+            let beyond = if before {
+                -along
+            } else if after {
+                along - self.len
+            } else {
+                0.0
+            };
+            let better = (l < valid) & (d2 < d2o[l]);
+            so[l] = if better { self.id } else { so[l] };
+            d2o[l] = if better { d2 } else { d2o[l] };
+            s_o[l] = if better { self.s0 + u } else { s_o[l] };
+            t_o[l] = if better { t } else { t_o[l] };
+            b_o[l] = if better { beyond } else { b_o[l] };
+        }
+        out.d2[r.clone()].copy_from_slice(&d2o);
+        out.seg[r.clone()].copy_from_slice(&so);
+        out.s[r.clone()].copy_from_slice(&s_o);
+        out.t[r.clone()].copy_from_slice(&t_o);
+        out.beyond[r].copy_from_slice(&b_o);
+    }
+}
+
 /// Per-pixel results of one row from [`PathFrame::nearest_row_foot`].
 #[derive(Clone, Debug, Default)]
 pub struct RowFoot {
     /// Absolute x of the first pixel.
     pub x0: i32,
+    /// Pixels in the row. The lane arrays are padded past it (see [`RowNearest::len`]).
+    pub len: usize,
     /// Squared distance to the nearest segment (infinite where no span holds the pixel).
     pub d2: Vec<f32>,
     /// Arc length of the foot point on the nearest segment.
@@ -627,7 +667,7 @@ mod tests {
             f.row_spans(yc, reach, &mut spans);
             let mut row = RowNearest::default();
             f.nearest_row(yc, &spans, start, 40, &mut row);
-            for k in 0..row.seg.len() {
+            for k in 0..row.len {
                 if row.seg[k] == RowNearest::NONE || row.d2[k] > reach * reach {
                     continue;
                 }

@@ -111,6 +111,7 @@ impl StampShape {
         let f = &row.foot;
         row.cov.clear();
         row.cov.resize(f.d2.len(), 0.0);
+        let n = f.len;
         let (hw, spread, opacity, taper) = (self.half_width, self.spread, self.opacity, self.taper);
         let lane = |d2: f32, s: f32, p: f32| {
             let pressure = p.clamp(0.0, 1.0);
@@ -124,12 +125,10 @@ impl StampShape {
                 0.0
             }
         };
-        // Fixed-size chunks on local arrays so that the lanes vectorise; the tail
-        // computes the same expressions one by one.
+        // Fixed-size chunks on local arrays so that the lanes vectorise; the row's
+        // arrays are padded to whole chunks, and lanes past the row are cut off below.
         const L: usize = 8;
-        let n = f.d2.len();
-        let full = n / L * L;
-        for c in (0..full).step_by(L) {
+        for c in (0..n).step_by(L) {
             let d: [f32; L] = f.d2[c..c + L].try_into().expect("chunk");
             let sv: [f32; L] = f.s[c..c + L].try_into().expect("chunk");
             let pv: [f32; L] = f.pressure[c..c + L].try_into().expect("chunk");
@@ -139,9 +138,7 @@ impl StampShape {
             }
             row.cov[c..c + L].copy_from_slice(&o);
         }
-        for k in full..n {
-            row.cov[k] = lane(f.d2[k], f.s[k], f.pressure[k]);
-        }
+        row.cov.truncate(n);
         Some((rx0, &row.cov))
     }
 }
