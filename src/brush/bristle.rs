@@ -215,6 +215,16 @@ struct PreparedBristle {
     depth: f32,
 }
 
+/// How far from its centre a bristle of radius share `r` reaches at footprint
+/// half-width `h` (pixels): the prefiltered radius `√(r²h² + PIXEL_R2)` of the hair
+/// loop's touch test, with a margin for rounding. An upper bound for every hair whose
+/// share is at most `r`, so window and clipping tests built on it are conservative.
+#[inline(always)]
+fn hair_reach(r: f32, h: f32) -> f32 {
+    let rh = r * h;
+    (rh * rh + PIXEL_R2).sqrt() * 1.001 + 1.0e-3
+}
+
 /// `v`, or `d` when `v` is NaN or infinite.
 pub(crate) fn finite_or(v: f32, d: f32) -> f32 {
     if v.is_finite() {
@@ -364,8 +374,7 @@ impl BrushModel for Bristle {
             smp.h * (1.0 + smp.sp * (1.0 + spacing))
                 + smp.off.abs() * (mean_limp + limp_var)
                 + smp.tilt_off.abs()
-                + r_max * smp.h
-                + 0.5
+                + hair_reach(r_max, smp.h)
         };
         let reach = samples.iter().map(lateral).fold(0.0, f32::max) * 1.05 + 1.0;
         let seg_cut2: Vec<f32> = (0..frame.segment_count())
@@ -377,7 +386,7 @@ impl BrushModel for Bristle {
                 let mx = |f: &dyn Fn(&Sample) -> f32| win.iter().map(f).fold(0.0f32, f32::max);
                 let (h, sp) = (mx(&|m| m.h), mx(&|m| m.sp));
                 let (off, toff) = (mx(&|m| m.off.abs()), mx(&|m| m.tilt_off.abs()));
-                let rho = r_max * h + 0.5;
+                let rho = hair_reach(r_max, h);
                 let local = h * (1.0 + sp * (1.0 + spacing)).max(0.0)
                     + off * (mean_limp + limp_var)
                     + toff
@@ -472,7 +481,7 @@ impl PreparedBristle {
             let scale = h * (1.0 + sp);
             let common = off * self.mean_limp + toff;
             // No bristle reaches beyond this lateral distance here.
-            let rho_max = self.r_max * h + 0.5;
+            let rho_max = hair_reach(self.r_max, h);
             let local = h * (1.0 + sp * (1.0 + self.spacing))
                 + off.abs() * (self.mean_limp + self.limp_var)
                 + toff.abs()
