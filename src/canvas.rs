@@ -123,8 +123,9 @@ pub struct CanvasFields<'a> {
 }
 
 impl CanvasFields<'_> {
-    /// [`Canvas::lay`] at flat pixel index `i`.
-    #[inline]
+    /// [`Canvas::lay`] at flat pixel index `i`. Always inlined, so a brush's AVX2 build
+    /// of its paint loop (see [`crate::simd`]) mixes the bands with its wider lanes.
+    #[inline(always)]
     pub fn lay(&mut self, i: usize, l: &Lay) {
         let a = if l.coverage > 0.0 {
             l.coverage.min(1.0)

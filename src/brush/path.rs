@@ -291,9 +291,12 @@ impl PathFrame {
         out.d2.resize(padded, f32::INFINITY);
         out.seg.clear();
         out.seg.resize(padded, RowNearest::NONE);
+        // `s`, `t` and `beyond` are read only where `seg` names a segment, which writes
+        // them first: they are grown, never cleared, so stale lanes cost nothing.
         for v in [&mut out.s, &mut out.t, &mut out.beyond] {
-            v.clear();
-            v.resize(padded, 0.0);
+            if v.len() < padded {
+                v.resize(padded, 0.0);
+            }
         }
         out.yc = yc;
         let last_seg = self.segs.len() - 1;
