@@ -44,7 +44,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{smoothstep, span_columns, taper, PathFrame, RowNearest};
+use super::path::{fast_ceil, smoothstep, span_columns, taper, PathFrame, RowNearest};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -198,6 +198,8 @@ struct PreparedBristle {
     inv_spacing: f32,
     /// Largest `|limp - mean limp|`.
     limp_var: f32,
+    /// Largest distance of a hair's rest position from its nominal place, in spacings.
+    jitter_max: f32,
     mean_limp: f32,
     /// Largest hair radius share.
     r_max: f32,
@@ -326,6 +328,13 @@ impl BrushModel for Bristle {
             .map(|h| (h.limp - mean_limp).abs())
             .fold(0.0, f32::max);
         let r_max = hairs.iter().map(|h| h.r).fold(0.0, f32::max);
+        let jitter_max = hairs
+            .iter()
+            .enumerate()
+            .map(|(i, h)| ((h.u - (-1.0 + spacing * (i as f32 + 0.5))) / spacing).abs())
+            .fold(0.0, f32::max)
+            * 1.001
+            + 1.0e-3;
 
         // Tables over arc length.
         let m = ((len.ceil() as usize) + 1).clamp(2, MAX_SAMPLES);
@@ -428,6 +437,7 @@ impl BrushModel for Bristle {
             spacing,
             inv_spacing: 1.0 / spacing,
             limp_var,
+            jitter_max,
             mean_limp,
             r_max,
             ks: *Pigment::from_linear_rgb(stroke.color).ks(),
@@ -490,10 +500,15 @@ impl PreparedBristle {
             // Nominal hair coordinate and the index window that can reach it.
             let inv_scale = 1.0 / scale;
             let ub = (t - common) * inv_scale;
-            let slack = (rho_max + 2.0 * h * sp * self.spacing + off.abs() * self.limp_var)
+            // Hair `i` sits at `scale · u_i + h · sp · ζ_i · spacing + off · limp_i + toff`
+            // with `|ζ_i| ≤ 1` and `u_i` within `jitter_max` spacings of its nominal
+            // place, so it can touch only if its index is within `slack` of `fi`; the
+            // last term covers rounding.
+            let slack = (rho_max + (h * sp * self.spacing).abs() + off.abs() * self.limp_var)
                 * inv_scale
                 * self.inv_spacing
-                + 0.95;
+                + self.jitter_max
+                + 0.01;
             let fi = (ub + 1.0) * self.inv_spacing - 0.5;
             let (lo_f, hi_f) = (fi - slack, fi + slack);
             let window = !(hi_f.is_nan() || hi_f < 0.0 || lo_f > n_max);
@@ -517,8 +532,10 @@ impl PreparedBristle {
                 continue;
             }
             // Non-negative, so truncation is the floor.
-            let lo = b.lo[n].max(0.0) as usize;
-            let hi = (b.hi[n] as usize + 1).min(self.n_hairs - 1);
+            // The hairs with an index in `[lo_f, hi_f]`; both are finite or `±∞` here, and
+            // non-negative after the clamp, so truncation is the floor.
+            let lo = fast_ceil(b.lo[n].clamp(0.0, 1.0e6)) as usize;
+            let hi = (b.hi[n].min(1.0e6) as usize).min(self.n_hairs - 1);
             if lo > hi {
                 b.ok[n] = false;
                 continue;
