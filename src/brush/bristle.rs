@@ -534,8 +534,8 @@ impl PreparedBristle {
             // Non-negative, so truncation is the floor.
             // The hairs with an index in `[lo_f, hi_f]`; both are finite or `±∞` here, and
             // non-negative after the clamp, so truncation is the floor.
-            let lo = fast_ceil(b.lo[n].clamp(0.0, 1.0e6)) as usize;
-            let hi = (b.hi[n].min(1.0e6) as usize).min(self.n_hairs - 1);
+            let lo = fast_ceil(b.lo[n].clamp(0.0, 1.0e6)) as i32 as usize;
+            let hi = (b.hi[n].min(1.0e6) as i32 as usize).min(self.n_hairs - 1);
             if lo > hi {
                 b.ok[n] = false;
                 continue;
