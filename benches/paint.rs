@@ -1,7 +1,9 @@
 //! Paint throughput: 20,000 strokes on a 1920×1080 canvas (mean width 12 px, mean length
 //! 40 px, 8 path points), on one thread through `composite::paint_reference` (and the
 //! tiled `composite::paint` on a one-thread pool), with the `bristle` round-oil preset
-//! and the `stamp` preset as a baseline in the same run.
+//! and the `stamp` preset as a baseline in the same run. The one-run figures also give
+//! the tiled path as a batch render runs it (a `Compositor` reusing the last frame's
+//! canvas memory and grain), which leaves out the per-frame allocation.
 //!
 //! Times are reported as wall and as process CPU time (user + system), since wall time
 //! is noisy on a shared machine. Besides criterion's own report, prints strokes/s,
@@ -13,7 +15,7 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use impasto::brush::model_by_name;
 use impasto::canvas::Canvas;
-use impasto::composite::{paint, paint_reference, CompositeOptions};
+use impasto::composite::{paint, paint_reference, CompositeOptions, Compositor};
 use impasto::strokes::StrokeStream;
 
 #[path = "common/workload.rs"]
@@ -86,8 +88,17 @@ fn report(name: &str, stream: &StrokeStream, one: &rayon::ThreadPool) -> f64 {
     let (twall, tcpu) = timed(one, runs, || {
         std::hint::black_box(paint(stream, &CompositeOptions::default()).expect("paint"));
     });
+    // As a batch render paints: the compositor keeps the last frame's canvas and grain.
+    let comp = std::sync::Mutex::new(Compositor::new(CompositeOptions::default()));
+    let batch_frame = || {
+        let mut c = comp.lock().expect("compositor");
+        let canvas = c.paint(stream).expect("paint");
+        c.recycle(canvas);
+    };
+    one.install(batch_frame);
+    let (bwall, bcpu) = timed(one, runs, batch_frame);
     eprintln!(
-        "[paint] {name:<10} reference: {wall:.3} s wall, {cpu:.3} s CPU; tiled on 1 thread: {twall:.3} s wall, {tcpu:.3} s CPU"
+        "[paint] {name:<10} reference: {wall:.3} s wall, {cpu:.3} s CPU; tiled on 1 thread: {twall:.3} s wall, {tcpu:.3} s CPU; batch (canvas reused) on 1 thread: {bwall:.3} s wall, {bcpu:.3} s CPU"
     );
     eprintln!(
         "[paint] {name:<10} {:.0} strokes/s, {covered} covered px, {:.2e} covered px/s (reference, per CPU second)",
@@ -113,6 +124,15 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(4));
     g.bench_function("bristle_round_oil/reference_1t", |b| {
         b.iter(|| one.install(|| paint_reference(&bristle).unwrap()))
+    });
+    let mut comp = Compositor::new(CompositeOptions::default());
+    g.bench_function("bristle_round_oil/tiled_batch_1t", |b| {
+        b.iter(|| {
+            one.install(|| {
+                let canvas = comp.paint(&bristle).unwrap();
+                comp.recycle(canvas);
+            })
+        })
     });
     g.bench_function("stamp/reference_1t", |b| {
         b.iter(|| one.install(|| paint_reference(&stamp).unwrap()))
