@@ -172,6 +172,71 @@ pub fn rgb_of_ks(ks: &[f32; BANDS]) -> [f32; 3] {
     out
 }
 
+/// [`rgb_of_ks`] of every pixel of a row: `ks` holds `BANDS` values per pixel, `rgb`
+/// receives 3 per pixel (both as long as the row). The same bits as calling
+/// [`rgb_of_ks`] pixel by pixel: each pixel's bands are summed in the same order; only
+/// the work is laid out eight pixels at a time, so that it vectorises across pixels
+/// (and runs with AVX2 where the CPU has it, see [`crate::simd`]).
+pub fn rgb_of_ks_row(ks: &[f32], rgb: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::use_avx2() {
+        // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement.
+        unsafe { rgb_of_ks_row_avx2(ks, rgb) };
+        return;
+    }
+    rgb_of_ks_row_body(ks, rgb)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn rgb_of_ks_row_avx2(ks: &[f32], rgb: &mut [f32]) {
+    rgb_of_ks_row_body(ks, rgb)
+}
+
+#[inline(always)]
+fn rgb_of_ks_row_body(ks: &[f32], rgb: &mut [f32]) {
+    const L: usize = 8;
+    let sp = spectral();
+    let n = (ks.len() / BANDS).min(rgb.len() / 3);
+    let full = n / L * L;
+    for c in (0..full).step_by(L) {
+        // Reflectance, band-major across the chunk's pixels.
+        let mut r = [[0.0f32; L]; BANDS];
+        for (l, px) in ks[c * BANDS..(c + L) * BANDS]
+            .chunks_exact(BANDS)
+            .enumerate()
+        {
+            for (i, &k) in px.iter().enumerate() {
+                r[i][l] = k;
+            }
+        }
+        for band in r.iter_mut() {
+            for v in band.iter_mut() {
+                *v = reflectance_of_ks(*v);
+            }
+        }
+        let out = &mut rgb[c * 3..(c + L) * 3];
+        for (ch, proj) in sp.proj.iter().enumerate() {
+            // `Iterator::sum` of f32 folds from -0.0 in band order; so does this.
+            let mut v = [-0.0f32; L];
+            for (i, band) in r.iter().enumerate() {
+                for l in 0..L {
+                    v[l] += proj[i] * band[l];
+                }
+            }
+            for l in 0..L {
+                out[l * 3 + ch] = ((v[l] - R_MIN) / (1.0 - R_MIN)).clamp(0.0, 1.0);
+            }
+        }
+    }
+    for p in full..n {
+        let px: &[f32; BANDS] = ks[p * BANDS..(p + 1) * BANDS]
+            .try_into()
+            .expect("BANDS values per pixel");
+        rgb[p * 3..p * 3 + 3].copy_from_slice(&rgb_of_ks(px));
+    }
+}
+
 /// Hue in degrees `[0, 360)` of a linear RGB colour (HSV hue; 0 for greys).
 pub fn hue_degrees(rgb: [f32; 3]) -> f32 {
     let [r, g, b] = rgb;
@@ -197,6 +262,44 @@ mod tests {
 
     fn close(a: [f32; 3], b: [f32; 3], tol: f32) -> bool {
         a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
+    }
+
+    /// The row conversion gives exactly `rgb_of_ks` per pixel, in both builds, for rows
+    /// of every length around the chunk size and for extreme `K/S` values.
+    #[test]
+    fn row_conversion_matches_per_pixel_bits() {
+        let mut state = 0x9e37_79b9_u32;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state
+        };
+        for n in [0usize, 1, 7, 8, 9, 16, 23, 64] {
+            let ks: Vec<f32> = (0..n * BANDS)
+                .map(|i| match i % 11 {
+                    0 => 0.0,
+                    1 => 1e6,
+                    2 => -1.0,
+                    _ => (next() % 100_000) as f32 * 1e-3,
+                })
+                .collect();
+            let want: Vec<f32> = ks
+                .chunks_exact(BANDS)
+                .flat_map(|p| rgb_of_ks(p.try_into().unwrap()))
+                .collect();
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let mut got = vec![f32::NAN; n * 3];
+            rgb_of_ks_row_body(&ks, &mut got);
+            assert_eq!(bits(&got), bits(&want), "portable, {n} pixels");
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                let mut got = vec![f32::NAN; n * 3];
+                // SAFETY: AVX2 was just detected.
+                unsafe { rgb_of_ks_row_avx2(&ks, &mut got) };
+                assert_eq!(bits(&got), bits(&want), "AVX2, {n} pixels");
+            }
+        }
     }
 
     #[test]

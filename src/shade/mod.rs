@@ -20,7 +20,7 @@ use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
 use crate::canvas::Canvas;
-use crate::pigment::{rgb_of_ks, BANDS};
+use crate::pigment::{rgb_of_ks_row, BANDS};
 
 pub use config::{NormalKernel, ShadeConfig, ShadeError};
 pub use light::Light;
@@ -180,11 +180,7 @@ pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Resul
                 surface_row(height, grain, gs, w, rd, down);
                 normals::normal_row(up, row, down, inv_dy, cfg.strength, cfg.kernel, n_row);
                 // What `Canvas::pigment_at` returns, read from the row without index checks.
-                let pig_row = &pigment[BANDS * r * w..BANDS * (r + 1) * w];
-                for (a, p) in albedo.chunks_exact_mut(3).zip(pig_row.chunks_exact(BANDS)) {
-                    let ks: &[f32; BANDS] = p.try_into().expect("chunks are BANDS long");
-                    a.copy_from_slice(&rgb_of_ks(ks));
-                }
+                rgb_of_ks_row(&pigment[BANDS * r * w..BANDS * (r + 1) * w], albedo);
                 if cfg.enabled {
                     let cov_row = &cov[r * w..(r + 1) * w];
                     light.shade_row(n_row, albedo, cov_row, rgb_row, k, s, acc);
