@@ -44,7 +44,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{fast_ceil, smoothstep, span_columns, taper, PathFrame, RowNearest};
+use super::path::{fast_ceil, smoothstep, span_columns, taper, PathFrame, RowNearest, RowSpan};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -769,42 +769,72 @@ impl PreparedBristle {
             wetness: self.wetness,
             depth: self.depth,
         };
-        let mut spans = Vec::with_capacity(self.frame.segment_count());
-        let mut row = RowNearest::default();
-        let reach2 = 2.0 * self.reach * self.reach;
-        let mut block = Block::new();
-        for y in y0..y1 {
-            let yc = y as f32 + 0.5;
-            self.frame.row_spans(yc, self.span_reach, &mut spans);
-            if spans.is_empty() {
-                continue;
-            }
-            let Some((rx0, rx1)) = span_columns(&spans, x0, x1) else {
-                continue;
-            };
-            self.frame.nearest_row(yc, &spans, rx0, rx1, &mut row);
-            let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
-            for k in 0..row.len {
-                // Branch-free gather: every pixel is written to the next slot, and the
-                // slot is kept only if the pixel is within reach of its nearest segment
-                // (a pixel no span holds has an infinite distance and the `-∞` cut).
-                let sg = row.seg[k];
-                let d2 = row.d2[k];
-                let cut = self.seg_cut2[(sg as usize).min(self.seg_cut2.len() - 1)];
-                let keep = !(d2 > reach2) & !(d2 >= cut);
-                let i = base + k;
-                let n = block.n;
-                block.idx[n] = i;
-                block.s[n] = row.s[k];
-                block.t[n] = row.t[k];
-                block.beyond[n] = row.beyond[k];
-                block.grain[n] = px.grain[i];
-                block.n += keep as usize;
-                if block.n == BLOCK {
-                    self.flush(&mut block, &mut px, &lay);
+        // Taken out of the thread-local rather than borrowed in a closure: a closure would
+        // be compiled without the AVX2 build's target features.
+        let mut scratch = SCRATCH.take().unwrap_or_else(Scratch::new);
+        {
+            let Scratch { spans, row, block } = &mut *scratch;
+            block.n = 0;
+            let reach2 = 2.0 * self.reach * self.reach;
+            for y in y0..y1 {
+                let yc = y as f32 + 0.5;
+                self.frame.row_spans(yc, self.span_reach, spans);
+                if spans.is_empty() {
+                    continue;
+                }
+                let Some((rx0, rx1)) = span_columns(spans, x0, x1) else {
+                    continue;
+                };
+                self.frame.nearest_row(yc, spans, rx0, rx1, row);
+                let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
+                for k in 0..row.len {
+                    // Branch-free gather: every pixel is written to the next slot, and
+                    // the slot is kept only if the pixel is within reach of its nearest
+                    // segment (a pixel no span holds has an infinite distance and the
+                    // `-∞` cut).
+                    let sg = row.seg[k];
+                    let d2 = row.d2[k];
+                    let cut = self.seg_cut2[(sg as usize).min(self.seg_cut2.len() - 1)];
+                    let keep = !(d2 > reach2) & !(d2 >= cut);
+                    let i = base + k;
+                    let n = block.n;
+                    block.idx[n] = i;
+                    block.s[n] = row.s[k];
+                    block.t[n] = row.t[k];
+                    block.beyond[n] = row.beyond[k];
+                    block.grain[n] = px.grain[i];
+                    block.n += keep as usize;
+                    if block.n == BLOCK {
+                        self.flush(block, &mut px, &lay);
+                    }
                 }
             }
+            self.flush(block, &mut px, &lay);
         }
-        self.flush(&mut block, &mut px, &lay);
+        SCRATCH.set(Some(scratch));
     }
+}
+
+/// Per-thread working memory of [`PreparedBristle::paint`]: a stroke is painted once per
+/// tile it touches, and allocating (and zeroing) these each time costs more than a
+/// small stroke's paint. Nothing carries over from one call to the next: `block` starts
+/// empty, and the row buffers are overwritten before they are read.
+struct Scratch {
+    spans: Vec<RowSpan>,
+    row: RowNearest,
+    block: Block,
+}
+
+impl Scratch {
+    fn new() -> Box<Scratch> {
+        Box::new(Scratch {
+            spans: Vec::new(),
+            row: RowNearest::default(),
+            block: Block::new(),
+        })
+    }
+}
+
+thread_local! {
+    static SCRATCH: std::cell::Cell<Option<Box<Scratch>>> = const { std::cell::Cell::new(None) };
 }
