@@ -244,6 +244,73 @@ impl Canvas {
         }
     }
 
+    /// A canvas of no pixels (a placeholder whose memory is grown on first use).
+    pub(crate) fn empty() -> Canvas {
+        Canvas {
+            x0: 0,
+            y0: 0,
+            full_width: 0,
+            full_height: 0,
+            pigment: Array3::zeros((0, 0, BANDS)),
+            volume: Array2::zeros((0, 0)),
+            wetness: Array2::zeros((0, 0)),
+            height: Array2::zeros((0, 0)),
+            grain: Array2::zeros((0, 0)),
+            coverage: Array2::zeros((0, 0)),
+            depth: Array2::zeros((0, 0)),
+        }
+    }
+
+    /// Makes this canvas what [`Canvas::with_grain`] would build for `grain` (a view of
+    /// the frame grain for the rectangle at `(x0, y0)`), reusing its memory when its shape
+    /// already matches (every field is rewritten). For the compositor's tiles, which are
+    /// painted, copied out and used again for the next tile of the same size.
+    pub fn reset_with_grain(
+        &mut self,
+        config: &CanvasConfig,
+        (x0, y0): (i32, i32),
+        grain: ndarray::ArrayView2<f32>,
+        full_width: u32,
+        full_height: u32,
+    ) {
+        let (h, w) = grain.dim();
+        let fits = self.grain.dim() == (h, w)
+            && self.pigment.dim() == (h, w, BANDS)
+            && [
+                &self.volume,
+                &self.wetness,
+                &self.height,
+                &self.coverage,
+                &self.depth,
+            ]
+            .iter()
+            .all(|f| f.dim() == (h, w) && f.is_standard_layout())
+            && self.grain.is_standard_layout()
+            && self.pigment.is_standard_layout();
+        if !fits {
+            *self = Canvas::with_grain(config, (x0, y0), grain.to_owned(), full_width, full_height);
+            return;
+        }
+        let ground = *Pigment::from_linear_rgb(config.ground).ks();
+        if let Some(px) = self.pigment.as_slice_mut() {
+            for cell in px.chunks_exact_mut(BANDS) {
+                cell.copy_from_slice(&ground);
+            }
+        }
+        for f in [
+            &mut self.volume,
+            &mut self.wetness,
+            &mut self.height,
+            &mut self.coverage,
+        ] {
+            f.fill(0.0);
+        }
+        self.depth.fill(f32::INFINITY);
+        self.grain.assign(&grain);
+        (self.x0, self.y0) = (x0, y0);
+        (self.full_width, self.full_height) = (full_width, full_height);
+    }
+
     /// The whole frame canvas.
     pub fn new(config: &CanvasConfig, width: u32, height: u32) -> Canvas {
         Canvas::new_region(
