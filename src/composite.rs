@@ -146,8 +146,6 @@ pub struct Compositor {
     spare: Option<Canvas>,
     /// The last frame's grain, with the settings and size it was computed for.
     grain: Option<(GrainConfig, (usize, usize), Array2<f32>)>,
-    /// Tile memory kept between tiles and frames.
-    tiles: TilePool,
 }
 
 impl Compositor {
@@ -157,7 +155,6 @@ impl Compositor {
             opts,
             spare: None,
             grain: None,
-            tiles: TilePool::default(),
         }
     }
 
@@ -185,35 +182,7 @@ impl Compositor {
                     .iter()
                     .all(|f| f.dim() == size)
         });
-        paint_into(stream, &self.opts, grain, spare, &self.tiles)
-    }
-}
-
-/// Tile canvases that have been painted and copied out, kept for the next tiles (of this
-/// frame and the next): a tile's memory is taken, reset and painted, and given back
-/// after its copy, so a frame allocates at most the tiles alive at once (a band per
-/// thread) instead of one per tile. Which tile memory a tile gets changes no value, as
-/// [`Canvas::reset_with_grain`] rewrites every field.
-#[derive(Debug, Default)]
-struct TilePool {
-    free: std::sync::Mutex<Vec<Canvas>>,
-}
-
-impl TilePool {
-    /// A tile's memory (of any size; the caller resets it), or an empty canvas.
-    fn take(&self) -> Canvas {
-        self.free
-            .lock()
-            .ok()
-            .and_then(|mut v| v.pop())
-            .unwrap_or_else(Canvas::empty)
-    }
-
-    /// Keeps `tile`'s memory for a later tile.
-    fn give(&self, tile: Canvas) {
-        if let Ok(mut v) = self.free.lock() {
-            v.push(tile);
-        }
+        paint_into(stream, &self.opts, grain, spare)
     }
 }
 
@@ -222,7 +191,6 @@ fn paint_into(
     opts: &CompositeOptions,
     grain: &Array2<f32>,
     spare: Option<Canvas>,
-    pool: &TilePool,
 ) -> Result<Canvas> {
     if !(1..=4096).contains(&opts.tile_size) {
         return Err(Error::Invalid(format!(
@@ -298,10 +266,10 @@ fn paint_into(
                     .map(|k| {
                         let x0 = k * ts;
                         let x1 = (x0 + ts).min(w);
-                        let tile_grain =
-                            grain.slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize]);
-                        let mut tile = pool.take();
-                        tile.reset_with_grain(
+                        let tile_grain = grain
+                            .slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize])
+                            .to_owned();
+                        let mut tile = Canvas::with_grain(
                             &stream.canvas,
                             (x0, y0),
                             tile_grain,
@@ -327,7 +295,6 @@ fn paint_into(
                         cov[d..d + tw].copy_from_slice(&t.coverage[o..o + tw]);
                         dep[d..d + tw].copy_from_slice(&t.depth[o..o + tw]);
                     }
-                    pool.give(tile);
                 }
             });
     }
