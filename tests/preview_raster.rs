@@ -101,13 +101,28 @@ fn difference(a: &image::RgbImage, b: &image::RgbImage, keep: &[bool]) -> (f64, 
     (mean, d[d.len() * 95 / 100], d[d.len() - 1])
 }
 
-/// Measured on the bench scene at 1280×720 (19,516 strokes, about 9 layers), frame 3,
-/// over the 470,695 painted pixels: mean 2.26, 95th percentile 4, max 93 codes (the max
-/// is where strongly different paints mix; per-channel K/S is not the spectral mix).
-/// A plain linear-RGB mix measured mean 8.3, p95 25 on the same pixels. The bounds leave
-/// a small margin over the measurement so that a change in either model shows up here.
+/// Measured on the bench scene at 1280×720 (19,516 strokes, about 9 layers), frame 3:
+/// see the figures in `docs/preview.md`. The bounds leave a small margin over the
+/// measurement so that a change in either model shows up here.
 const MEAN_BOUND: f64 = 3.0;
 const P95_BOUND: u8 = 6;
+/// Share of the painted pixels (painted by either) that only one of the two paints.
+const FOOTPRINT_BOUND: f64 = 0.01;
+
+/// Whether any pixel within one pixel (8-neighbourhood) of `i` is set in `mask`.
+fn near(mask: &[bool], w: usize, h: usize, i: usize) -> bool {
+    let (x, y) = ((i % w) as i64, (i / w) as i64);
+    (-1..=1).any(|dy| {
+        (-1..=1).any(|dx| {
+            let (u, v) = (x + dx, y + dy);
+            u >= 0
+                && v >= 0
+                && (u as usize) < w
+                && (v as usize) < h
+                && mask[v as usize * w + u as usize]
+        })
+    })
+}
 
 #[test]
 fn picture_is_close_to_the_production_stamp_on_the_bench_scene() {
@@ -119,23 +134,43 @@ fn picture_is_close_to_the_production_stamp_on_the_bench_scene() {
     let ours = fast.to_rgb8();
     let canvas = impasto::composite::paint(&s, &Default::default()).unwrap();
     let theirs = canvas.to_srgb8();
-    // Same footprint: where the production stamp laid nothing, the raster shows the bare
-    // ground exactly, and vice versa.
-    let cov = canvas.coverage.as_slice().unwrap();
+    let (w, h) = (s.width as usize, s.height as usize);
+    // Footprint: the pixels either paints agree but for a thin seam along the edges of
+    // the painted area, and every disagreeing pixel touches one the other painted.
+    let prod: Vec<bool> = canvas.coverage.iter().map(|&c| c > 0.0).collect();
+    let mine = fast.painted_mask();
     let ground = theirs.get_pixel(0, 0).0;
-    let mut bare = 0;
-    for (i, (p, q)) in ours.pixels().zip(theirs.pixels()).enumerate() {
-        if cov[i] == 0.0 {
-            bare += 1;
-            assert_eq!(p, q, "bare pixel {i}");
+    let (mut only_ours, mut only_theirs, mut union, mut stray) = (0usize, 0usize, 0usize, 0);
+    for i in 0..w * h {
+        union += (mine[i] || prod[i]) as usize;
+        if mine[i] && !prod[i] {
+            only_ours += 1;
+            stray += !near(&prod, w, h, i) as usize;
+        } else if prod[i] && !mine[i] {
+            only_theirs += 1;
+            stray += !near(&mine, w, h, i) as usize;
+        } else if !prod[i] {
+            assert_eq!(
+                ours.get_pixel((i % w) as u32, (i / w) as u32).0,
+                ground,
+                "bare {i}"
+            );
         }
     }
-    let painted: Vec<bool> = cov.iter().map(|&c| c > 0.0).collect();
-    let (mean, p95, max) = difference(&ours, &theirs, &painted);
+    let both: Vec<bool> = (0..w * h).map(|i| mine[i] && prod[i]).collect();
+    let (mean, p95, max) = difference(&ours, &theirs, &both);
+    let seam = (only_ours + only_theirs) as f64 / union as f64;
     eprintln!(
-        "fast raster vs production stamp over the {} painted pixels: mean {mean:.2}, \
-         p95 {p95}, max {max} codes ({bare} bare pixels equal)",
-        painted.len() - bare
+        "fast raster vs production stamp: of {union} painted pixels, {only_ours} only in the \
+         raster, {only_theirs} only in production ({:.3} %; {stray} not next to the other's \
+         paint); over the {} painted by both: mean {mean:.2}, p95 {p95}, max {max} codes",
+        100.0 * seam,
+        both.iter().filter(|&&b| b).count()
+    );
+    assert_eq!(stray, 0, "footprint pixels away from the other's paint");
+    assert!(
+        seam <= FOOTPRINT_BOUND,
+        "footprint seam {seam:.4} > {FOOTPRINT_BOUND}"
     );
     assert!(
         mean <= MEAN_BOUND,
@@ -144,7 +179,7 @@ fn picture_is_close_to_the_production_stamp_on_the_bench_scene() {
     assert!(p95 <= P95_BOUND, "95th percentile {p95} > {P95_BOUND}");
     // The bounds are meaningful: a blank canvas is far from the painting.
     let blank = image::RgbImage::from_pixel(ours.width(), ours.height(), image::Rgb(ground));
-    let (blank_mean, _, _) = difference(&blank, &theirs, &painted);
+    let (blank_mean, _, _) = difference(&blank, &theirs, &both);
     assert!(
         blank_mean > 4.0 * MEAN_BOUND,
         "blank canvas differs by only {blank_mean:.2}"

@@ -20,6 +20,7 @@ pub mod error;
 pub mod orbit;
 pub mod painter;
 pub mod raster;
+pub mod ribbon;
 pub mod scale;
 pub mod srgb;
 pub mod watch;

@@ -1,44 +1,42 @@
-//! The preview's fast raster for the `stamp` model: the stamp's exact footprint, a
-//! lighter paint film.
+//! The preview's fast raster for the `stamp` model: the same strokes, a cheaper
+//! footprint, a lighter paint film.
 //!
 //! The production stamp lays paint into a full [`crate::canvas::Canvas`]: eight
-//! Kubelka–Munk bands, volume, wetness, height, coverage and depth per pixel, and the
-//! look-development loop only ever shows the colour. This raster keeps what the picture
-//! needs, five numbers per pixel: colour as three `K/S` values, the paint volume and its
-//! wetness.
+//! Kubelka–Munk bands, volume, wetness, height, coverage and depth per pixel, measured
+//! against each stroke's full path. The look-development loop only shows colour and
+//! only needs each stroke in its place, so this raster keeps five numbers per pixel
+//! (colour as three `K/S` values, the paint volume and its wetness) and paints every
+//! stroke of the stream, in the stream's order, with an approximate footprint:
 //!
-//! - **Where and how much** is the production stamp's: every stroke is turned into a
-//!   [`StampShape`] and its per-row coverage comes from [`StampShape::row_coverage`], the
-//!   very function the production stamp paints with (distance to the path, pressure,
-//!   taper, feather, opacity). No pixel is covered here that the final frame's stamp
-//!   would not cover, and by the same amount.
-//! - **How much of the new paint shows** is also the production rule: the share of the
-//!   new film over the wet paint under it, `a·(v + f) / (v + V·w + f)` (coverage `a`, the
+//! - **Where and how much**: a [`Ribbon`], the stroke's path simplified to a few tapered
+//!   segments (within a fifth of a pixel of the stamp's path and half-width), with the
+//!   stamp's own edge ramp, pressure, taper, hardness and opacity. Edges can move by a
+//!   fraction of a pixel against the production stamp; no stroke is added or dropped.
+//! - **How much of the new paint shows** is the production rule: the share of the new
+//!   film over the wet paint under it, `a·(v + f) / (v + V·w + f)` (coverage `a`, the
 //!   new volume `v`, the volume `V` and wetness `w` already there), with the same volume
-//!   and wetness updates, so wet paint resists being covered exactly as in
-//!   [`crate::canvas::CanvasFields::lay`].
-//! - **The colour mix** is where it differs: paint is still mixed subtractively, as
-//!   Kubelka–Munk `K/S` (`k + (load − k)·share`), but per RGB channel (three "bands",
-//!   each channel's reflectance taken as its own spectrum) instead of over the eight
-//!   spectral bands of [`crate::pigment`]. A single film over the ground reads the same;
-//!   mixes of two paints differ a little in hue and lightness. The difference on the
-//!   bench scene is measured by a test (`tests/preview_raster.rs`) with a documented
-//!   bound.
+//!   and wetness updates as [`crate::canvas::CanvasFields::lay`].
+//! - **The colour mix** is subtractive, as Kubelka–Munk `K/S` (`k + (load − k)·share`),
+//!   but per RGB channel instead of over the eight spectral bands of [`crate::pigment`].
+//!   A single film reads the same; mixes of two paints differ a little.
 //!
-//! There is no height, so no impasto lighting, and no depth or coverage pass; a preview
-//! file is the unshaded picture. Tiles are kept between frames and cleared as they are
-//! painted; strokes are binned into tiles in painting order and tiles paint in parallel.
-//! Each pixel's value depends only on the strokes over it, in order, so the picture is
-//! bit-identical for any tile size and thread count (tested).
+//! The difference to the production stamp on the bench scene is measured by a test
+//! (`tests/preview_raster.rs`) with documented bounds. There is no height, so no impasto
+//! lighting, and no depth or coverage pass; a preview file is the unshaded picture.
+//! Tiles are kept between frames and cleared as they are painted; strokes are binned
+//! into tiles in painting order and tiles paint in parallel. Each pixel's value depends
+//! only on the strokes over it, in order, and each stroke's coverage only on the pixel's
+//! position, so the picture is bit-identical for any tile size and thread count
+//! (tested).
 
 use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
-use crate::brush::stamp::{StampRow, StampShape};
 use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::strokes::StrokeStream;
 
+use super::ribbon::{Ribbon, Seg, LANES};
 use super::srgb::Srgb8;
 use super::PreviewError;
 
@@ -60,18 +58,20 @@ fn rgb3(ks: [f32; 3]) -> [f32; 3] {
 
 /// One stroke ready for the raster.
 struct FastStroke {
-    shape: StampShape,
+    shape: Ribbon,
     /// Per-channel `K/S` of the stroke's paint as the canvas would show it.
     ks: [f32; 3],
 }
 
-/// One tile: planar fields, `w × h`, row-major; `r`, `g`, `b` hold per-channel `K/S`.
+/// One tile: planar fields, `stride × h`, row-major (`stride` is `w` rounded up to whole
+/// lane chunks; the columns past `w` are scratch); `r`, `g`, `b` hold per-channel `K/S`.
 #[derive(Default)]
 struct Tile {
     x0: i32,
     y0: i32,
     w: usize,
     h: usize,
+    stride: usize,
     r: Vec<f32>,
     g: Vec<f32>,
     b: Vec<f32>,
@@ -82,7 +82,7 @@ struct Tile {
 impl Tile {
     #[inline(always)]
     fn clear(&mut self, ground: [f32; 3]) {
-        let n = self.w * self.h;
+        let n = self.stride * self.h;
         for (v, c) in [(&mut self.r, 0), (&mut self.g, 1), (&mut self.b, 2)] {
             v.clear();
             v.resize(n, ground[c]);
@@ -94,43 +94,50 @@ impl Tile {
     }
 
     #[inline(always)]
-    fn paint(&mut self, s: &FastStroke, row: &mut StampRow) {
+    fn paint(&mut self, s: &FastStroke, segs: &mut Vec<Seg>) {
         let sh = &s.shape;
         let (bx0, by0, bx1, by1) = sh.bounds;
         let (tx1, ty1) = (self.x0 + self.w as i32, self.y0 + self.h as i32);
-        let (x0, y0) = (bx0.max(self.x0), by0.max(self.y0));
-        let (x1, y1) = (bx1.min(tx1), by1.min(ty1));
-        if sh.opacity <= 0.0 || x0 >= x1 || y0 >= y1 {
+        let (y0, y1) = (by0.max(self.y0), by1.min(ty1));
+        if sh.opacity <= 0.0 || bx0.max(self.x0) >= bx1.min(tx1) || y0 >= y1 {
             return;
         }
         let [lr, lg, lb] = s.ks;
         let thickness = sh.thickness;
         let lw = sh.wetness.clamp(0.0, 1.0);
         for y in y0..y1 {
-            let Some((rx0, cov)) = sh.row_coverage(y, x0, x1, row) else {
+            let Some((rx0, rx1)) = sh.row_columns(y, self.x0, tx1, segs) else {
                 continue;
             };
-            let n = cov.len();
-            let i0 = (y - self.y0) as usize * self.w + (rx0 - self.x0) as usize;
-            let film = self.volume[i0..i0 + n]
-                .iter_mut()
-                .zip(self.wetness[i0..i0 + n].iter_mut());
-            let colour = self.r[i0..i0 + n]
-                .iter_mut()
-                .zip(self.g[i0..i0 + n].iter_mut())
-                .zip(self.b[i0..i0 + n].iter_mut());
-            // Branch-free: a pixel with coverage 0 is left exactly as it was.
-            for ((&c, (vol, wet)), ((r, g), b)) in cov.iter().zip(film).zip(colour) {
-                // As `CanvasFields::lay` with the stamp's lay (no pickup, no lift).
-                let a = c.min(1.0);
-                let v = (a * thickness).min(1e6);
-                let (v0, w0) = (*vol, *wet);
-                *wet = w0 + (lw - w0) * a;
-                let share = a * (v + MIX_FILM) / (v + v0 * w0 + MIX_FILM);
-                *vol = v0 + v;
-                *r += (lr - *r) * share;
-                *g += (lg - *g) * share;
-                *b += (lb - *b) * share;
+            let row = (y - self.y0) as usize * self.stride;
+            // Whole chunks from the tile's lane grid; lanes past the row's columns get
+            // coverage 0 from the geometry itself and are left exactly as they were.
+            let c0 = (rx0 - self.x0) as usize / LANES * LANES;
+            let c1 = (rx1 - self.x0) as usize;
+            for c in (c0..c1).step_by(LANES) {
+                let cov = sh.chunk(segs, self.x0 + c as i32, y);
+                let i0 = row + c;
+                let vol: &mut [f32; LANES] = (&mut self.volume[i0..i0 + LANES])
+                    .try_into()
+                    .expect("chunk");
+                let wet: &mut [f32; LANES] = (&mut self.wetness[i0..i0 + LANES])
+                    .try_into()
+                    .expect("chunk");
+                let r: &mut [f32; LANES] = (&mut self.r[i0..i0 + LANES]).try_into().expect("chunk");
+                let g: &mut [f32; LANES] = (&mut self.g[i0..i0 + LANES]).try_into().expect("chunk");
+                let b: &mut [f32; LANES] = (&mut self.b[i0..i0 + LANES]).try_into().expect("chunk");
+                for l in 0..LANES {
+                    // As `CanvasFields::lay` with the stamp's lay (no pickup, no lift).
+                    let a = cov[l].min(1.0);
+                    let v = (a * thickness).min(1e6);
+                    let (v0, w0) = (vol[l], wet[l]);
+                    wet[l] = w0 + (lw - w0) * a;
+                    let share = a * (v + MIX_FILM) / (v + v0 * w0 + MIX_FILM);
+                    vol[l] = v0 + v;
+                    r[l] += (lr - r[l]) * share;
+                    g[l] += (lg - g[l]) * share;
+                    b[l] += (lb - b[l]) * share;
+                }
             }
         }
     }
@@ -142,47 +149,65 @@ fn paint_bin_body(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    row: &mut StampRow,
+    segs: &mut Vec<Seg>,
     ground: [f32; 3],
 ) {
     tile.clear(ground);
     for &i in bin {
-        tile.paint(&strokes[i as usize], row);
+        tile.paint(&strokes[i as usize], segs);
     }
 }
 
-/// [`paint_bin_body`] compiled for AVX2: twice the lanes in the row loops. IEEE
-/// arithmetic gives the same bits either way (Rust never fuses a multiply and an add),
-/// which a test checks against the portable build.
+/// [`paint_bin_body`] compiled for AVX-512: the lane chunks in one register. IEEE
+/// arithmetic gives the same bits in every build (Rust never fuses a multiply and an
+/// add), which a test checks against the portable build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn paint_bin_avx512(
+    tile: &mut Tile,
+    bin: &[u32],
+    strokes: &[FastStroke],
+    segs: &mut Vec<Seg>,
+    ground: [f32; 3],
+) {
+    paint_bin_body(tile, bin, strokes, segs, ground)
+}
+
+/// [`paint_bin_body`] compiled for AVX2: two registers per lane chunk.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn paint_bin_avx2(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    row: &mut StampRow,
+    segs: &mut Vec<Seg>,
     ground: [f32; 3],
 ) {
-    paint_bin_body(tile, bin, strokes, row, ground)
+    paint_bin_body(tile, bin, strokes, segs, ground)
 }
 
 fn paint_bin(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    row: &mut StampRow,
+    segs: &mut Vec<Seg>,
     ground: [f32; 3],
     portable: bool,
 ) {
     #[cfg(target_arch = "x86_64")]
     if !portable && crate::simd::use_avx2() {
-        // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement of
-        // `paint_bin_avx2`.
-        unsafe { paint_bin_avx2(tile, bin, strokes, row, ground) };
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, the only requirement of `paint_bin_avx512`.
+            unsafe { paint_bin_avx512(tile, bin, strokes, segs, ground) };
+        } else {
+            // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement of
+            // `paint_bin_avx2`.
+            unsafe { paint_bin_avx2(tile, bin, strokes, segs, ground) };
+        }
         return;
     }
     let _ = portable;
-    paint_bin_body(tile, bin, strokes, row, ground)
+    paint_bin_body(tile, bin, strokes, segs, ground)
 }
 
 /// Reusable tiles of one raster size, painted with the stamp footprint in linear RGB.
@@ -244,6 +269,7 @@ impl StampRaster {
                     y0,
                     w: ts.min(w - x0) as usize,
                     h: ts.min(h - y0) as usize,
+                    stride: (ts.min(w - x0) as usize).div_ceil(LANES) * LANES,
                     ..Default::default()
                 }
             })
@@ -270,7 +296,7 @@ impl StampRaster {
                     ))
                 })?;
                 Ok(FastStroke {
-                    shape: StampShape::new(s, &preset.params),
+                    shape: Ribbon::new(s, &preset.params),
                     ks: ks3(rgb_of_ks(Pigment::from_linear_rgb(s.color).ks())),
                 })
             })
@@ -285,8 +311,8 @@ impl StampRaster {
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
-            .for_each_init(StampRow::default, |row, (tile, bin)| {
-                paint_bin(tile, bin, &strokes, row, ground, self.portable)
+            .for_each_init(Vec::new, |segs, (tile, bin)| {
+                paint_bin(tile, bin, &strokes, segs, ground, self.portable)
             });
         Ok(())
     }
@@ -302,6 +328,24 @@ impl StampRaster {
         }
     }
 
+    /// Which pixels hold paint (any stroke changed them from the bare ground), row-major
+    /// `width × height`.
+    pub fn painted_mask(&self) -> Vec<bool> {
+        let w = self.width as usize;
+        let mut out = vec![false; w * self.height as usize];
+        let gk = ks3(self.ground);
+        for t in &self.tiles {
+            for r in 0..t.h {
+                let dst = (t.y0 as usize + r) * w + t.x0 as usize;
+                for c in 0..t.w {
+                    let i = r * t.stride + c;
+                    out[dst + c] = [t.r[i], t.g[i], t.b[i]] != gk;
+                }
+            }
+        }
+        out
+    }
+
     /// The picture as linear RGB, row-major `width × height`.
     pub fn to_linear_rgb(&self) -> Vec<[f32; 3]> {
         let w = self.width as usize;
@@ -311,7 +355,7 @@ impl StampRaster {
             for r in 0..t.h {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
-                    out[dst + c] = self.colour(gk, t, r * t.w + c);
+                    out[dst + c] = self.colour(gk, t, r * t.stride + c);
                 }
             }
         }
@@ -336,7 +380,7 @@ impl StampRaster {
                     for r in 0..t.h {
                         let dst = &mut band[r * w + t.x0 as usize..][..t.w];
                         for (c, px) in dst.iter_mut().enumerate() {
-                            let [r, g, b] = self.colour(gk, t, r * t.w + c);
+                            let [r, g, b] = self.colour(gk, t, r * t.stride + c);
                             *px = lut.pack(r, g, b);
                         }
                     }
