@@ -156,6 +156,26 @@ fn workload(c: &mut Criterion, fine: bool) {
         t.sort_by(|a, b| a.0.total_cmp(&b.0));
         (t[t.len() / 2], cpu.unwrap_or(f64::NAN))
     };
+    // CPU time per step (all threads together), which the other work on a shared
+    // machine disturbs far less than the wall time.
+    let cpu_ms = |f: &mut dyn FnMut()| {
+        let n = 20;
+        f();
+        let t0 = cpu_seconds();
+        for _ in 0..n {
+            f();
+        }
+        cpu_seconds()
+            .zip(t0)
+            .map_or(f64::NAN, |(b, a)| (b - a) / n as f64 * 1e3)
+    };
+    let s_cpu = cpu_ms(&mut || drop(preview.stream(FRAME, None, None).expect("stream")));
+    let p_cpu = cpu_ms(&mut || raster.paint(&stream).expect("paint"));
+    let r_cpu = cpu_ms(&mut || raster.write_rgb32(&mut buf));
+    eprintln!(
+        "{name}: CPU per step: stream {s_cpu:.1} ms, fast paint {p_cpu:.1} ms, read-out \
+         {r_cpu:.1} ms"
+    );
     let ((new, new_s, new_p), new_cpu) = measure(&mut preview);
     let ((was, was_s, was_p), was_cpu) = measure(&mut old);
     eprintln!(

@@ -36,7 +36,7 @@ use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::strokes::StrokeStream;
 
-use super::ribbon::{Ribbon, Seg, LANES};
+use super::ribbon::{Ribbon, LANES};
 use super::srgb::Srgb8;
 use super::PreviewError;
 
@@ -72,29 +72,44 @@ struct Tile {
     w: usize,
     h: usize,
     stride: usize,
-    r: Vec<f32>,
-    g: Vec<f32>,
-    b: Vec<f32>,
-    volume: Vec<f32>,
-    wetness: Vec<f32>,
+    r: Vec<Line>,
+    g: Vec<Line>,
+    b: Vec<Line>,
+    volume: Vec<Line>,
+    wetness: Vec<Line>,
+}
+
+/// One lane chunk of a field, aligned to a cache line so that a chunk's loads and stores
+/// never straddle two.
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct Line([f32; LANES]);
+
+/// Pixel `i` of a field.
+#[inline(always)]
+fn at(v: &[Line], i: usize) -> f32 {
+    v[i / LANES].0[i % LANES]
 }
 
 impl Tile {
     #[inline(always)]
     fn clear(&mut self, ground: [f32; 3]) {
-        let n = self.stride * self.h;
+        let n = self.stride * self.h / LANES;
         for (v, c) in [(&mut self.r, 0), (&mut self.g, 1), (&mut self.b, 2)] {
             v.clear();
-            v.resize(n, ground[c]);
+            v.resize(n, Line([ground[c]; LANES]));
         }
         self.volume.clear();
-        self.volume.resize(n, 0.0);
+        self.volume.resize(n, Line([0.0; LANES]));
         self.wetness.clear();
-        self.wetness.resize(n, 0.0);
+        self.wetness.resize(n, Line([0.0; LANES]));
     }
 
+    /// Paints one stroke; with `SIMD` through the AVX-512 kernels (only from a function
+    /// compiled for AVX-512), else through the portable lane loops. Both give the same
+    /// bits.
     #[inline(always)]
-    fn paint(&mut self, s: &FastStroke, segs: &mut Vec<Seg>) {
+    fn paint<const SIMD: bool>(&mut self, s: &FastStroke) {
         let sh = &s.shape;
         let (bx0, by0, bx1, by1) = sh.bounds;
         let (tx1, ty1) = (self.x0 + self.w as i32, self.y0 + self.h as i32);
@@ -102,11 +117,13 @@ impl Tile {
         if sh.opacity <= 0.0 || bx0.max(self.x0) >= bx1.min(tx1) || y0 >= y1 {
             return;
         }
-        let [lr, lg, lb] = s.ks;
-        let thickness = sh.thickness;
-        let lw = sh.wetness.clamp(0.0, 1.0);
+        let film = Film {
+            ks: s.ks,
+            thickness: sh.thickness,
+            wetness: sh.wetness.clamp(0.0, 1.0),
+        };
         for y in y0..y1 {
-            let Some((rx0, rx1)) = sh.row_columns(y, self.x0, tx1, segs) else {
+            let Some((rx0, rx1)) = sh.row_columns(y, self.x0, tx1) else {
                 continue;
             };
             let row = (y - self.y0) as usize * self.stride;
@@ -115,82 +132,145 @@ impl Tile {
             let c0 = (rx0 - self.x0) as usize / LANES * LANES;
             let c1 = (rx1 - self.x0) as usize;
             for c in (c0..c1).step_by(LANES) {
-                let cov = sh.chunk(segs, self.x0 + c as i32, y);
-                let i0 = row + c;
-                let vol: &mut [f32; LANES] = (&mut self.volume[i0..i0 + LANES])
-                    .try_into()
-                    .expect("chunk");
-                let wet: &mut [f32; LANES] = (&mut self.wetness[i0..i0 + LANES])
-                    .try_into()
-                    .expect("chunk");
-                let r: &mut [f32; LANES] = (&mut self.r[i0..i0 + LANES]).try_into().expect("chunk");
-                let g: &mut [f32; LANES] = (&mut self.g[i0..i0 + LANES]).try_into().expect("chunk");
-                let b: &mut [f32; LANES] = (&mut self.b[i0..i0 + LANES]).try_into().expect("chunk");
-                for l in 0..LANES {
-                    // As `CanvasFields::lay` with the stamp's lay (no pickup, no lift).
-                    let a = cov[l].min(1.0);
-                    let v = (a * thickness).min(1e6);
-                    let (v0, w0) = (vol[l], wet[l]);
-                    wet[l] = w0 + (lw - w0) * a;
-                    let share = a * (v + MIX_FILM) / (v + v0 * w0 + MIX_FILM);
-                    vol[l] = v0 + v;
-                    r[l] += (lr - r[l]) * share;
-                    g[l] += (lg - g[l]) * share;
-                    b[l] += (lb - b[l]) * share;
+                let k = (row + c) / LANES;
+                let px = Px {
+                    vol: &mut self.volume[k].0,
+                    wet: &mut self.wetness[k].0,
+                    r: &mut self.r[k].0,
+                    g: &mut self.g[k].0,
+                    b: &mut self.b[k].0,
+                };
+                #[cfg(target_arch = "x86_64")]
+                if SIMD {
+                    // SAFETY: `SIMD` is only set by `paint_bin_avx512`, which runs only
+                    // where the CPU has AVX-512F.
+                    unsafe { lay_avx512(sh.chunk_avx512(self.x0 + c as i32, y), &film, px) };
+                    continue;
                 }
+                lay(&sh.chunk(self.x0 + c as i32, y), &film, px);
             }
         }
     }
 }
 
+/// The film one stroke lays: per-channel `K/S`, volume per unit coverage, wetness.
+struct Film {
+    ks: [f32; 3],
+    thickness: f32,
+    wetness: f32,
+}
+
+/// One lane chunk of a tile's fields.
+struct Px<'a> {
+    vol: &'a mut [f32; LANES],
+    wet: &'a mut [f32; LANES],
+    r: &'a mut [f32; LANES],
+    g: &'a mut [f32; LANES],
+    b: &'a mut [f32; LANES],
+}
+
+/// Lays `film` with coverage `cov` on one chunk: as `CanvasFields::lay` with the stamp's
+/// lay (no pickup, no lift). A lane with coverage 0 is left exactly as it was.
+#[inline(always)]
+fn lay(cov: &[f32; LANES], film: &Film, px: Px) {
+    if cov.iter().fold(0u32, |m, c| m | c.to_bits()) == 0 {
+        return;
+    }
+    let [lr, lg, lb] = film.ks;
+    let lw = film.wetness;
+    for l in 0..LANES {
+        let a = cov[l].min(1.0);
+        let v = (a * film.thickness).min(1e6);
+        let (v0, w0) = (px.vol[l], px.wet[l]);
+        px.wet[l] = w0 + (lw - w0) * a;
+        let share = a * (v + MIX_FILM) / (v + v0 * w0 + MIX_FILM);
+        px.vol[l] = v0 + v;
+        px.r[l] += (lr - px.r[l]) * share;
+        px.g[l] += (lg - px.g[l]) * share;
+        px.b[l] += (lb - px.b[l]) * share;
+    }
+}
+
+/// [`lay`] in AVX-512 registers, operation for operation the same arithmetic.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
+    use std::arch::x86_64::*;
+    let zero = _mm512_setzero_ps();
+    if _mm512_cmp_ps_mask::<_CMP_NEQ_UQ>(cov, zero) == 0 {
+        return;
+    }
+    // SAFETY (all loads and stores): each pointer is to an array of `LANES` = 16 floats
+    // aligned to 64 bytes (a `Line`).
+    let load = |p: &[f32; LANES]| unsafe { _mm512_load_ps(p.as_ptr()) };
+    let a = _mm512_min_ps(cov, _mm512_set1_ps(1.0));
+    let v = _mm512_min_ps(
+        _mm512_mul_ps(a, _mm512_set1_ps(film.thickness)),
+        _mm512_set1_ps(1e6),
+    );
+    let (v0, w0) = (load(px.vol), load(px.wet));
+    let wet = _mm512_add_ps(
+        w0,
+        _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(film.wetness), w0), a),
+    );
+    let f = _mm512_set1_ps(MIX_FILM);
+    let share = _mm512_div_ps(
+        _mm512_mul_ps(a, _mm512_add_ps(v, f)),
+        _mm512_add_ps(_mm512_add_ps(v, _mm512_mul_ps(v0, w0)), f),
+    );
+    let mix = |p: &mut [f32; LANES], k: f32| {
+        let old = load(p);
+        let new = _mm512_add_ps(
+            old,
+            _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(k), old), share),
+        );
+        unsafe { _mm512_store_ps(p.as_mut_ptr(), new) };
+    };
+    unsafe {
+        _mm512_store_ps(px.wet.as_mut_ptr(), wet);
+        _mm512_store_ps(px.vol.as_mut_ptr(), _mm512_add_ps(v0, v));
+    }
+    mix(px.r, film.ks[0]);
+    mix(px.g, film.ks[1]);
+    mix(px.b, film.ks[2]);
+}
+
 /// Clears `tile` and paints the strokes of its bin in order.
 #[inline(always)]
-fn paint_bin_body(
+fn paint_bin_body<const SIMD: bool>(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    segs: &mut Vec<Seg>,
     ground: [f32; 3],
 ) {
     tile.clear(ground);
     for &i in bin {
-        tile.paint(&strokes[i as usize], segs);
+        tile.paint::<SIMD>(&strokes[i as usize]);
     }
 }
 
-/// [`paint_bin_body`] compiled for AVX-512: the lane chunks in one register. IEEE
-/// arithmetic gives the same bits in every build (Rust never fuses a multiply and an
-/// add), which a test checks against the portable build.
+/// [`paint_bin_body`] compiled for AVX-512, with the hand-written kernels: a lane chunk
+/// is one register. IEEE arithmetic gives the same bits in every build (Rust never
+/// fuses a multiply and an add, and the kernels do the portable code's operations in its
+/// order), which a test checks against the portable build.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn paint_bin_avx512(
-    tile: &mut Tile,
-    bin: &[u32],
-    strokes: &[FastStroke],
-    segs: &mut Vec<Seg>,
-    ground: [f32; 3],
-) {
-    paint_bin_body(tile, bin, strokes, segs, ground)
+fn paint_bin_avx512(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: [f32; 3]) {
+    paint_bin_body::<true>(tile, bin, strokes, ground)
 }
 
 /// [`paint_bin_body`] compiled for AVX2: two registers per lane chunk.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn paint_bin_avx2(
-    tile: &mut Tile,
-    bin: &[u32],
-    strokes: &[FastStroke],
-    segs: &mut Vec<Seg>,
-    ground: [f32; 3],
-) {
-    paint_bin_body(tile, bin, strokes, segs, ground)
+fn paint_bin_avx2(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: [f32; 3]) {
+    paint_bin_body::<false>(tile, bin, strokes, ground)
 }
 
 fn paint_bin(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    segs: &mut Vec<Seg>,
     ground: [f32; 3],
     portable: bool,
 ) {
@@ -198,16 +278,16 @@ fn paint_bin(
     if !portable && crate::simd::use_avx2() {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU has AVX-512F, the only requirement of `paint_bin_avx512`.
-            unsafe { paint_bin_avx512(tile, bin, strokes, segs, ground) };
+            unsafe { paint_bin_avx512(tile, bin, strokes, ground) };
         } else {
             // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement of
             // `paint_bin_avx2`.
-            unsafe { paint_bin_avx2(tile, bin, strokes, segs, ground) };
+            unsafe { paint_bin_avx2(tile, bin, strokes, ground) };
         }
         return;
     }
     let _ = portable;
-    paint_bin_body(tile, bin, strokes, segs, ground)
+    paint_bin_body::<false>(tile, bin, strokes, ground)
 }
 
 /// Reusable tiles of one raster size, painted with the stamp footprint in linear RGB.
@@ -311,16 +391,14 @@ impl StampRaster {
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
-            .for_each_init(Vec::new, |segs, (tile, bin)| {
-                paint_bin(tile, bin, &strokes, segs, ground, self.portable)
-            });
+            .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, ground, self.portable));
         Ok(())
     }
 
     /// Linear RGB of pixel `i` of tile `t`: bare ground shows the ground colour exactly.
     #[inline]
     fn colour(&self, ground_ks: [f32; 3], t: &Tile, i: usize) -> [f32; 3] {
-        let ks = [t.r[i], t.g[i], t.b[i]];
+        let ks = [at(&t.r, i), at(&t.g, i), at(&t.b, i)];
         if ks == ground_ks {
             self.ground
         } else {
@@ -339,7 +417,7 @@ impl StampRaster {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
                     let i = r * t.stride + c;
-                    out[dst + c] = [t.r[i], t.g[i], t.b[i]] != gk;
+                    out[dst + c] = [at(&t.r, i), at(&t.g, i), at(&t.b, i)] != gk;
                 }
             }
         }

@@ -25,7 +25,6 @@
 
 use glam::Vec2;
 
-use crate::brush::path::Taper;
 use crate::brush::BrushParams;
 use crate::strokes::Stroke;
 
@@ -57,6 +56,10 @@ pub struct Seg {
     ds: f32,
     /// The box beyond which this segment's coverage is 0: `(x0, y0, x1, y1)`.
     reach_box: [f32; 4],
+    /// The distance beyond which this segment's coverage is 0, pixels.
+    reach: f32,
+    /// `1 / (b − a).y`, 0 for a (nearly) horizontal segment.
+    inv_dy: f32,
 }
 
 /// One stroke's footprint and film for the preview raster.
@@ -67,7 +70,9 @@ pub struct Ribbon {
     pub bounds: (i32, i32, i32, i32),
     half_feather: f32,
     inv_feather: f32,
-    taper: Taper,
+    /// The taper as `(length, 1 / span, floor)`: `Taper::at` (`crate::brush::path`) without its branch (the
+    /// floor is 1 when there is no taper, else 0).
+    taper_terms: (f32, f32, f32),
     /// Peak coverage, `[0, 1]`.
     pub opacity: f32,
     /// Paint volume per unit coverage, height units.
@@ -156,7 +161,11 @@ impl Ribbon {
             path.push((Vec2::ZERO, 0.0, 1.0));
         }
         let len = path.last().map_or(0.0, |k| k.1);
-        let taper = Taper::new(len, params.taper);
+        let taper_span = if params.taper > 0.0 && len > 0.0 {
+            params.taper * len
+        } else {
+            0.0
+        };
         // The pressure part of the half-width; the taper is applied per pixel.
         let pw = |p: f32| half_width * (1.0 - spread + spread * p);
         let knots: Vec<Knot> = path
@@ -183,6 +192,8 @@ impl Ribbon {
             Seg {
                 a: a.p,
                 d,
+                reach: r,
+                inv_dy: if d.y.abs() > 1e-6 { 1.0 / d.y } else { 0.0 },
                 inv_len2: if l2 > 1e-12 { 1.0 / l2 } else { 0.0 },
                 w0: a.w,
                 dw: b.w - a.w,
@@ -230,7 +241,11 @@ impl Ribbon {
             ),
             half_feather,
             inv_feather: 1.0 / feather,
-            taper,
+            taper_terms: if taper_span > 0.0 {
+                (len, 1.0 / taper_span, 0.0)
+            } else {
+                (len, 0.0, 1.0)
+            },
             opacity,
             thickness: params.thickness,
             wetness: params.wetness,
@@ -242,41 +257,46 @@ impl Ribbon {
         self.segs.len()
     }
 
-    /// The segments that can reach row `y` (appended to `out`, which is cleared first)
-    /// and the pixel columns `[x0, x1)` they can reach, clipped to `[cx0, cx1)`; `None`
-    /// if none can. Coverage of the row outside those columns is exactly 0.
+    /// The pixel columns `[x0, x1)` of row `y` that the stroke can reach, clipped to
+    /// `[cx0, cx1)`; `None` if it reaches none. Coverage of the row outside those columns
+    /// is exactly 0.
     #[inline]
-    pub fn row_columns(
-        &self,
-        y: i32,
-        cx0: i32,
-        cx1: i32,
-        out: &mut Vec<Seg>,
-    ) -> Option<(i32, i32)> {
+    pub fn row_columns(&self, y: i32, cx0: i32, cx1: i32) -> Option<(i32, i32)> {
         let yc = y as f32 + 0.5;
-        out.clear();
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
         for s in &self.segs {
-            let r = s.reach_box;
-            if yc >= r[1] && yc <= r[3] {
-                out.push(*s);
-                lo = lo.min(r[0]);
-                hi = hi.max(r[2]);
+            let b = s.reach_box;
+            if yc < b[1] || yc > b[3] {
+                continue;
             }
+            // A point of the row within reach of the segment has its nearest point on the
+            // part of the segment within reach of the row.
+            let (x0, x1) = if s.inv_dy != 0.0 {
+                let ta = (yc - s.reach - s.a.y) * s.inv_dy;
+                let tb = (yc + s.reach - s.a.y) * s.inv_dy;
+                let t0 = ta.min(tb).clamp(0.0, 1.0);
+                let t1 = ta.max(tb).clamp(0.0, 1.0);
+                let (xa, xb) = (s.a.x + t0 * s.d.x, s.a.x + t1 * s.d.x);
+                (xa.min(xb) - s.reach, xa.max(xb) + s.reach)
+            } else {
+                (b[0], b[2])
+            };
+            lo = lo.min(x0);
+            hi = hi.max(x1);
         }
-        if out.is_empty() {
+        if lo > hi {
             return None;
         }
-        // Pixel x covers centres in [x + 0.5]: columns floor(lo − 0.5) ..= ceil(hi − 0.5).
+        // Pixel x has its centre at x + 0.5: columns floor(lo − 0.5) ..= ceil(hi − 0.5).
         let x0 = ((lo - 0.5).floor().max(cx0 as f32)) as i32;
         let x1 = ((hi - 0.5).ceil() + 1.0).min(cx1 as f32) as i32;
         (x0 < x1).then_some((x0, x1))
     }
 
     /// Coverage (opacity included) of the [`LANES`] pixels `x, x+1, …` of row `y`,
-    /// measured against `segs` (from [`Ribbon::row_columns`] for that row).
+    /// measured against the segments that can reach the row (the nearest of them wins).
     #[inline(always)]
-    pub fn chunk(&self, segs: &[Seg], x: i32, y: i32) -> [f32; LANES] {
+    pub fn chunk(&self, x: i32, y: i32) -> [f32; LANES] {
         let yc = y as f32 + 0.5;
         let mut xs = [0.0f32; LANES];
         for (l, v) in xs.iter_mut().enumerate() {
@@ -285,33 +305,138 @@ impl Ribbon {
         let mut best = [f32::INFINITY; LANES];
         let mut wb = [0.0f32; LANES];
         let mut sb = [0.0f32; LANES];
-        for s in segs {
-            let dy = yc - s.a.y;
-            let (ddx, ddy, il2, w0, dw) = (s.d.x, s.d.y, s.inv_len2, s.w0, s.dw);
-            let (s0, ds) = (s.s0, s.ds);
+        if let [g] = &self.segs[..] {
+            let dy = yc - g.a.y;
+            let (ddx, ddy, il2) = (g.d.x, g.d.y, g.inv_len2);
             let uy = dy * ddy;
             for l in 0..LANES {
-                let dx = xs[l] - s.a.x;
+                let dx = xs[l] - g.a.x;
                 let u = ((dx * ddx + uy) * il2).clamp(0.0, 1.0);
                 let px = dx - u * ddx;
                 let py = dy - u * ddy;
-                let d2 = px * px + py * py;
-                let nearer = d2 < best[l];
-                best[l] = if nearer { d2 } else { best[l] };
-                wb[l] = if nearer { w0 + u * dw } else { wb[l] };
-                sb[l] = if nearer { s0 + u * ds } else { sb[l] };
+                best[l] = px * px + py * py;
+                wb[l] = g.w0 + u * g.dw;
+                sb[l] = g.s0 + u * g.ds;
+            }
+        } else {
+            for s in &self.segs {
+                if yc < s.reach_box[1] || yc > s.reach_box[3] {
+                    continue;
+                }
+                let dy = yc - s.a.y;
+                let (ddx, ddy, il2, w0, dw) = (s.d.x, s.d.y, s.inv_len2, s.w0, s.dw);
+                let (s0, ds) = (s.s0, s.ds);
+                let uy = dy * ddy;
+                for l in 0..LANES {
+                    let dx = xs[l] - s.a.x;
+                    let u = ((dx * ddx + uy) * il2).clamp(0.0, 1.0);
+                    let px = dx - u * ddx;
+                    let py = dy - u * ddy;
+                    let d2 = px * px + py * py;
+                    let nearer = d2 < best[l];
+                    best[l] = if nearer { d2 } else { best[l] };
+                    wb[l] = if nearer { w0 + u * dw } else { wb[l] };
+                    sb[l] = if nearer { s0 + u * ds } else { sb[l] };
+                }
             }
         }
         let (hf, invf, op) = (self.half_feather, self.inv_feather, self.opacity);
+        let (len, inv_span, floor) = self.taper_terms;
         let mut cov = [0.0f32; LANES];
-        let taper = self.taper;
         for l in 0..LANES {
-            let w = wb[l] * taper.at(sb[l]);
+            // The stamp's taper (`Taper::at`), branch-free: `floor` is 1 with no taper.
+            let sl = sb[l];
+            let ta = (sl * inv_span).min(1.0);
+            let tb = ((len - sl) * inv_span).min(1.0);
+            let t = ta.min(tb).clamp(0.0, 1.0);
+            let taper = (0.25 + 0.75 * t * t * (3.0 - 2.0 * t)).min(1.0).max(floor);
+            let w = wb[l] * taper;
             let e = ((best[l].sqrt() - w + hf) * invf).clamp(0.0, 1.0);
             let c = 1.0 - e * e * (3.0 - 2.0 * e);
             cov[l] = if c > 1e-4 { c * op } else { 0.0 };
         }
         cov
+    }
+
+    /// [`Ribbon::chunk`] in AVX-512 registers, operation for operation (so bit for bit)
+    /// the same arithmetic.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    pub fn chunk_avx512(&self, x: i32, y: i32) -> std::arch::x86_64::__m512 {
+        use std::arch::x86_64::*;
+        const _: () = assert!(LANES == 16);
+        let yc = y as f32 + 0.5;
+        let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        let xs = _mm512_add_ps(
+            _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(x), iota)),
+            _mm512_set1_ps(0.5),
+        );
+        let (zero, one) = (_mm512_setzero_ps(), _mm512_set1_ps(1.0));
+        let clamp01 = |v: __m512| _mm512_min_ps(_mm512_max_ps(v, zero), one);
+        let mut best = _mm512_set1_ps(f32::INFINITY);
+        let mut wb = zero;
+        let mut sb = zero;
+        let single = self.segs.len() == 1;
+        for g in &self.segs {
+            if !single && (yc < g.reach_box[1] || yc > g.reach_box[3]) {
+                continue;
+            }
+            let dy = yc - g.a.y;
+            let uy = dy * g.d.y;
+            let ddx = _mm512_set1_ps(g.d.x);
+            let dx = _mm512_sub_ps(xs, _mm512_set1_ps(g.a.x));
+            let u = clamp01(_mm512_mul_ps(
+                _mm512_add_ps(_mm512_mul_ps(dx, ddx), _mm512_set1_ps(uy)),
+                _mm512_set1_ps(g.inv_len2),
+            ));
+            let px = _mm512_sub_ps(dx, _mm512_mul_ps(u, ddx));
+            let py = _mm512_sub_ps(_mm512_set1_ps(dy), _mm512_mul_ps(u, _mm512_set1_ps(g.d.y)));
+            let d2 = _mm512_add_ps(_mm512_mul_ps(px, px), _mm512_mul_ps(py, py));
+            let w = _mm512_add_ps(_mm512_set1_ps(g.w0), _mm512_mul_ps(u, _mm512_set1_ps(g.dw)));
+            let s = _mm512_add_ps(_mm512_set1_ps(g.s0), _mm512_mul_ps(u, _mm512_set1_ps(g.ds)));
+            if single {
+                (best, wb, sb) = (d2, w, s);
+            } else {
+                let nearer = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d2, best);
+                best = _mm512_mask_blend_ps(nearer, best, d2);
+                wb = _mm512_mask_blend_ps(nearer, wb, w);
+                sb = _mm512_mask_blend_ps(nearer, sb, s);
+            }
+        }
+        let (len, inv_span, floor) = self.taper_terms;
+        let inv_span = _mm512_set1_ps(inv_span);
+        let ta = _mm512_min_ps(_mm512_mul_ps(sb, inv_span), one);
+        let tb = _mm512_min_ps(
+            _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(len), sb), inv_span),
+            one,
+        );
+        let t = clamp01(_mm512_min_ps(ta, tb));
+        let smooth = _mm512_mul_ps(
+            _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(0.75), t), t),
+            _mm512_sub_ps(_mm512_set1_ps(3.0), _mm512_mul_ps(_mm512_set1_ps(2.0), t)),
+        );
+        let taper = _mm512_max_ps(
+            _mm512_min_ps(_mm512_add_ps(_mm512_set1_ps(0.25), smooth), one),
+            _mm512_set1_ps(floor),
+        );
+        let w = _mm512_mul_ps(wb, taper);
+        let e = clamp01(_mm512_mul_ps(
+            _mm512_add_ps(
+                _mm512_sub_ps(_mm512_sqrt_ps(best), w),
+                _mm512_set1_ps(self.half_feather),
+            ),
+            _mm512_set1_ps(self.inv_feather),
+        ));
+        let c = _mm512_sub_ps(
+            one,
+            _mm512_mul_ps(
+                _mm512_mul_ps(e, e),
+                _mm512_sub_ps(_mm512_set1_ps(3.0), _mm512_mul_ps(_mm512_set1_ps(2.0), e)),
+            ),
+        );
+        let keep = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(c, _mm512_set1_ps(1e-4));
+        _mm512_maskz_mul_ps(keep, c, _mm512_set1_ps(self.opacity))
     }
 }
 
@@ -345,23 +470,21 @@ mod tests {
         let pts: Vec<(f32, f32)> = (0..8).map(|i| (10.0 + 3.0 * i as f32, 20.0)).collect();
         let r = Ribbon::new(&stroke(&pts, 10.0), &BrushParams::default());
         assert!(r.segment_count() == 1, "{}", r.segment_count());
-        let mut segs = Vec::new();
-        let (x0, x1) = r.row_columns(20, 0, 100, &mut segs).unwrap();
+        let (x0, x1) = r.row_columns(20, 0, 100).unwrap();
         assert!(x0 <= 5 && x1 >= 37, "{x0}..{x1}");
-        let c = r.chunk(&segs, 16, 20);
+        let c = r.chunk(16, 20);
         assert!(c.iter().all(|&v| v > 0.5), "{c:?}");
         // Far rows and columns are exactly bare.
-        assert!(r.row_columns(40, 0, 100, &mut segs).is_none());
-        assert_eq!(r.chunk(&r.segs, 60, 20), [0.0; LANES]);
+        assert!(r.row_columns(40, 0, 100).is_none());
+        assert_eq!(r.chunk(60, 20), [0.0; LANES]);
     }
 
     #[test]
     fn degenerate_strokes_do_not_panic() {
         for pts in [vec![], vec![(5.0, 5.0)], vec![(5.0, 5.0), (5.0, 5.0)]] {
             let r = Ribbon::new(&stroke(&pts, 4.0), &BrushParams::default());
-            let mut segs = Vec::new();
-            let _ = r.row_columns(5, 0, 10, &mut segs);
-            let c = r.chunk(&segs, 0, 5);
+            let _ = r.row_columns(5, 0, 10);
+            let c = r.chunk(0, 5);
             assert!(c.iter().all(|v| v.is_finite()));
         }
         let mut s = stroke(&[(f32::NAN, 1.0), (2.0, 3.0)], f32::INFINITY);
