@@ -36,7 +36,7 @@ use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::strokes::StrokeStream;
 
-use super::ribbon::{Ribbon, LANES};
+use super::ribbon::{Ribbon, RibbonScratch, LANES};
 use super::srgb::Srgb8;
 use super::PreviewError;
 
@@ -366,7 +366,7 @@ impl StampRaster {
         let strokes: Vec<FastStroke> = stream
             .strokes
             .par_iter()
-            .map(|s| {
+            .map_init(RibbonScratch::default, |scratch, s| {
                 let preset = stream.brushes.get(s.brush).ok_or_else(|| {
                     crate::Error::Invalid(format!(
                         "stroke {} names brush #{} of {}",
@@ -376,7 +376,7 @@ impl StampRaster {
                     ))
                 })?;
                 Ok(FastStroke {
-                    shape: Ribbon::new(s, &preset.params),
+                    shape: Ribbon::new_in(s, &preset.params, scratch),
                     ks: ks3(rgb_of_ks(Pigment::from_linear_rgb(s.color).ks())),
                 })
             })

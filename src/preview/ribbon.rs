@@ -98,24 +98,34 @@ fn finite_or(v: f32, d: f32) -> f32 {
     }
 }
 
-/// The stroke's points made finite and in range, zero-length steps dropped, each with its
-/// arc length and pressure.
-fn clean_path(stroke: &Stroke) -> Vec<(Vec2, f32, f32)> {
-    let mut out: Vec<(Vec2, f32, f32)> = Vec::with_capacity(stroke.points.len());
+/// Reusable scratch space for [`Ribbon::new_in`].
+#[derive(Default)]
+pub struct RibbonScratch {
+    knots: Vec<Knot>,
+    keep: Vec<bool>,
+}
+
+/// The stroke's points made finite and in range, zero-length steps dropped, as knots
+/// with their arc length and pressure half-width (`pw` of the pressure), into `out`.
+fn clean_path(stroke: &Stroke, pw: impl Fn(f32) -> f32, out: &mut Vec<Knot>) {
+    out.clear();
     for p in stroke.points.iter().filter(|p| p.pos.is_finite()) {
         let pos = p.pos.clamp(Vec2::splat(-MAX_COORD), Vec2::splat(MAX_COORD));
-        let pressure = finite_or(p.pressure, 0.0).clamp(0.0, 1.0);
+        let w = pw(finite_or(p.pressure, 0.0).clamp(0.0, 1.0));
         match out.last() {
-            None => out.push((pos, 0.0, pressure)),
-            Some(&(q, s, _)) => {
-                let len = (pos - q).length();
+            None => out.push(Knot { p: pos, s: 0.0, w }),
+            Some(q) => {
+                let len = (pos - q.p).length();
                 if len.is_finite() && len > 1e-4 {
-                    out.push((pos, s + len, pressure));
+                    out.push(Knot {
+                        p: pos,
+                        s: q.s + len,
+                        w,
+                    });
                 }
             }
         }
     }
-    out
 }
 
 /// Douglas–Peucker on position and half-width: marks in `keep` the knots of
@@ -150,38 +160,45 @@ impl Ribbon {
     /// The footprint of `stroke` under `params` (the stamp's width, taper, pressure
     /// spread, hardness and opacity rules).
     pub fn new(stroke: &Stroke, params: &BrushParams) -> Ribbon {
+        Ribbon::new_in(stroke, params, &mut RibbonScratch::default())
+    }
+
+    /// [`Ribbon::new`] with reused scratch space.
+    pub fn new_in(stroke: &Stroke, params: &BrushParams, scratch: &mut RibbonScratch) -> Ribbon {
         let w = finite_or(stroke.width, 0.0);
         let width = (w * params.width_scale).clamp(0.0, 4096.0);
         let half_width = (width * 0.5).max(0.5);
         let feather = 1.0 + (1.0 - params.hardness) * half_width;
         let spread = params.pressure_spread;
         let opacity = (params.opacity * finite_or(stroke.opacity, 0.0)).clamp(0.0, 1.0);
-        let mut path = clean_path(stroke);
-        if path.is_empty() {
-            path.push((Vec2::ZERO, 0.0, 1.0));
+        // The pressure part of the half-width; the taper is applied per pixel.
+        let pw = |p: f32| half_width * (1.0 - spread + spread * p);
+        let knots = &mut scratch.knots;
+        clean_path(stroke, pw, knots);
+        if knots.is_empty() {
+            knots.push(Knot {
+                p: Vec2::ZERO,
+                s: 0.0,
+                w: pw(1.0),
+            });
         }
-        let len = path.last().map_or(0.0, |k| k.1);
+        let len = knots.last().map_or(0.0, |k| k.s);
         let taper_span = if params.taper > 0.0 && len > 0.0 {
             params.taper * len
         } else {
             0.0
         };
-        // The pressure part of the half-width; the taper is applied per pixel.
-        let pw = |p: f32| half_width * (1.0 - spread + spread * p);
-        let knots: Vec<Knot> = path
-            .iter()
-            .map(|&(p, s, pr)| Knot { p, s, w: pw(pr) })
-            .collect();
-        let mut keep = vec![false; knots.len()];
+        let keep = &mut scratch.keep;
+        keep.clear();
+        keep.resize(knots.len(), false);
         keep[0] = true;
         *keep.last_mut().expect("a knot") = true;
-        simplify(&knots, 0, knots.len() - 1, &mut keep);
-        let spine: Vec<Knot> = knots
+        simplify(knots, 0, knots.len() - 1, keep);
+        let mut spine = knots
             .iter()
-            .zip(&keep)
+            .zip(keep.iter())
             .filter(|(_, &k)| k)
-            .map(|(k, _)| *k)
-            .collect();
+            .map(|(k, _)| *k);
         let half_feather = 0.5 * feather;
         // Beyond `w + feather/2` the ramp is exactly 0; half a pixel more of margin.
         let margin = half_feather + 0.5;
@@ -207,11 +224,16 @@ impl Ribbon {
                 ],
             }
         };
-        let segs: Vec<Seg> = if spine.len() == 1 {
-            vec![seg(spine[0], spine[0])]
-        } else {
-            spine.windows(2).map(|p| seg(p[0], p[1])).collect()
-        };
+        let first = spine.next().expect("a knot");
+        let mut segs: Vec<Seg> = Vec::with_capacity(keep.iter().filter(|&&k| k).count());
+        let mut prev = first;
+        for k in spine {
+            segs.push(seg(prev, k));
+            prev = k;
+        }
+        if segs.is_empty() {
+            segs.push(seg(first, first));
+        }
         let bb = segs.iter().fold(
             [
                 f32::INFINITY,
