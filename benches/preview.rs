@@ -5,10 +5,11 @@
 //!
 //! Measures, separately and together: building the frame's stroke stream (meshes,
 //! visibility, stroke building, sorting), painting it with the `stamp` model on the fast
-//! raster and, for comparison, on the old path (the production canvas in reusable
-//! tiles), and reading the picture out as window pixels. Prints the stroke count first
-//! and, last, the median frame total (stream + paint) against the 40 ms target and the
-//! old path's, with their ratio.
+//! raster (approximate footprint, `src/preview/ribbon.rs`) and, for comparison, on the
+//! old path (the production canvas in reusable tiles), and reading the picture out as
+//! window pixels. Prints the stroke count first and, last, the CPU time of each step
+//! (steadier than wall time on a shared machine) and the median frame total (stream +
+//! paint) against the 40 ms target and the old path's, with their ratio.
 
 use std::time::Duration;
 

@@ -1,5 +1,6 @@
 //! The fast stamp raster: bit-identical for any tile size, thread count and CPU build;
-//! covers exactly the pixels the production stamp covers; and its colour differs from the
+//! paints every stroke where the production stamp paints it (same strokes, edges within a
+//! pixel or two, footprint differences bounded); and its colour differs from the
 //! production stamp (Kubelka–Munk canvas) by no more than the documented amount on the
 //! bench scene.
 
@@ -101,19 +102,27 @@ fn difference(a: &image::RgbImage, b: &image::RgbImage, keep: &[bool]) -> (f64, 
     (mean, d[d.len() * 95 / 100], d[d.len() - 1])
 }
 
-/// Measured on the bench scene at 1280×720 (19,516 strokes, about 9 layers), frame 3:
-/// see the figures in `docs/preview.md`. The bounds leave a small margin over the
+/// Measured on the bench scene at 1280×720 (19,516 strokes, about 9 layers), frame 3,
+/// over the pixels both paint: mean 2.29, 95th percentile 5, max 91 codes (the max is
+/// where strongly different paints mix; per-channel K/S is not the spectral mix). See
+/// `docs/preview.md`. The bounds leave a small margin over the
 /// measurement so that a change in either model shows up here.
 const MEAN_BOUND: f64 = 3.0;
 const P95_BOUND: u8 = 6;
-/// Share of the painted pixels (painted by either) that only one of the two paints.
-const FOOTPRINT_BOUND: f64 = 0.01;
-
 /// Whether any pixel within one pixel (8-neighbourhood) of `i` is set in `mask`.
 fn near(mask: &[bool], w: usize, h: usize, i: usize) -> bool {
+    near_by(mask, w, h, i, 1)
+}
+
+/// Share of the painted pixels (painted by either) that only one of the two paints
+/// (measured 0.023 %).
+const FOOTPRINT_BOUND: f64 = 0.001;
+
+/// Whether any pixel within `r` pixels (a `2r + 1` square) of `i` is set in `mask`.
+fn near_by(mask: &[bool], w: usize, h: usize, i: usize, r: i64) -> bool {
     let (x, y) = ((i % w) as i64, (i / w) as i64);
-    (-1..=1).any(|dy| {
-        (-1..=1).any(|dx| {
+    (-r..=r).any(|dy| {
+        (-r..=r).any(|dx| {
             let (u, v) = (x + dx, y + dy);
             u >= 0
                 && v >= 0
@@ -184,4 +193,80 @@ fn picture_is_close_to_the_production_stamp_on_the_bench_scene() {
         blank_mean > 4.0 * MEAN_BOUND,
         "blank canvas differs by only {blank_mean:.2}"
     );
+}
+
+/// Share of the sampled strokes' footprints (the union of the pixels either paints) that
+/// only one of the two paints: measured 1.67 % overall and 31 % on the worst stroke (a
+/// blob of a few dozen pixels, where a one-pixel rim is a third of it).
+const STROKES_SEAM_BOUND: f64 = 0.025;
+const STROKE_SEAM_BOUND: f64 = 0.4;
+
+#[test]
+fn every_sampled_stroke_lands_where_the_production_stamp_puts_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = stream(bench_scene(dir.path(), 1280, 720), 3);
+    let (mut worst, mut total_seam, mut total_union, mut n) = (0.0f64, 0usize, 0usize, 0);
+    for st in s.strokes.iter().step_by(37) {
+        // The stroke alone, moved onto a small canvas around it.
+        let lo = st
+            .points
+            .iter()
+            .fold(glam::Vec2::splat(f32::MAX), |m, p| m.min(p.pos));
+        let hi = st
+            .points
+            .iter()
+            .fold(glam::Vec2::splat(f32::MIN), |m, p| m.max(p.pos));
+        let pad = st.width + 4.0;
+        let origin = (lo - glam::Vec2::splat(pad)).floor();
+        let size = ((hi - origin) + glam::Vec2::splat(pad)).ceil();
+        let mut one = st.clone();
+        for p in &mut one.points {
+            p.pos -= origin;
+        }
+        let alone = StrokeStream {
+            width: size.x as u32,
+            height: size.y as u32,
+            strokes: vec![one],
+            ..s.clone()
+        };
+        let mut fast = StampRaster::new(64);
+        fast.paint(&alone).unwrap();
+        let mine = fast.painted_mask();
+        let canvas = impasto::composite::paint(&alone, &Default::default()).unwrap();
+        let prod: Vec<bool> = canvas.coverage.iter().map(|&c| c > 0.0).collect();
+        let (w, h) = (alone.width as usize, alone.height as usize);
+        let union = (0..w * h).filter(|&i| mine[i] || prod[i]).count();
+        let seam = (0..w * h).filter(|&i| mine[i] != prod[i]).count();
+        assert!(union > 0, "stroke {} paints nothing", st.id);
+        assert!(
+            mine.iter().any(|&m| m) == prod.iter().any(|&p| p),
+            "stroke {} painted by one only",
+            st.id
+        );
+        // Edges may move, by up to two pixels on the faint rim of the tiniest blobs.
+        for i in 0..w * h {
+            if mine[i] != prod[i] {
+                let other = if mine[i] { &prod } else { &mine };
+                assert!(
+                    near_by(other, w, h, i, 2),
+                    "stroke {}: pixel {i} painted by one only, far from the other's paint",
+                    st.id
+                );
+            }
+        }
+        worst = worst.max(seam as f64 / union as f64);
+        total_seam += seam;
+        total_union += union;
+        n += 1;
+    }
+    eprintln!(
+        "{n} strokes painted alone: footprints differ on {:.2} % of their pixels overall, \
+         {:.1} % at worst",
+        100.0 * total_seam as f64 / total_union as f64,
+        100.0 * worst
+    );
+    assert!(n > 500, "{n}");
+    let overall = total_seam as f64 / total_union as f64;
+    assert!(overall <= STROKES_SEAM_BOUND, "seam {overall:.4}");
+    assert!(worst <= STROKE_SEAM_BOUND, "worst stroke seam {worst:.3}");
 }

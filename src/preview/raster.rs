@@ -9,7 +9,7 @@
 //! stroke of the stream, in the stream's order, with an approximate footprint:
 //!
 //! - **Where and how much**: a [`Ribbon`], the stroke's path simplified to a few tapered
-//!   segments (within a fifth of a pixel of the stamp's path and half-width), with the
+//!   segments (within a third of a pixel of the stamp's path and half-width), with the
 //!   stamp's own edge ramp, pressure, taper, hardness and opacity. Edges can move by a
 //!   fraction of a pixel against the production stamp; no stroke is added or dropped.
 //! - **How much of the new paint shows** is the production rule: the share of the new

@@ -33,7 +33,7 @@ pub const LANES: usize = 16;
 
 /// Largest distance, pixels, between the simplified spine (and its half-width) and the
 /// points it drops.
-pub const TOLERANCE: f32 = 0.2;
+pub const TOLERANCE: f32 = 0.35;
 
 /// Coordinates beyond this are clamped (as the production brushes do).
 const MAX_COORD: f32 = 1.0e6;
