@@ -28,6 +28,11 @@
 //! only on the strokes over it, in order, and each stroke's coverage only on the pixel's
 //! position, so the picture is bit-identical for any tile size and thread count
 //! (tested).
+//!
+//! The lane chunks are 16 pixels: one AVX-512 register. Where the CPU has AVX-512F the
+//! chunk kernels are hand-written intrinsics (which need Rust 1.89, newer than the
+//! crate's declared `rust-version`); elsewhere the same arithmetic runs as portable lane
+//! loops, compiled for AVX2 where available. Both give the same bits (tested).
 
 use ndarray::{Array2, Array3};
 use rayon::prelude::*;
@@ -172,6 +177,7 @@ struct Px<'a> {
 /// Lays `film` with coverage `cov` on one chunk: as `CanvasFields::lay` with the stamp's
 /// lay (no pickup, no lift). A lane with coverage 0 is left exactly as it was.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // six arrays in step, as lanes
 fn lay(cov: &[f32; LANES], film: &Film, px: Px) {
     if cov.iter().fold(0u32, |m, c| m | c.to_bits()) == 0 {
         return;
@@ -195,6 +201,7 @@ fn lay(cov: &[f32; LANES], film: &Film, px: Px) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
+#[clippy::msrv = "1.89"] // AVX-512 intrinsics and target feature: stable since Rust 1.89
 fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
     use std::arch::x86_64::*;
     let zero = _mm512_setzero_ps();

@@ -382,10 +382,15 @@ impl Ribbon {
 
     /// [`Ribbon::chunk`] in AVX-512 registers, operation for operation (so bit for bit)
     /// the same arithmetic.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have AVX-512F.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     #[inline]
-    pub fn chunk_avx512(&self, x: i32, y: i32) -> std::arch::x86_64::__m512 {
+    #[clippy::msrv = "1.89"] // AVX-512 intrinsics: see the note in `raster.rs`
+    pub(super) fn chunk_avx512(&self, x: i32, y: i32) -> std::arch::x86_64::__m512 {
         use std::arch::x86_64::*;
         const _: () = assert!(LANES == 16);
         let yc = y as f32 + 0.5;
