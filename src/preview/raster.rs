@@ -68,8 +68,9 @@ struct FastStroke {
     ks: [f32; 3],
 }
 
-/// One tile: planar fields, `stride × h`, row-major (`stride` is `w` rounded up to whole
-/// lane chunks; the columns past `w` are scratch); `r`, `g`, `b` hold per-channel `K/S`.
+/// One tile: planar fields, `stride × h`, row-major (`stride` is `w` plus one lane chunk,
+/// so that a chunk may start at any column; the columns past `w` are scratch); `r`, `g`,
+/// `b` hold per-channel `K/S`.
 #[derive(Default)]
 struct Tile {
     x0: i32,
@@ -77,37 +78,25 @@ struct Tile {
     w: usize,
     h: usize,
     stride: usize,
-    r: Vec<Line>,
-    g: Vec<Line>,
-    b: Vec<Line>,
-    volume: Vec<Line>,
-    wetness: Vec<Line>,
-}
-
-/// One lane chunk of a field, aligned to a cache line so that a chunk's loads and stores
-/// never straddle two.
-#[derive(Clone, Copy)]
-#[repr(C, align(64))]
-struct Line([f32; LANES]);
-
-/// Pixel `i` of a field.
-#[inline(always)]
-fn at(v: &[Line], i: usize) -> f32 {
-    v[i / LANES].0[i % LANES]
+    r: Vec<f32>,
+    g: Vec<f32>,
+    b: Vec<f32>,
+    volume: Vec<f32>,
+    wetness: Vec<f32>,
 }
 
 impl Tile {
     #[inline(always)]
     fn clear(&mut self, ground: [f32; 3]) {
-        let n = self.stride * self.h / LANES;
+        let n = self.stride * self.h;
         for (v, c) in [(&mut self.r, 0), (&mut self.g, 1), (&mut self.b, 2)] {
             v.clear();
-            v.resize(n, Line([ground[c]; LANES]));
+            v.resize(n, ground[c]);
         }
         self.volume.clear();
-        self.volume.resize(n, Line([0.0; LANES]));
+        self.volume.resize(n, 0.0);
         self.wetness.clear();
-        self.wetness.resize(n, Line([0.0; LANES]));
+        self.wetness.resize(n, 0.0);
     }
 
     /// Paints one stroke; with `SIMD` through the AVX-512 kernels (only from a function
@@ -132,18 +121,22 @@ impl Tile {
                 continue;
             };
             let row = (y - self.y0) as usize * self.stride;
-            // Whole chunks from the tile's lane grid; lanes past the row's columns get
+            // Whole chunks from the row's first reachable column; lanes past its last get
             // coverage 0 from the geometry itself and are left exactly as they were.
-            let c0 = (rx0 - self.x0) as usize / LANES * LANES;
+            let c0 = (rx0 - self.x0) as usize;
             let c1 = (rx1 - self.x0) as usize;
             for c in (c0..c1).step_by(LANES) {
-                let k = (row + c) / LANES;
+                let i0 = row + c;
                 let px = Px {
-                    vol: &mut self.volume[k].0,
-                    wet: &mut self.wetness[k].0,
-                    r: &mut self.r[k].0,
-                    g: &mut self.g[k].0,
-                    b: &mut self.b[k].0,
+                    vol: (&mut self.volume[i0..i0 + LANES])
+                        .try_into()
+                        .expect("chunk"),
+                    wet: (&mut self.wetness[i0..i0 + LANES])
+                        .try_into()
+                        .expect("chunk"),
+                    r: (&mut self.r[i0..i0 + LANES]).try_into().expect("chunk"),
+                    g: (&mut self.g[i0..i0 + LANES]).try_into().expect("chunk"),
+                    b: (&mut self.b[i0..i0 + LANES]).try_into().expect("chunk"),
                 };
                 #[cfg(target_arch = "x86_64")]
                 if SIMD {
@@ -208,9 +201,8 @@ fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
     if _mm512_cmp_ps_mask::<_CMP_NEQ_UQ>(cov, zero) == 0 {
         return;
     }
-    // SAFETY (all loads and stores): each pointer is to an array of `LANES` = 16 floats
-    // aligned to 64 bytes (a `Line`).
-    let load = |p: &[f32; LANES]| unsafe { _mm512_load_ps(p.as_ptr()) };
+    // SAFETY (all loads and stores): each pointer is to an array of `LANES` = 16 floats.
+    let load = |p: &[f32; LANES]| unsafe { _mm512_loadu_ps(p.as_ptr()) };
     let a = _mm512_min_ps(cov, _mm512_set1_ps(1.0));
     let v = _mm512_min_ps(
         _mm512_mul_ps(a, _mm512_set1_ps(film.thickness)),
@@ -232,11 +224,11 @@ fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
             old,
             _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(k), old), share),
         );
-        unsafe { _mm512_store_ps(p.as_mut_ptr(), new) };
+        unsafe { _mm512_storeu_ps(p.as_mut_ptr(), new) };
     };
     unsafe {
-        _mm512_store_ps(px.wet.as_mut_ptr(), wet);
-        _mm512_store_ps(px.vol.as_mut_ptr(), _mm512_add_ps(v0, v));
+        _mm512_storeu_ps(px.wet.as_mut_ptr(), wet);
+        _mm512_storeu_ps(px.vol.as_mut_ptr(), _mm512_add_ps(v0, v));
     }
     mix(px.r, film.ks[0]);
     mix(px.g, film.ks[1]);
@@ -356,7 +348,7 @@ impl StampRaster {
                     y0,
                     w: ts.min(w - x0) as usize,
                     h: ts.min(h - y0) as usize,
-                    stride: (ts.min(w - x0) as usize).div_ceil(LANES) * LANES,
+                    stride: ts.min(w - x0) as usize + LANES,
                     ..Default::default()
                 }
             })
@@ -405,7 +397,7 @@ impl StampRaster {
     /// Linear RGB of pixel `i` of tile `t`: bare ground shows the ground colour exactly.
     #[inline]
     fn colour(&self, ground_ks: [f32; 3], t: &Tile, i: usize) -> [f32; 3] {
-        let ks = [at(&t.r, i), at(&t.g, i), at(&t.b, i)];
+        let ks = [t.r[i], t.g[i], t.b[i]];
         if ks == ground_ks {
             self.ground
         } else {
@@ -424,7 +416,7 @@ impl StampRaster {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
                     let i = r * t.stride + c;
-                    out[dst + c] = [at(&t.r, i), at(&t.g, i), at(&t.b, i)] != gk;
+                    out[dst + c] = [t.r[i], t.g[i], t.b[i]] != gk;
                 }
             }
         }
