@@ -16,8 +16,8 @@ use crate::strokes::Stroke;
 pub struct Stamp;
 
 /// The stamp's footprint of one stroke: where it lands and with what coverage, and the
-/// film it lays. The production stamp and the preview's fast raster both paint with it,
-/// so they cover exactly the same pixels by exactly the same amounts.
+/// film it lays. The preview's fast raster approximates it (`crate::preview::ribbon`)
+/// with the same width, pressure, taper, feather and opacity rules on a simplified path.
 #[derive(Clone, Debug)]
 pub struct StampShape {
     /// The stroke path in stroke space.

@@ -48,8 +48,9 @@ pub struct PreviewOptions {
     pub brush_model: String,
     /// Compositor tile side, pixels, 1–4096. Default 128. The picture does not depend on it.
     pub tile_size: u32,
-    /// Paint the `stamp` model with the production canvas (Kubelka–Munk bands, height)
-    /// instead of the fast linear-RGB raster. Default false.
+    /// Paint the `stamp` model with the production canvas (the stamp's exact footprint,
+    /// Kubelka–Munk bands, height) instead of the fast raster (approximate footprint,
+    /// per-channel `K/S`; see [`raster`]). Default false.
     pub exact_stamp: bool,
 }
 
