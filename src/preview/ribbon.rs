@@ -1,0 +1,522 @@
+//! The preview raster's footprint: a stroke as a short polyline of tapered segments.
+//!
+//! The production stamp measures every pixel against the stroke's full path (about eight
+//! points on the bench strokes) with its pressure and taper curves. The preview needs
+//! the same strokes in the same places, not the same last tenth of a pixel, so a
+//! [`Ribbon`] approximates that footprint with far fewer numbers:
+//!
+//! - The path is simplified (Douglas–Peucker on position *and* pressure half-width) so
+//!   that no dropped point lies more than [`TOLERANCE`] pixels off the kept polyline or
+//!   off its linearly interpolated half-width. A straight stroke of even pressure is one
+//!   segment.
+//! - Each pixel takes the nearest segment of those that can reach its row, and there the
+//!   pressure half-width (linear along the segment) and the arc length along the
+//!   stroke's own path (also linear), through which the stamp's own taper narrows the
+//!   ends. Coverage is the stamp's edge ramp on that distance, times the stroke's
+//!   opacity: the same feather, hardness, pressure spread, taper and opacity rules as
+//!   [`crate::brush::stamp::StampShape`], only the geometry is the simplified one.
+//!
+//! The per-pixel work is a handful of multiplies per segment and one square root, on
+//! fixed-size lane arrays that the compiler vectorises. Each pixel's value is a function
+//! of its own centre, its row and the stroke alone (never of a tile or a chunk start),
+//! so a raster painted with it is the same for any tiling. This module must not depend
+//! on a canvas, and must stay conservative: beyond [`Ribbon::bounds`] and outside
+//! [`Ribbon::row_columns`] its coverage is exactly 0.
+
+use glam::Vec2;
+
+use crate::brush::BrushParams;
+use crate::strokes::Stroke;
+
+/// Lanes of one coverage chunk: pixels evaluated together along a row.
+pub const LANES: usize = 16;
+
+/// Largest distance, pixels, between the simplified spine (and its half-width) and the
+/// points it drops.
+pub const TOLERANCE: f32 = 0.35;
+
+/// Coordinates beyond this are clamped (as the production brushes do).
+const MAX_COORD: f32 = 1.0e6;
+
+/// One segment of a ribbon's spine, ready for per-pixel queries.
+#[derive(Clone, Copy, Debug)]
+pub struct Seg {
+    a: Vec2,
+    /// `b − a`.
+    d: Vec2,
+    /// `1 / |b − a|²`, 0 for a point.
+    inv_len2: f32,
+    /// Pressure half-width at `a`, pixels (before the taper).
+    w0: f32,
+    /// Pressure half-width at `b` minus at `a`.
+    dw: f32,
+    /// Arc length of `a` along the stroke's path.
+    s0: f32,
+    /// Arc length of `b` minus that of `a`.
+    ds: f32,
+    /// The box beyond which this segment's coverage is 0: `(x0, y0, x1, y1)`.
+    reach_box: [f32; 4],
+    /// The distance beyond which this segment's coverage is 0, pixels.
+    reach: f32,
+    /// `1 / (b − a).y`, 0 for a (nearly) horizontal segment.
+    inv_dy: f32,
+}
+
+/// One stroke's footprint and film for the preview raster.
+#[derive(Clone, Debug)]
+pub struct Ribbon {
+    segs: Vec<Seg>,
+    /// Conservative absolute pixel bounds `(x0, y0, x1, y1)`, high end exclusive.
+    pub bounds: (i32, i32, i32, i32),
+    half_feather: f32,
+    inv_feather: f32,
+    /// The taper as `(length, 1 / span, floor)`: `Taper::at` (`crate::brush::path`) without its branch (the
+    /// floor is 1 when there is no taper, else 0).
+    taper_terms: (f32, f32, f32),
+    /// Peak coverage, `[0, 1]`.
+    pub opacity: f32,
+    /// Paint volume per unit coverage, height units.
+    pub thickness: f32,
+    /// Wetness of the laid film, `[0, 1]`.
+    pub wetness: f32,
+}
+
+/// A spine point before simplification: position, arc length along the stroke's own
+/// path, pressure half-width (before the taper).
+#[derive(Clone, Copy, Debug)]
+struct Knot {
+    p: Vec2,
+    s: f32,
+    w: f32,
+}
+
+fn finite_or(v: f32, d: f32) -> f32 {
+    if v.is_finite() {
+        v
+    } else {
+        d
+    }
+}
+
+/// Reusable scratch space for [`Ribbon::new_in`].
+#[derive(Default)]
+pub struct RibbonScratch {
+    knots: Vec<Knot>,
+    keep: Vec<bool>,
+}
+
+/// The stroke's points made finite and in range, zero-length steps dropped, as knots
+/// with their arc length and pressure half-width (`pw` of the pressure), into `out`.
+fn clean_path(stroke: &Stroke, pw: impl Fn(f32) -> f32, out: &mut Vec<Knot>) {
+    out.clear();
+    for p in stroke.points.iter().filter(|p| p.pos.is_finite()) {
+        let pos = p.pos.clamp(Vec2::splat(-MAX_COORD), Vec2::splat(MAX_COORD));
+        let w = pw(finite_or(p.pressure, 0.0).clamp(0.0, 1.0));
+        match out.last() {
+            None => out.push(Knot { p: pos, s: 0.0, w }),
+            Some(q) => {
+                let len = (pos - q.p).length();
+                if len.is_finite() && len > 1e-4 {
+                    out.push(Knot {
+                        p: pos,
+                        s: q.s + len,
+                        w,
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// Douglas–Peucker on position and half-width: marks in `keep` the knots of
+/// `k[lo..=hi]` needed to stay within [`TOLERANCE`].
+fn simplify(k: &[Knot], lo: usize, hi: usize, keep: &mut [bool]) {
+    if hi <= lo + 1 {
+        return;
+    }
+    let (a, b) = (k[lo], k[hi]);
+    let d = b.p - a.p;
+    let l2 = d.length_squared();
+    let (mut worst, mut at) = (0.0f32, lo);
+    for (i, q) in k.iter().enumerate().take(hi).skip(lo + 1) {
+        let u = if l2 > 0.0 {
+            ((q.p - a.p).dot(d) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let err = (q.p - (a.p + d * u)).length() + (q.w - (a.w + (b.w - a.w) * u)).abs();
+        if err > worst {
+            (worst, at) = (err, i);
+        }
+    }
+    if worst > TOLERANCE {
+        keep[at] = true;
+        simplify(k, lo, at, keep);
+        simplify(k, at, hi, keep);
+    }
+}
+
+impl Ribbon {
+    /// The footprint of `stroke` under `params` (the stamp's width, taper, pressure
+    /// spread, hardness and opacity rules).
+    pub fn new(stroke: &Stroke, params: &BrushParams) -> Ribbon {
+        Ribbon::new_in(stroke, params, &mut RibbonScratch::default())
+    }
+
+    /// [`Ribbon::new`] with reused scratch space.
+    pub fn new_in(stroke: &Stroke, params: &BrushParams, scratch: &mut RibbonScratch) -> Ribbon {
+        let w = finite_or(stroke.width, 0.0);
+        let width = (w * params.width_scale).clamp(0.0, 4096.0);
+        let half_width = (width * 0.5).max(0.5);
+        let feather = 1.0 + (1.0 - params.hardness) * half_width;
+        let spread = params.pressure_spread;
+        let opacity = (params.opacity * finite_or(stroke.opacity, 0.0)).clamp(0.0, 1.0);
+        // The pressure part of the half-width; the taper is applied per pixel.
+        let pw = |p: f32| half_width * (1.0 - spread + spread * p);
+        let knots = &mut scratch.knots;
+        clean_path(stroke, pw, knots);
+        if knots.is_empty() {
+            knots.push(Knot {
+                p: Vec2::ZERO,
+                s: 0.0,
+                w: pw(1.0),
+            });
+        }
+        let len = knots.last().map_or(0.0, |k| k.s);
+        let taper_span = if params.taper > 0.0 && len > 0.0 {
+            params.taper * len
+        } else {
+            0.0
+        };
+        let keep = &mut scratch.keep;
+        keep.clear();
+        keep.resize(knots.len(), false);
+        keep[0] = true;
+        *keep.last_mut().expect("a knot") = true;
+        simplify(knots, 0, knots.len() - 1, keep);
+        let mut spine = knots
+            .iter()
+            .zip(keep.iter())
+            .filter(|(_, &k)| k)
+            .map(|(k, _)| *k);
+        let half_feather = 0.5 * feather;
+        // Beyond `w + feather/2` the ramp is exactly 0; half a pixel more of margin.
+        let margin = half_feather + 0.5;
+        let seg = |a: Knot, b: Knot| {
+            let d = b.p - a.p;
+            let l2 = d.length_squared();
+            let r = a.w.max(b.w) + margin;
+            Seg {
+                a: a.p,
+                d,
+                reach: r,
+                inv_dy: if d.y.abs() > 1e-6 { 1.0 / d.y } else { 0.0 },
+                inv_len2: if l2 > 1e-12 { 1.0 / l2 } else { 0.0 },
+                w0: a.w,
+                dw: b.w - a.w,
+                s0: a.s,
+                ds: b.s - a.s,
+                reach_box: [
+                    a.p.x.min(b.p.x) - r,
+                    a.p.y.min(b.p.y) - r,
+                    a.p.x.max(b.p.x) + r,
+                    a.p.y.max(b.p.y) + r,
+                ],
+            }
+        };
+        let first = spine.next().expect("a knot");
+        let mut segs: Vec<Seg> = Vec::with_capacity(keep.iter().filter(|&&k| k).count());
+        let mut prev = first;
+        for k in spine {
+            segs.push(seg(prev, k));
+            prev = k;
+        }
+        if segs.is_empty() {
+            segs.push(seg(first, first));
+        }
+        let bb = segs.iter().fold(
+            [
+                f32::INFINITY,
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                f32::NEG_INFINITY,
+            ],
+            |b, s| {
+                let r = s.reach_box;
+                [
+                    b[0].min(r[0]),
+                    b[1].min(r[1]),
+                    b[2].max(r[2]),
+                    b[3].max(r[3]),
+                ]
+            },
+        );
+        let lim = 1.0e9_f32;
+        let f = |v: f32| v.clamp(-lim, lim) as i32;
+        Ribbon {
+            segs,
+            bounds: (
+                f(bb[0].floor()),
+                f(bb[1].floor()),
+                f(bb[2].ceil()) + 1,
+                f(bb[3].ceil()) + 1,
+            ),
+            half_feather,
+            inv_feather: 1.0 / feather,
+            taper_terms: if taper_span > 0.0 {
+                (len, 1.0 / taper_span, 0.0)
+            } else {
+                (len, 0.0, 1.0)
+            },
+            opacity,
+            thickness: params.thickness,
+            wetness: params.wetness,
+        }
+    }
+
+    /// Number of spine segments.
+    pub fn segment_count(&self) -> usize {
+        self.segs.len()
+    }
+
+    /// The pixel columns `[x0, x1)` of row `y` that the stroke can reach, clipped to
+    /// `[cx0, cx1)`; `None` if it reaches none. Coverage of the row outside those columns
+    /// is exactly 0.
+    #[inline]
+    pub fn row_columns(&self, y: i32, cx0: i32, cx1: i32) -> Option<(i32, i32)> {
+        let yc = y as f32 + 0.5;
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for s in &self.segs {
+            let b = s.reach_box;
+            if yc < b[1] || yc > b[3] {
+                continue;
+            }
+            // A point of the row within reach of the segment has its nearest point on the
+            // part of the segment within reach of the row.
+            let (x0, x1) = if s.inv_dy != 0.0 {
+                let ta = (yc - s.reach - s.a.y) * s.inv_dy;
+                let tb = (yc + s.reach - s.a.y) * s.inv_dy;
+                let t0 = ta.min(tb).clamp(0.0, 1.0);
+                let t1 = ta.max(tb).clamp(0.0, 1.0);
+                let (xa, xb) = (s.a.x + t0 * s.d.x, s.a.x + t1 * s.d.x);
+                (xa.min(xb) - s.reach, xa.max(xb) + s.reach)
+            } else {
+                (b[0], b[2])
+            };
+            lo = lo.min(x0);
+            hi = hi.max(x1);
+        }
+        if lo > hi {
+            return None;
+        }
+        // Pixel x has its centre at x + 0.5: columns floor(lo − 0.5) ..= ceil(hi − 0.5).
+        let x0 = ((lo - 0.5).floor().max(cx0 as f32)) as i32;
+        let x1 = ((hi - 0.5).ceil() + 1.0).min(cx1 as f32) as i32;
+        (x0 < x1).then_some((x0, x1))
+    }
+
+    /// Coverage (opacity included) of the [`LANES`] pixels `x, x+1, …` of row `y`,
+    /// measured against the segments that can reach the row (the nearest of them wins).
+    #[inline(always)]
+    pub fn chunk(&self, x: i32, y: i32) -> [f32; LANES] {
+        let yc = y as f32 + 0.5;
+        let mut xs = [0.0f32; LANES];
+        for (l, v) in xs.iter_mut().enumerate() {
+            *v = (x + l as i32) as f32 + 0.5;
+        }
+        let mut best = [f32::INFINITY; LANES];
+        let mut wb = [0.0f32; LANES];
+        let mut sb = [0.0f32; LANES];
+        if let [g] = &self.segs[..] {
+            let dy = yc - g.a.y;
+            let (ddx, ddy, il2) = (g.d.x, g.d.y, g.inv_len2);
+            let uy = dy * ddy;
+            for l in 0..LANES {
+                let dx = xs[l] - g.a.x;
+                let u = ((dx * ddx + uy) * il2).clamp(0.0, 1.0);
+                let px = dx - u * ddx;
+                let py = dy - u * ddy;
+                best[l] = px * px + py * py;
+                wb[l] = g.w0 + u * g.dw;
+                sb[l] = g.s0 + u * g.ds;
+            }
+        } else {
+            for s in &self.segs {
+                if yc < s.reach_box[1] || yc > s.reach_box[3] {
+                    continue;
+                }
+                let dy = yc - s.a.y;
+                let (ddx, ddy, il2, w0, dw) = (s.d.x, s.d.y, s.inv_len2, s.w0, s.dw);
+                let (s0, ds) = (s.s0, s.ds);
+                let uy = dy * ddy;
+                for l in 0..LANES {
+                    let dx = xs[l] - s.a.x;
+                    let u = ((dx * ddx + uy) * il2).clamp(0.0, 1.0);
+                    let px = dx - u * ddx;
+                    let py = dy - u * ddy;
+                    let d2 = px * px + py * py;
+                    let nearer = d2 < best[l];
+                    best[l] = if nearer { d2 } else { best[l] };
+                    wb[l] = if nearer { w0 + u * dw } else { wb[l] };
+                    sb[l] = if nearer { s0 + u * ds } else { sb[l] };
+                }
+            }
+        }
+        let (hf, invf, op) = (self.half_feather, self.inv_feather, self.opacity);
+        let (len, inv_span, floor) = self.taper_terms;
+        let mut cov = [0.0f32; LANES];
+        for l in 0..LANES {
+            // The stamp's taper (`Taper::at`), branch-free: `floor` is 1 with no taper.
+            let sl = sb[l];
+            let ta = (sl * inv_span).min(1.0);
+            let tb = ((len - sl) * inv_span).min(1.0);
+            let t = ta.min(tb).clamp(0.0, 1.0);
+            let taper = (0.25 + 0.75 * t * t * (3.0 - 2.0 * t)).min(1.0).max(floor);
+            let w = wb[l] * taper;
+            let e = ((best[l].sqrt() - w + hf) * invf).clamp(0.0, 1.0);
+            let c = 1.0 - e * e * (3.0 - 2.0 * e);
+            cov[l] = if c > 1e-4 { c * op } else { 0.0 };
+        }
+        cov
+    }
+
+    /// [`Ribbon::chunk`] in AVX-512 registers, operation for operation (so bit for bit)
+    /// the same arithmetic.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    #[clippy::msrv = "1.89"] // AVX-512 intrinsics: see the note in `raster.rs`
+    pub(super) fn chunk_avx512(&self, x: i32, y: i32) -> std::arch::x86_64::__m512 {
+        use std::arch::x86_64::*;
+        const _: () = assert!(LANES == 16);
+        let yc = y as f32 + 0.5;
+        let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        let xs = _mm512_add_ps(
+            _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(x), iota)),
+            _mm512_set1_ps(0.5),
+        );
+        let (zero, one) = (_mm512_setzero_ps(), _mm512_set1_ps(1.0));
+        let clamp01 = |v: __m512| _mm512_min_ps(_mm512_max_ps(v, zero), one);
+        let mut best = _mm512_set1_ps(f32::INFINITY);
+        let mut wb = zero;
+        let mut sb = zero;
+        let single = self.segs.len() == 1;
+        for g in &self.segs {
+            if !single && (yc < g.reach_box[1] || yc > g.reach_box[3]) {
+                continue;
+            }
+            let dy = yc - g.a.y;
+            let uy = dy * g.d.y;
+            let ddx = _mm512_set1_ps(g.d.x);
+            let dx = _mm512_sub_ps(xs, _mm512_set1_ps(g.a.x));
+            let u = clamp01(_mm512_mul_ps(
+                _mm512_add_ps(_mm512_mul_ps(dx, ddx), _mm512_set1_ps(uy)),
+                _mm512_set1_ps(g.inv_len2),
+            ));
+            let px = _mm512_sub_ps(dx, _mm512_mul_ps(u, ddx));
+            let py = _mm512_sub_ps(_mm512_set1_ps(dy), _mm512_mul_ps(u, _mm512_set1_ps(g.d.y)));
+            let d2 = _mm512_add_ps(_mm512_mul_ps(px, px), _mm512_mul_ps(py, py));
+            let w = _mm512_add_ps(_mm512_set1_ps(g.w0), _mm512_mul_ps(u, _mm512_set1_ps(g.dw)));
+            let s = _mm512_add_ps(_mm512_set1_ps(g.s0), _mm512_mul_ps(u, _mm512_set1_ps(g.ds)));
+            if single {
+                (best, wb, sb) = (d2, w, s);
+            } else {
+                let nearer = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d2, best);
+                best = _mm512_mask_blend_ps(nearer, best, d2);
+                wb = _mm512_mask_blend_ps(nearer, wb, w);
+                sb = _mm512_mask_blend_ps(nearer, sb, s);
+            }
+        }
+        let (len, inv_span, floor) = self.taper_terms;
+        let inv_span = _mm512_set1_ps(inv_span);
+        let ta = _mm512_min_ps(_mm512_mul_ps(sb, inv_span), one);
+        let tb = _mm512_min_ps(
+            _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(len), sb), inv_span),
+            one,
+        );
+        let t = clamp01(_mm512_min_ps(ta, tb));
+        let smooth = _mm512_mul_ps(
+            _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(0.75), t), t),
+            _mm512_sub_ps(_mm512_set1_ps(3.0), _mm512_mul_ps(_mm512_set1_ps(2.0), t)),
+        );
+        let taper = _mm512_max_ps(
+            _mm512_min_ps(_mm512_add_ps(_mm512_set1_ps(0.25), smooth), one),
+            _mm512_set1_ps(floor),
+        );
+        let w = _mm512_mul_ps(wb, taper);
+        let e = clamp01(_mm512_mul_ps(
+            _mm512_add_ps(
+                _mm512_sub_ps(_mm512_sqrt_ps(best), w),
+                _mm512_set1_ps(self.half_feather),
+            ),
+            _mm512_set1_ps(self.inv_feather),
+        ));
+        let c = _mm512_sub_ps(
+            one,
+            _mm512_mul_ps(
+                _mm512_mul_ps(e, e),
+                _mm512_sub_ps(_mm512_set1_ps(3.0), _mm512_mul_ps(_mm512_set1_ps(2.0), e)),
+            ),
+        );
+        let keep = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(c, _mm512_set1_ps(1e-4));
+        _mm512_maskz_mul_ps(keep, c, _mm512_set1_ps(self.opacity))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::strokes::StrokePoint;
+
+    fn stroke(pts: &[(f32, f32)], width: f32) -> Stroke {
+        Stroke {
+            id: 1,
+            width,
+            color: [0.5; 3],
+            opacity: 1.0,
+            depth: 1.0,
+            brush: 0,
+            seed: 0,
+            points: pts
+                .iter()
+                .map(|&(x, y)| StrokePoint {
+                    pos: Vec2::new(x, y),
+                    pressure: 1.0,
+                    tilt: 0.0,
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn a_straight_stroke_is_a_few_segments_and_covers_its_body() {
+        let pts: Vec<(f32, f32)> = (0..8).map(|i| (10.0 + 3.0 * i as f32, 20.0)).collect();
+        let r = Ribbon::new(&stroke(&pts, 10.0), &BrushParams::default());
+        assert!(r.segment_count() == 1, "{}", r.segment_count());
+        let (x0, x1) = r.row_columns(20, 0, 100).unwrap();
+        assert!(x0 <= 5 && x1 >= 37, "{x0}..{x1}");
+        let c = r.chunk(16, 20);
+        assert!(c.iter().all(|&v| v > 0.5), "{c:?}");
+        // Far rows and columns are exactly bare.
+        assert!(r.row_columns(40, 0, 100).is_none());
+        assert_eq!(r.chunk(60, 20), [0.0; LANES]);
+    }
+
+    #[test]
+    fn degenerate_strokes_do_not_panic() {
+        for pts in [vec![], vec![(5.0, 5.0)], vec![(5.0, 5.0), (5.0, 5.0)]] {
+            let r = Ribbon::new(&stroke(&pts, 4.0), &BrushParams::default());
+            let _ = r.row_columns(5, 0, 10);
+            let c = r.chunk(0, 5);
+            assert!(c.iter().all(|v| v.is_finite()));
+        }
+        let mut s = stroke(&[(f32::NAN, 1.0), (2.0, 3.0)], f32::INFINITY);
+        s.opacity = f32::NAN;
+        let r = Ribbon::new(&s, &BrushParams::default());
+        assert_eq!(r.opacity, 0.0);
+    }
+}
