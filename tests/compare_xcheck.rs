@@ -22,7 +22,7 @@ const H: u32 = 73;
 fn pattern(x: u32, y: u32) -> [f64; 3] {
     let (fx, fy) = (x as f64, y as f64);
     let r = 128.0 + 100.0 * (fx * 0.11).sin() * (fy * 0.07).cos();
-    let g = if (x / 12 + y / 9) % 2 == 0 {
+    let g = if (x / 12 + y / 9).is_multiple_of(2) {
         200.0
     } else {
         40.0

@@ -30,8 +30,8 @@
 //! (tested).
 //!
 //! The lane chunks are 16 pixels: one AVX-512 register. Where the CPU has AVX-512F the
-//! chunk kernels are hand-written intrinsics (which need Rust 1.89, newer than the
-//! crate's declared `rust-version`); elsewhere the same arithmetic runs as portable lane
+//! chunk kernels are hand-written intrinsics (stable since Rust 1.89, the crate's
+//! `rust-version`); elsewhere the same arithmetic runs as portable lane
 //! loops, compiled for AVX2 where available. Both give the same bits (tested).
 
 use ndarray::{Array2, Array3};
@@ -194,7 +194,6 @@ fn lay(cov: &[f32; LANES], film: &Film, px: Px) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
-#[clippy::msrv = "1.89"] // AVX-512 intrinsics and target feature: stable since Rust 1.89
 fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
     use std::arch::x86_64::*;
     let zero = _mm512_setzero_ps();

@@ -389,7 +389,6 @@ impl Ribbon {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     #[inline]
-    #[clippy::msrv = "1.89"] // AVX-512 intrinsics: see the note in `raster.rs`
     pub(super) fn chunk_avx512(&self, x: i32, y: i32) -> std::arch::x86_64::__m512 {
         use std::arch::x86_64::*;
         const _: () = assert!(LANES == 16);
