@@ -26,6 +26,9 @@ pub struct Camera {
     /// Canvas height, pixels.
     pub height: u32,
     view: Mat4,
+    /// [`Camera::focal_px`] as computed at construction, with the `(fov_y bits, height)`
+    /// it was computed for (the fields are public; a changed one is recomputed).
+    focal: (u32, u32, f32),
 }
 
 /// A point projected to the canvas.
@@ -68,6 +71,11 @@ impl Camera {
             width,
             height,
             view: view_matrix(eye, fwd, up),
+            focal: (
+                fov_y_deg.to_radians().to_bits(),
+                height,
+                focal_of(fov_y_deg.to_radians(), height),
+            ),
         }
     }
 
@@ -99,7 +107,12 @@ impl Camera {
 
     /// Focal length in pixels: a unit at depth 1 spans this many pixels.
     pub fn focal_px(&self) -> f32 {
-        self.height as f32 * 0.5 / (self.fov_y * 0.5).tan()
+        let (fov, height, f) = self.focal;
+        if fov == self.fov_y.to_bits() && height == self.height {
+            f
+        } else {
+            focal_of(self.fov_y, self.height)
+        }
     }
 
     /// View-space position of a scene point.
@@ -130,6 +143,11 @@ impl Camera {
     pub fn pixels_at(&self, len: f32, depth: f32) -> f32 {
         len * self.focal_px() / depth
     }
+}
+
+/// Focal length in pixels of a vertical field of view `fov_y` (radians) over `height` rows.
+fn focal_of(fov_y: f32, height: u32) -> f32 {
+    height as f32 * 0.5 / (fov_y * 0.5).tan()
 }
 
 /// Right-handed view matrix: the camera at `eye` looks down its -Z along `fwd`.

@@ -544,6 +544,32 @@ impl StrokeContext<'_> {
             return Err(Cull::Backface);
         }
         let anchor = self.cam.project(pos).ok_or(Cull::View)?;
+        // Fade rather than cut (decided before the path is built, which a culled stroke
+        // never needs): towards silhouettes by the facing ratio, and behind other
+        // surfaces over one more depth slack, so strokes do not pop in and out.
+        let facing = n.dot(to_eye);
+        let px_size = anchor.depth / self.cam.focal_px();
+        let slack = self.slack + px_size / facing.max(0.2);
+        let behind = self
+            .zbuf
+            .at_point(anchor.pixel)
+            .map_or(0.0, |z| anchor.depth - z);
+        let hidden_fade = 1.0 - smoothstep(slack, 2.0 * slack, behind);
+        if hidden_fade <= 0.0 {
+            return Err(Cull::Hidden);
+        }
+        let facing_fade = if self.facing_fade > 0.0 {
+            smoothstep(0.0, self.facing_fade, facing)
+        } else {
+            1.0
+        };
+        if facing_fade * hidden_fade < 1.0 / 512.0 {
+            return Err(if facing_fade < hidden_fade {
+                Cull::Backface
+            } else {
+                Cull::Hidden
+            });
+        }
         let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(self.goal, n);
         // The path bends by `bend` in total within the tangent plane.
         let k = self.points;
@@ -584,31 +610,6 @@ impl StrokeContext<'_> {
             || pts.iter().all(|s| s.pos.y > h + margin);
         if outside || !width.is_finite() {
             return Err(Cull::View);
-        }
-        // Fade rather than cut: towards silhouettes by the facing ratio, and behind other
-        // surfaces over one more depth slack, so strokes do not pop in and out.
-        let facing = n.dot(to_eye);
-        let px_size = anchor.depth / self.cam.focal_px();
-        let slack = self.slack + px_size / facing.max(0.2);
-        let behind = self
-            .zbuf
-            .at_point(anchor.pixel)
-            .map_or(0.0, |z| anchor.depth - z);
-        let hidden_fade = 1.0 - smoothstep(slack, 2.0 * slack, behind);
-        if hidden_fade <= 0.0 {
-            return Err(Cull::Hidden);
-        }
-        let facing_fade = if self.facing_fade > 0.0 {
-            smoothstep(0.0, self.facing_fade, facing)
-        } else {
-            1.0
-        };
-        if facing_fade * hidden_fade < 1.0 / 512.0 {
-            return Err(if facing_fade < hidden_fade {
-                Cull::Backface
-            } else {
-                Cull::Hidden
-            });
         }
         Ok(Stroke {
             id: stroke_id(self.object, p.index),

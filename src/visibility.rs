@@ -122,9 +122,7 @@ impl DepthBuffer {
         let rows_of = |band: usize, rows: &mut [f32], hit_rows: &mut [SurfaceHit]| {
             let y0 = band * BAND;
             let y1 = y0 + rows.len() / w.max(1);
-            for &i in &bins[band] {
-                raster_tri(&tris[i as usize], w, y0, y1, rows, hit_rows);
-            }
+            raster_band(&tris, &bins[band], w, y0, y1, rows, hit_rows);
         };
         if with_hits {
             depth
@@ -214,6 +212,121 @@ fn clip_near(v: [Vec3; 3], near: f32, emit: &mut impl FnMut([Vec3; 3], [Vec3; 3]
 
 /// Rasterises one screen triangle into rows `y0..y1` (`rows` and `hits` hold exactly
 /// those rows), sampling pixel centres and keeping the nearest surface.
+/// The triangles `bin` of `tris`, in order, into the band of rows `y0..y1`.
+fn raster_band(
+    tris: &[ScreenTri],
+    bin: &[u32],
+    w: usize,
+    y0: usize,
+    y1: usize,
+    rows: &mut [f32],
+    hits: &mut [SurfaceHit],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::use_avx2() {
+        // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement.
+        unsafe { raster_band_avx2(tris, bin, w, y0, y1, rows, hits) };
+        return;
+    }
+    for &i in bin {
+        raster_tri(&tris[i as usize], w, y0, y1, rows, hits);
+    }
+}
+
+/// [`raster_band`] compiled for AVX2 (see [`crate::simd`]): the same bits, wider lanes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn raster_band_avx2(
+    tris: &[ScreenTri],
+    bin: &[u32],
+    w: usize,
+    y0: usize,
+    y1: usize,
+    rows: &mut [f32],
+    hits: &mut [SurfaceHit],
+) {
+    for &i in bin {
+        raster_tri(&tris[i as usize], w, y0, y1, rows, hits);
+    }
+}
+
+/// The depth-only inner loop of [`raster_tri`] over columns `xa..xb` of row `y`: per
+/// pixel exactly the scalar test and update (inside all three weights, `1/z` positive,
+/// nearer than what the row holds), in fixed chunks on local arrays so that it
+/// vectorises; the tail runs the same expressions one by one.
+#[inline(always)]
+fn depth_row(
+    weights: &impl Fn(usize, usize) -> [f32; 3],
+    [za, zb, zc]: [f32; 3],
+    y: usize,
+    xa: usize,
+    xb: usize,
+    row: &mut [f32],
+) {
+    const L: usize = 8;
+    let lane = |x: usize, old: f32| {
+        let [w0, w1, w2] = weights(x, y);
+        let inside = !(w0 < 0.0 || w1 < 0.0 || w2 < 0.0);
+        let inv_z = w0 * za + w1 * zb + w2 * zc;
+        let z = 1.0 / inv_z;
+        if inside & (inv_z > 0.0) & (z < old) {
+            z
+        } else {
+            old
+        }
+    };
+    let mut x = xa;
+    while x + L <= xb {
+        let mut d: [f32; L] = row[x..x + L].try_into().expect("chunk");
+        for (l, v) in d.iter_mut().enumerate() {
+            *v = lane(x + l, *v);
+        }
+        row[x..x + L].copy_from_slice(&d);
+        x += L;
+    }
+    for (k, v) in row[x..xb].iter_mut().enumerate() {
+        *v = lane(x + k, *v);
+    }
+}
+
+/// The columns of `xs..xe` worth testing on one row of a triangle, from its barycentric
+/// weights at the first and the last column (`wa`, `wb`). Each weight is linear along the
+/// row, so the pixels inside lie between its roots; the range returned is that, widened by
+/// a pixel on each side, so the exact per-pixel test inside it decides exactly as it
+/// would over the whole row. A weight whose change along the row is lost in rounding
+/// does not narrow the range; `None` when one weight is clearly negative at both ends.
+#[inline(always)]
+fn row_columns(xs: usize, xe: usize, wa: [f32; 3], wb: [f32; 3]) -> Option<(usize, usize)> {
+    if xs >= xe {
+        return None;
+    }
+    let span = (xe - 1 - xs) as f32;
+    let (mut lo, mut hi) = (xs as f32, (xe - 1) as f32);
+    for (a, b) in wa.into_iter().zip(wb) {
+        let tol = 1.0e-4 * (a.abs() + b.abs()) + 1.0e-6;
+        if !(a.is_finite() && b.is_finite()) {
+            continue;
+        }
+        if a < -tol && b < -tol {
+            return None;
+        }
+        if (b - a).abs() <= tol || span == 0.0 {
+            continue;
+        }
+        // Where the weight crosses zero, in columns from `xs`.
+        let root = xs as f32 + span * (-a / (b - a));
+        if b > a {
+            lo = lo.max(root - 1.0);
+        } else {
+            hi = hi.min(root + 1.0);
+        }
+    }
+    let xa = lo.max(xs as f32).floor() as usize;
+    let xb = ((hi.min((xe - 1) as f32)).ceil() as usize + 1).min(xe);
+    (xa < xb).then_some((xa, xb))
+}
+
+#[inline(always)]
 fn raster_tri(
     tri: &ScreenTri,
     w: usize,
@@ -235,13 +348,29 @@ fn raster_tri(
     let ys = ((lo.y - 0.5).ceil().max(y0 as f32)) as usize;
     let ye = ((hi.y - 0.5).floor() + 1.0).min(y1 as f32).max(0.0) as usize;
     let inv = 1.0 / area;
+    let weights = |x: usize, y: usize| {
+        let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        let w0 = (b - p).perp_dot(c - p) * inv;
+        let w1 = (c - p).perp_dot(a - p) * inv;
+        [w0, w1, 1.0 - w0 - w1]
+    };
     for y in ys..ye {
         let base = (y - y0) * w;
-        for x in xs..xe {
-            let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-            let w0 = (b - p).perp_dot(c - p) * inv;
-            let w1 = (c - p).perp_dot(a - p) * inv;
-            let w2 = 1.0 - w0 - w1;
+        // Narrowing pays only on wide rows; a small triangle's rows are tested whole.
+        let (xa, xb) = if xe > xs + 16 {
+            match row_columns(xs, xe, weights(xs, y), weights(xe - 1, y)) {
+                Some(r) => r,
+                None => continue,
+            }
+        } else {
+            (xs, xe)
+        };
+        if hits.is_empty() {
+            depth_row(&weights, [za, zb, zc], y, xa, xb, &mut rows[base..base + w]);
+            continue;
+        }
+        for x in xa..xb {
+            let [w0, w1, w2] = weights(x, y);
             if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
                 continue;
             }
