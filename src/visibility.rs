@@ -264,6 +264,9 @@ fn depth_row(
     row: &mut [f32],
 ) {
     const L: usize = 8;
+    if xa >= xb {
+        return;
+    }
     let lane = |x: usize, old: f32| {
         let [w0, w1, w2] = weights(x, y);
         let inside = !(w0 < 0.0 || w1 < 0.0 || w2 < 0.0);
@@ -347,6 +350,9 @@ fn raster_tri(
     let xe = ((hi.x - 0.5).floor() + 1.0).min(w as f32).max(0.0) as usize;
     let ys = ((lo.y - 0.5).ceil().max(y0 as f32)) as usize;
     let ye = ((hi.y - 0.5).floor() + 1.0).min(y1 as f32).max(0.0) as usize;
+    if xs >= xe {
+        return; // no column of the canvas
+    }
     let inv = 1.0 / area;
     let weights = |x: usize, y: usize| {
         let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -399,6 +405,49 @@ fn raster_tri(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The depth-only raster (row narrowing, vectorised rows, the AVX2 build) writes
+        /// exactly the depths of the full scalar raster, for triangles anywhere: on the
+        /// canvas, partly or wholly off it, huge, thin.
+        #[test]
+        fn depth_only_raster_matches_the_full_one(
+            tris in proptest::collection::vec(
+                (proptest::array::uniform6(-80.0f32..140.0), proptest::array::uniform3(0.05f32..2.0)),
+                1..12,
+            ),
+        ) {
+            let (w, h) = (61usize, 45usize);
+            let tris: Vec<ScreenTri> = tris
+                .iter()
+                .enumerate()
+                .map(|(i, (p, z))| ScreenTri {
+                    px: [Vec2::new(p[0], p[1]), Vec2::new(p[2], p[3]), Vec2::new(p[4], p[5])],
+                    inv_z: *z,
+                    bary: [Vec3::X, Vec3::Y, Vec3::Z],
+                    object: 0,
+                    face: i as u32,
+                })
+                .collect();
+            let bin: Vec<u32> = (0..tris.len() as u32).collect();
+            let bare = SurfaceHit { object: NO_OBJECT, face: 0, bary: [0.0; 3] };
+            let mut full = vec![f32::INFINITY; w * h];
+            let mut hits = vec![bare; w * h];
+            for t in &tris {
+                raster_tri(t, w, 0, h, &mut full, &mut hits);
+            }
+            let mut depth = vec![f32::INFINITY; w * h];
+            raster_band(&tris, &bin, w, 0, h, &mut depth, &mut []);
+            let mut portable = vec![f32::INFINITY; w * h];
+            for t in &tris {
+                raster_tri(t, w, 0, h, &mut portable, &mut []);
+            }
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&depth), bits(&full));
+            prop_assert_eq!(bits(&portable), bits(&full));
+        }
+    }
 
     #[test]
     fn near_clipping_keeps_the_visible_part() {
