@@ -536,6 +536,13 @@ impl PreparedBristle {
             // non-negative after the clamp, so truncation is the floor.
             let lo = fast_ceil(b.lo[n].clamp(0.0, 1.0e6)) as i32 as usize;
             let hi = (b.hi[n].min(1.0e6) as i32 as usize).min(self.n_hairs - 1);
+            // Unit tests can widen the window to every hair, to check it misses none.
+            #[cfg(test)]
+            let (lo, hi) = if tests::FULL_WINDOW.with(|f| f.get()) {
+                (0, self.n_hairs - 1)
+            } else {
+                (lo, hi)
+            };
             if lo > hi {
                 b.ok[n] = false;
                 continue;
@@ -837,4 +844,66 @@ impl Scratch {
 
 thread_local! {
     static SCRATCH: std::cell::Cell<Option<Box<Scratch>>> = const { std::cell::Cell::new(None) };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brush::params::PARAMS;
+    use proptest::prelude::*;
+
+    thread_local! {
+        /// Evaluate every hair for every pixel instead of the window (this thread only).
+        pub(super) static FULL_WINDOW: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    /// Every canvas field of `canvas`, as bits.
+    fn bits(c: &Canvas) -> Vec<u32> {
+        let mut v: Vec<u32> = c.pigment.iter().map(|x| x.to_bits()).collect();
+        for f in [&c.volume, &c.wetness, &c.height, &c.coverage, &c.depth] {
+            v.extend(f.iter().map(|x| x.to_bits()));
+        }
+        v
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The hair window is conservative: with any parameters in their ranges and any
+        /// path, painting with it gives exactly the bits of evaluating every hair.
+        #[test]
+        fn hair_window_misses_no_hair(
+            shares in proptest::collection::vec(0.0f32..=1.0, PARAMS.len()),
+            pts in proptest::collection::vec((0.0f32..48.0, 0.0f32..48.0, 0.0f32..=1.0, -1.0f32..=1.0), 2..7),
+            width in 1.0f32..30.0, seed in any::<u64>(),
+        ) {
+            let toml: String = PARAMS
+                .iter()
+                .zip(&shares)
+                .map(|(p, u)| format!("{} = {}\n", p.name, p.min + u * (p.max - p.min)))
+                .collect();
+            let params: BrushParams = toml::from_str(&toml).expect("in-range parameters");
+            let stroke = Stroke {
+                id: 1,
+                points: pts
+                    .iter()
+                    .map(|&(x, y, p, t)| StrokePoint { pos: Vec2::new(x, y), pressure: p, tilt: t })
+                    .collect(),
+                width,
+                color: [0.2, 0.5, 0.8],
+                opacity: 1.0,
+                depth: 1.0,
+                brush: 0,
+                seed,
+            };
+            let prepared = Bristle.prepare(&stroke, &params);
+            let cfg = crate::canvas::CanvasConfig::default();
+            let mut windowed = Canvas::new(&cfg, 48, 48);
+            prepared.paint(&mut windowed);
+            FULL_WINDOW.with(|f| f.set(true));
+            let mut full = Canvas::new(&cfg, 48, 48);
+            prepared.paint(&mut full);
+            FULL_WINDOW.with(|f| f.set(false));
+            prop_assert!(bits(&windowed) == bits(&full), "window changed the paint");
+        }
+    }
 }
