@@ -658,8 +658,9 @@ mod tests {
     }
 
     proptest! {
-        /// The row pass gives every pixel the stroke-space position `locate` defines (up
-        /// to rounding), wherever the row and its pixel range start.
+        /// The row pass gives every pixel the stroke-space position on a nearest segment
+        /// that `locate` defines (up to rounding), wherever the row and its pixel range
+        /// start.
         #[test]
         fn row_pass_agrees_with_locate(
             pts in proptest::collection::vec((-30.0f32..30.0, -30.0f32..30.0), 2..6),
@@ -675,12 +676,18 @@ mod tests {
                     continue;
                 }
                 let q = Vec2::new((start + k as i32) as f32 + 0.5, yc);
-                let p = f.locate(q);
                 let tol = 2e-3;
-                prop_assert!((p.s - row.s[k]).abs() < tol, "s {} vs {} at {q}", p.s, row.s[k]);
-                prop_assert!((p.beyond - row.beyond[k]).abs() < tol, "beyond at {q}");
-                // The distance to the path is the same even where a tie picks another
-                // segment with the opposite lateral sign.
+                // The position on the segment the row pass chose is that segment's own.
+                let on = f
+                    .locate_among(q, [row.seg[k] as usize])
+                    .expect("the row names a segment");
+                prop_assert!((on.s - row.s[k]).abs() < tol, "s {} vs {} at {q}", on.s, row.s[k]);
+                prop_assert!((on.beyond - row.beyond[k]).abs() < tol, "beyond at {q}");
+                prop_assert!((on.t - row.t[k]).abs() < tol, "t at {q}");
+                // And that segment is a nearest one: its distance is the path's. (Where two
+                // segments are within rounding of a tie, either may be chosen; their `s`
+                // can then differ, as `s` jumps there.)
+                let p = f.locate(q);
                 let (d_row, d_loc) = (row.t[k].hypot(row.beyond[k]), p.t.hypot(p.beyond));
                 prop_assert!((d_row - d_loc).abs() < tol, "distance {d_row} vs {d_loc} at {q}");
             }
