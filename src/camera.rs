@@ -62,20 +62,17 @@ impl Camera {
         } else {
             up
         };
+        let fov_y = fov_y_deg.to_radians();
         Camera {
             eye,
             target,
             up,
-            fov_y: fov_y_deg.to_radians(),
+            fov_y,
             near,
             width,
             height,
             view: view_matrix(eye, fwd, up),
-            focal: (
-                fov_y_deg.to_radians().to_bits(),
-                height,
-                focal_of(fov_y_deg.to_radians(), height),
-            ),
+            focal: (fov_y.to_bits(), height, focal_of(fov_y, height)),
         }
     }
 

@@ -210,8 +210,6 @@ fn clip_near(v: [Vec3; 3], near: f32, emit: &mut impl FnMut([Vec3; 3], [Vec3; 3]
     }
 }
 
-/// Rasterises one screen triangle into rows `y0..y1` (`rows` and `hits` hold exactly
-/// those rows), sampling pixel centres and keeping the nearest surface.
 /// The triangles `bin` of `tris`, in order, into the band of rows `y0..y1`.
 fn raster_band(
     tris: &[ScreenTri],
@@ -228,15 +226,26 @@ fn raster_band(
         unsafe { raster_band_avx2(tris, bin, w, y0, y1, rows, hits) };
         return;
     }
-    for &i in bin {
-        raster_tri(&tris[i as usize], w, y0, y1, rows, hits);
-    }
+    raster_band_body(tris, bin, w, y0, y1, rows, hits)
 }
 
 /// [`raster_band`] compiled for AVX2 (see [`crate::simd`]): the same bits, wider lanes.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn raster_band_avx2(
+    tris: &[ScreenTri],
+    bin: &[u32],
+    w: usize,
+    y0: usize,
+    y1: usize,
+    rows: &mut [f32],
+    hits: &mut [SurfaceHit],
+) {
+    raster_band_body(tris, bin, w, y0, y1, rows, hits)
+}
+
+#[inline(always)]
+fn raster_band_body(
     tris: &[ScreenTri],
     bin: &[u32],
     w: usize,
@@ -329,6 +338,8 @@ fn row_columns(xs: usize, xe: usize, wa: [f32; 3], wb: [f32; 3]) -> Option<(usiz
     (xa < xb).then_some((xa, xb))
 }
 
+/// Rasterises one screen triangle into rows `y0..y1` (`rows` and `hits` hold exactly
+/// those rows), sampling pixel centres and keeping the nearest surface.
 #[inline(always)]
 fn raster_tri(
     tri: &ScreenTri,

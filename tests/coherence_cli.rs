@@ -68,21 +68,17 @@ fn run(args: &[&str]) -> Output {
         .expect("run impasto")
 }
 
-fn err(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-#[test]
-fn correct_vectors_measure_about_zero_and_zero_vectors_do_not() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    for f in 1..=4 {
-        // Frames alternate half and float storage.
+/// Frames `1..=n` of two sequences in `d`: `good.####.exr`, whose motion vectors are
+/// right for its one-pixel-a-frame pan (in half storage on even frames when
+/// `alternate_half`), and `still.####.exr`, the same pictures with zero vectors.
+fn write_good_and_still(d: &Path, n: i64, alternate_half: bool) {
+    for f in 1..=n {
+        let half = alternate_half && f % 2 == 0;
         write_frame(
             &d.join(format!("good.{f:04}.exr")),
             f,
             [1.0, 0.0],
-            f % 2 == 0,
+            half,
             None,
         );
         write_frame(
@@ -93,6 +89,18 @@ fn correct_vectors_measure_about_zero_and_zero_vectors_do_not() {
             None,
         );
     }
+}
+
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn correct_vectors_measure_about_zero_and_zero_vectors_do_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // The "good" frames alternate half and float storage.
+    write_good_and_still(d, 4, true);
     let good = d.join("good.####.exr");
     let out = run(&[good.to_str().unwrap(), "--frames", "1-4", "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", err(&out));
@@ -217,22 +225,7 @@ fn columns_with(png: &Path, rgb: [u8; 3]) -> (usize, Vec<usize>) {
 fn pop_map_marks_exactly_the_popping_and_occluded_pixels() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    for f in 1..=3 {
-        write_frame(
-            &d.join(format!("good.{f:04}.exr")),
-            f,
-            [1.0, 0.0],
-            false,
-            None,
-        );
-        write_frame(
-            &d.join(format!("still.{f:04}.exr")),
-            f,
-            [0.0, 0.0],
-            false,
-            None,
-        );
-    }
+    write_good_and_still(d, 3, false);
     // Correct vectors: nothing pops, and the last column (whose target is off-frame) is
     // occluded, all of it and nothing else.
     let maps = d.join("maps/good.####.png");

@@ -327,38 +327,31 @@ impl Ribbon {
         let mut best = [f32::INFINITY; LANES];
         let mut wb = [0.0f32; LANES];
         let mut sb = [0.0f32; LANES];
-        if let [g] = &self.segs[..] {
+        // Lane `l`'s squared distance to segment `g` on this row, with the width and arc
+        // length at its foot point.
+        let foot = |g: &Seg, l: usize| {
             let dy = yc - g.a.y;
-            let (ddx, ddy, il2) = (g.d.x, g.d.y, g.inv_len2);
-            let uy = dy * ddy;
+            let dx = xs[l] - g.a.x;
+            let u = ((dx * g.d.x + dy * g.d.y) * g.inv_len2).clamp(0.0, 1.0);
+            let px = dx - u * g.d.x;
+            let py = dy - u * g.d.y;
+            (px * px + py * py, g.w0 + u * g.dw, g.s0 + u * g.ds)
+        };
+        if let [g] = &self.segs[..] {
             for l in 0..LANES {
-                let dx = xs[l] - g.a.x;
-                let u = ((dx * ddx + uy) * il2).clamp(0.0, 1.0);
-                let px = dx - u * ddx;
-                let py = dy - u * ddy;
-                best[l] = px * px + py * py;
-                wb[l] = g.w0 + u * g.dw;
-                sb[l] = g.s0 + u * g.ds;
+                (best[l], wb[l], sb[l]) = foot(g, l);
             }
         } else {
-            for s in &self.segs {
-                if yc < s.reach_box[1] || yc > s.reach_box[3] {
+            for g in &self.segs {
+                if yc < g.reach_box[1] || yc > g.reach_box[3] {
                     continue;
                 }
-                let dy = yc - s.a.y;
-                let (ddx, ddy, il2, w0, dw) = (s.d.x, s.d.y, s.inv_len2, s.w0, s.dw);
-                let (s0, ds) = (s.s0, s.ds);
-                let uy = dy * ddy;
                 for l in 0..LANES {
-                    let dx = xs[l] - s.a.x;
-                    let u = ((dx * ddx + uy) * il2).clamp(0.0, 1.0);
-                    let px = dx - u * ddx;
-                    let py = dy - u * ddy;
-                    let d2 = px * px + py * py;
+                    let (d2, w, sl) = foot(g, l);
                     let nearer = d2 < best[l];
                     best[l] = if nearer { d2 } else { best[l] };
-                    wb[l] = if nearer { w0 + u * dw } else { wb[l] };
-                    sb[l] = if nearer { s0 + u * ds } else { sb[l] };
+                    wb[l] = if nearer { w } else { wb[l] };
+                    sb[l] = if nearer { sl } else { sb[l] };
                 }
             }
         }
