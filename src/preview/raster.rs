@@ -41,7 +41,7 @@ use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::strokes::StrokeStream;
 
-use super::ribbon::{Ribbon, RibbonScratch, LANES};
+use super::ribbon::{Ribbon, RibbonScratch, LANES, ROW_BLOCK};
 use super::srgb::Srgb8;
 use super::PreviewError;
 
@@ -68,9 +68,15 @@ struct FastStroke {
     ks: [f32; 3],
 }
 
-/// One tile: planar fields, `stride × h`, row-major (`stride` is `w` plus one lane chunk,
-/// so that a chunk may start at any column; the columns past `w` are scratch); `r`, `g`,
-/// `b` hold per-channel `K/S`.
+/// The fields of a tile row, in their order within [`Tile::px`]: per-channel `K/S` of
+/// red, green and blue, the paint volume, its wetness.
+const FIELDS: usize = 5;
+
+/// One tile: `h` rows of [`FIELDS`] planar field rows of `stride` floats each, one buffer
+/// (`stride` is `w` plus one lane chunk, so that a chunk may start at any column; the
+/// columns past `w` are scratch). A chunk's five fields lie a row pitch apart in one
+/// allocation, not at the same offset of five page-aligned ones, where every load would
+/// alias the store before it in the processor's 4 KiB address check.
 #[derive(Default)]
 struct Tile {
     x0: i32,
@@ -78,25 +84,31 @@ struct Tile {
     w: usize,
     h: usize,
     stride: usize,
-    r: Vec<f32>,
-    g: Vec<f32>,
-    b: Vec<f32>,
-    volume: Vec<f32>,
-    wetness: Vec<f32>,
+    px: Vec<f32>,
+    /// Scratch: the lane chunks `(x, y)` of the stroke being painted.
+    chunks: Vec<(i32, i32)>,
 }
 
 impl Tile {
     #[inline(always)]
     fn clear(&mut self, ground: [f32; 3]) {
-        let n = self.stride * self.h;
-        for (v, c) in [(&mut self.r, 0), (&mut self.g, 1), (&mut self.b, 2)] {
-            v.clear();
-            v.resize(n, ground[c]);
+        let s = self.stride;
+        self.px.resize(FIELDS * s * self.h, 0.0);
+        for row in self.px.chunks_exact_mut(FIELDS * s) {
+            let (ks, rest) = row.split_at_mut(3 * s);
+            for (f, plane) in ks.chunks_exact_mut(s).enumerate() {
+                plane.fill(ground[f]);
+            }
+            rest.fill(0.0);
         }
-        self.volume.clear();
-        self.volume.resize(n, 0.0);
-        self.wetness.clear();
-        self.wetness.resize(n, 0.0);
+    }
+
+    /// The per-channel `K/S` at column `c` of row `r`.
+    #[inline(always)]
+    fn ks(&self, r: usize, c: usize) -> [f32; 3] {
+        let i = r * FIELDS * self.stride + c;
+        let s = self.stride;
+        [self.px[i], self.px[i + s], self.px[i + 2 * s]]
     }
 
     /// Paints one stroke; with `SIMD` through the AVX-512 kernels (only from a function
@@ -116,38 +128,47 @@ impl Tile {
             thickness: sh.thickness,
             wetness: sh.wetness.clamp(0.0, 1.0),
         };
-        for y in y0..y1 {
-            let Some((rx0, rx1)) = sh.row_columns(y, self.x0, tx1) else {
-                continue;
-            };
-            let row = (y - self.y0) as usize * self.stride;
-            // Whole chunks from the row's first reachable column; lanes past its last get
-            // coverage 0 from the geometry itself and are left exactly as they were.
-            let c0 = (rx0 - self.x0) as usize;
-            let c1 = (rx1 - self.x0) as usize;
-            for c in (c0..c1).step_by(LANES) {
-                let i0 = row + c;
-                let px = Px {
-                    vol: (&mut self.volume[i0..i0 + LANES])
-                        .try_into()
-                        .expect("chunk"),
-                    wet: (&mut self.wetness[i0..i0 + LANES])
-                        .try_into()
-                        .expect("chunk"),
-                    r: (&mut self.r[i0..i0 + LANES]).try_into().expect("chunk"),
-                    g: (&mut self.g[i0..i0 + LANES]).try_into().expect("chunk"),
-                    b: (&mut self.b[i0..i0 + LANES]).try_into().expect("chunk"),
-                };
-                #[cfg(target_arch = "x86_64")]
-                if SIMD {
-                    // SAFETY: `SIMD` is only set by `paint_bin_avx512`, which runs only
-                    // where the CPU has AVX-512F.
-                    unsafe { lay_avx512(sh.chunk_avx512(self.x0 + c as i32, y), &film, px) };
-                    continue;
+        // First the rows' reachable columns, as a list of lane chunks; then the chunks,
+        // one after another. Kept apart, the branchy row geometry does not stall the
+        // long arithmetic of the chunks, which the processor can then overlap.
+        let mut chunks = std::mem::take(&mut self.chunks);
+        chunks.clear();
+        for yb in (y0..y1).step_by(ROW_BLOCK) {
+            let spans = sh.row_block(yb, self.x0, tx1);
+            for (y, &(rx0, rx1)) in (yb..y1).zip(&spans) {
+                // Whole chunks from the row's first reachable column; lanes past its last
+                // get coverage 0 from the geometry itself and are left exactly as they
+                // were.
+                for x in (rx0..rx1).step_by(LANES) {
+                    chunks.push((x, y));
                 }
-                lay(&sh.chunk(self.x0 + c as i32, y), &film, px);
             }
         }
+        for &(x, y) in &chunks {
+            let s = self.stride;
+            let (row, c) = ((y - self.y0) as usize, (x - self.x0) as usize);
+            let fields = &mut self.px[row * FIELDS * s..][..FIELDS * s];
+            let (r, rest) = fields.split_at_mut(s);
+            let (g, rest) = rest.split_at_mut(s);
+            let (b, rest) = rest.split_at_mut(s);
+            let (vol, wet) = rest.split_at_mut(s);
+            let px = Px {
+                vol: (&mut vol[c..c + LANES]).try_into().expect("chunk"),
+                wet: (&mut wet[c..c + LANES]).try_into().expect("chunk"),
+                r: (&mut r[c..c + LANES]).try_into().expect("chunk"),
+                g: (&mut g[c..c + LANES]).try_into().expect("chunk"),
+                b: (&mut b[c..c + LANES]).try_into().expect("chunk"),
+            };
+            #[cfg(target_arch = "x86_64")]
+            if SIMD {
+                // SAFETY: `SIMD` is only set by `paint_bin_avx512`, which runs only
+                // where the CPU has AVX-512F.
+                unsafe { lay_avx512(sh.chunk_avx512(x, y), &film, px) };
+                continue;
+            }
+            lay(&sh.chunk(x, y), &film, px);
+        }
+        self.chunks = chunks;
     }
 }
 
@@ -274,7 +295,7 @@ fn paint_bin(
 ) {
     #[cfg(target_arch = "x86_64")]
     if !portable && crate::simd::use_avx2() {
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        if std::arch::is_x86_feature_detected!("avx512f") && std::env::var("NO512").is_err() {
             // SAFETY: the CPU has AVX-512F, the only requirement of `paint_bin_avx512`.
             unsafe { paint_bin_avx512(tile, bin, strokes, ground) };
         } else {
@@ -361,6 +382,7 @@ impl StampRaster {
     /// used, but every stroke is painted with the stamp footprint whatever its model.
     pub fn paint(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
         self.layout(stream);
+        let tt0 = std::time::Instant::now();
         let strokes: Vec<FastStroke> = stream
             .strokes
             .par_iter()
@@ -386,17 +408,25 @@ impl StampRaster {
             self.tile,
         );
         let ground = ks3(self.ground);
+        let tt1 = tt0.elapsed().as_secs_f64();
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
             .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, ground, self.portable));
+        if std::env::var("PT").is_ok() {
+            eprintln!(
+                "prep+bin {:.2} ms total {:.2} ms",
+                tt1 * 1e3,
+                tt0.elapsed().as_secs_f64() * 1e3
+            );
+        }
         Ok(())
     }
 
-    /// Linear RGB of pixel `i` of tile `t`: bare ground shows the ground colour exactly.
+    /// Linear RGB of column `c` of row `r` of tile `t`: bare ground shows the ground colour exactly.
     #[inline]
-    fn colour(&self, ground_ks: [f32; 3], t: &Tile, i: usize) -> [f32; 3] {
-        let ks = [t.r[i], t.g[i], t.b[i]];
+    fn colour(&self, ground_ks: [f32; 3], t: &Tile, r: usize, c: usize) -> [f32; 3] {
+        let ks = t.ks(r, c);
         if ks == ground_ks {
             self.ground
         } else {
@@ -414,8 +444,7 @@ impl StampRaster {
             for r in 0..t.h {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
-                    let i = r * t.stride + c;
-                    out[dst + c] = [t.r[i], t.g[i], t.b[i]] != gk;
+                    out[dst + c] = t.ks(r, c) != gk;
                 }
             }
         }
@@ -431,7 +460,7 @@ impl StampRaster {
             for r in 0..t.h {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
-                    out[dst + c] = self.colour(gk, t, r * t.stride + c);
+                    out[dst + c] = self.colour(gk, t, r, c);
                 }
             }
         }
@@ -456,7 +485,7 @@ impl StampRaster {
                     for r in 0..t.h {
                         let dst = &mut band[r * w + t.x0 as usize..][..t.w];
                         for (c, px) in dst.iter_mut().enumerate() {
-                            let [r, g, b] = self.colour(gk, t, r * t.stride + c);
+                            let [r, g, b] = self.colour(gk, t, r, c);
                             *px = lut.pack(r, g, b);
                         }
                     }

@@ -31,6 +31,9 @@ use crate::strokes::Stroke;
 /// Lanes of one coverage chunk: pixels evaluated together along a row.
 pub const LANES: usize = 16;
 
+/// Rows of one [`Ribbon::row_block`].
+pub const ROW_BLOCK: usize = 16;
+
 /// Largest distance, pixels, between the simplified spine (and its half-width) and the
 /// points it drops.
 pub const TOLERANCE: f32 = 0.35;
@@ -54,12 +57,31 @@ pub struct Seg {
     s0: f32,
     /// Arc length of `b` minus that of `a`.
     ds: f32,
-    /// The box beyond which this segment's coverage is 0: `(x0, y0, x1, y1)`.
+    /// The box beyond which this segment's coverage is 0: `(x0, y0, x1, y1)`, the
+    /// segment's box grown by [`Seg::cover`].
     reach_box: [f32; 4],
-    /// The distance beyond which this segment's coverage is 0, pixels.
-    reach: f32,
-    /// `1 / (b − a).y`, 0 for a (nearly) horizontal segment.
-    inv_dy: f32,
+    /// The distance beyond which this segment's coverage is exactly 0, tight (the
+    /// widest pressure half-width plus half the feather) plus a rounding allowance,
+    /// pixels; the radius of the capsule [`Ribbon::row_columns`] cuts each row with.
+    cover: f32,
+}
+
+/// The `X` where `k·X + c` lies in `[lo, hi]`, without a branch: an interval, all of
+/// the line (`k` = 0 and `c` inside), or an empty one (`lo > hi`).
+#[inline(always)]
+fn interval(k: f32, c: f32, lo: f32, hi: f32) -> (f32, f32) {
+    let (u, v) = ((lo - c) / k, (hi - c) / k);
+    let inside = lo <= c && c <= hi;
+    let flat = if inside {
+        (f32::NEG_INFINITY, f32::INFINITY)
+    } else {
+        (f32::INFINITY, f32::NEG_INFINITY)
+    };
+    if k != 0.0 {
+        (u.min(v), u.max(v))
+    } else {
+        flat
+    }
 }
 
 /// One stroke's footprint and film for the preview raster.
@@ -200,17 +222,20 @@ impl Ribbon {
             .filter(|(_, &k)| k)
             .map(|(k, _)| *k);
         let half_feather = 0.5 * feather;
-        // Beyond `w + feather/2` the ramp is exactly 0; half a pixel more of margin.
-        let margin = half_feather + 0.5;
         let seg = |a: Knot, b: Knot| {
             let d = b.p - a.p;
             let l2 = d.length_squared();
-            let r = a.w.max(b.w) + margin;
+            // Coverage is 0 once `e ≥ 1` in `chunk`, i.e. at a distance of
+            // `w·taper + feather/2` or more, and the taper never widens. The allowance
+            // covers f32 rounding in `chunk` and in the row cuts (relative to the
+            // coordinates' size).
+            let exact = a.w.max(b.w) + half_feather;
+            let size = a.p.abs().max(b.p.abs()).max_element() + exact.abs();
+            let r = exact + 1e-2 + 1e-5 * size;
             Seg {
                 a: a.p,
                 d,
-                reach: r,
-                inv_dy: if d.y.abs() > 1e-6 { 1.0 / d.y } else { 0.0 },
+                cover: r,
                 inv_len2: if l2 > 1e-12 { 1.0 / l2 } else { 0.0 },
                 w0: a.w,
                 dw: b.w - a.w,
@@ -281,38 +306,75 @@ impl Ribbon {
 
     /// The pixel columns `[x0, x1)` of row `y` that the stroke can reach, clipped to
     /// `[cx0, cx1)`; `None` if it reaches none. Coverage of the row outside those columns
-    /// is exactly 0.
-    #[inline]
+    /// is exactly 0. One row of [`Ribbon::row_block`].
     pub fn row_columns(&self, y: i32, cx0: i32, cx1: i32) -> Option<(i32, i32)> {
-        let yc = y as f32 + 0.5;
-        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        let (x0, x1) = self.row_block(y, cx0, cx1)[0];
+        (x0 < x1).then_some((x0, x1))
+    }
+
+    /// The pixel columns `[x0, x1)` that the stroke can reach in each of the
+    /// [`ROW_BLOCK`] rows `y, y+1, …`, clipped to `[cx0, cx1)`; `x0 ≥ x1` where a row
+    /// reaches none. Coverage outside those columns is exactly 0.
+    ///
+    /// Each segment reaches a row where the row crosses its capsule (the points within
+    /// [`Seg::cover`] of it): two end discs and the band between them, cut exactly. A
+    /// pixel can only be painted within the capsule of the segment nearest to it, so the
+    /// union over the segments is conservative. The rows of a block are lanes: the same
+    /// few operations for all of them, without branches.
+    #[inline(always)]
+    pub fn row_block(&self, y: i32, cx0: i32, cx1: i32) -> [(i32, i32); ROW_BLOCK] {
+        let mut yc = [0.0f32; ROW_BLOCK];
+        for (j, v) in yc.iter_mut().enumerate() {
+            *v = (y + j as i32) as f32 + 0.5;
+        }
+        let mut lo = [f32::INFINITY; ROW_BLOCK];
+        let mut hi = [f32::NEG_INFINITY; ROW_BLOCK];
         for s in &self.segs {
-            let b = s.reach_box;
-            if yc < b[1] || yc > b[3] {
+            let r = s.cover;
+            if !(r > 0.0) || yc[0] > s.reach_box[3] || yc[ROW_BLOCK - 1] < s.reach_box[1] {
                 continue;
             }
-            // A point of the row within reach of the segment has its nearest point on the
-            // part of the segment within reach of the row.
-            let (x0, x1) = if s.inv_dy != 0.0 {
-                let ta = (yc - s.reach - s.a.y) * s.inv_dy;
-                let tb = (yc + s.reach - s.a.y) * s.inv_dy;
-                let t0 = ta.min(tb).clamp(0.0, 1.0);
-                let t1 = ta.max(tb).clamp(0.0, 1.0);
-                let (xa, xb) = (s.a.x + t0 * s.d.x, s.a.x + t1 * s.d.x);
-                (xa.min(xb) - s.reach, xa.max(xb) + s.reach)
-            } else {
-                (b[0], b[2])
-            };
-            lo = lo.min(x0);
-            hi = hi.max(x1);
+            let (r2, l2) = (r * r, s.d.length_squared());
+            let rl = r * l2.sqrt();
+            let band = s.inv_len2 > 0.0;
+            let bx = s.a.x + s.d.x;
+            for j in 0..ROW_BLOCK {
+                let ey = yc[j] - s.a.y;
+                // The end discs.
+                let eb = ey - s.d.y;
+                let (ha2, hb2) = (r2 - ey * ey, r2 - eb * eb);
+                let (ha, hb) = (ha2.max(0.0).sqrt(), hb2.max(0.0).sqrt());
+                let (mut l, mut h) = (lo[j], hi[j]);
+                if ha2 >= 0.0 {
+                    l = l.min(s.a.x - ha);
+                    h = h.max(s.a.x + ha);
+                }
+                if hb2 >= 0.0 {
+                    l = l.min(bx - hb);
+                    h = h.max(bx + hb);
+                }
+                // The band: with X = x − a.x, the foot lies inside the segment,
+                // 0 ≤ X·d.x + ey·d.y ≤ |d|², and the distance to its line is within
+                // reach, |d.x·ey − d.y·X| ≤ r·|d|.
+                let (a0, a1) = interval(s.d.x, ey * s.d.y, 0.0, l2);
+                let (b0, b1) = interval(-s.d.y, s.d.x * ey, -rl, rl);
+                let (x0, x1) = (a0.max(b0), a1.min(b1));
+                if band && x0 <= x1 {
+                    l = l.min(s.a.x + x0);
+                    h = h.max(s.a.x + x1);
+                }
+                (lo[j], hi[j]) = (l, h);
+            }
         }
-        if lo > hi {
-            return None;
+        // Pixel x has its centre at x + 0.5: columns ceil(lo − 0.5) ..= floor(hi − 0.5).
+        let lim = 1.0e9_f32;
+        let mut out = [(0, 0); ROW_BLOCK];
+        for j in 0..ROW_BLOCK {
+            let x0 = (lo[j] - 0.5).ceil().clamp(-lim, lim).max(cx0 as f32);
+            let x1 = ((hi[j] - 0.5).floor().clamp(-lim, lim) + 1.0).min(cx1 as f32);
+            out[j] = (x0 as i32, x1 as i32);
         }
-        // Pixel x has its centre at x + 0.5: columns floor(lo − 0.5) ..= ceil(hi − 0.5).
-        let x0 = ((lo - 0.5).floor().max(cx0 as f32)) as i32;
-        let x1 = ((hi - 0.5).ceil() + 1.0).min(cx1 as f32) as i32;
-        (x0 < x1).then_some((x0, x1))
+        out
     }
 
     /// Coverage (opacity included) of the [`LANES`] pixels `x, x+1, …` of row `y`,
@@ -510,5 +572,68 @@ mod tests {
         s.opacity = f32::NAN;
         let r = Ribbon::new(&s, &BrushParams::default());
         assert_eq!(r.opacity, 0.0);
+    }
+
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(96))]
+        /// The row cuts are conservative: with any stamp parameters in their ranges and
+        /// any path (repeated points, axis-parallel and steep segments, coordinates far
+        /// from the origin), every pixel outside a row's columns, from any block start,
+        /// has coverage exactly 0.
+        #[test]
+        fn row_cuts_miss_no_painted_pixel(
+            shares in proptest::collection::vec(0.0f32..=1.0, crate::brush::PARAMS.len()),
+            pts in proptest::collection::vec((0u8..4, 0.0f32..40.0, 0.0f32..40.0, 0.0f32..=1.0), 1..8),
+            width in 0.5f32..40.0, far in prop_oneof![Just(0.0f32), Just(3000.5f32)],
+            start in 0i32..ROW_BLOCK as i32,
+        ) {
+            let toml: String = crate::brush::PARAMS
+                .iter()
+                .zip(&shares)
+                .map(|(p, u)| format!("{} = {}\n", p.name, p.min + u * (p.max - p.min)))
+                .collect();
+            let params: BrushParams = toml::from_str(&toml).expect("in-range parameters");
+            // Kind 0 repeats the last point, 1 keeps its x, 2 its y, 3 moves freely.
+            let mut path: Vec<(f32, f32, f32)> = Vec::new();
+            for &(kind, x, y, p) in &pts {
+                let (lx, ly) = path.last().map_or((x, y), |q| (q.0, q.1));
+                let (x, y) = match kind {
+                    0 => (lx, ly),
+                    1 => (lx, y),
+                    2 => (x, ly),
+                    _ => (x, y),
+                };
+                path.push((x + far, y + far, p));
+            }
+            let mut s = stroke(&[], width);
+            s.points = path
+                .iter()
+                .map(|&(x, y, p)| StrokePoint { pos: Vec2::new(x, y), pressure: p, tilt: 0.0 })
+                .collect();
+            let r = Ribbon::new(&s, &params);
+            let (bx0, by0, bx1, by1) = r.bounds;
+            let (cx0, cx1) = (bx0 - 3, bx1 + 3);
+            let mut yb = by0 - 3 - start;
+            while yb < by1 + 3 {
+                let spans = r.row_block(yb, cx0, cx1);
+                for (j, &(x0, x1)) in spans.iter().enumerate() {
+                    let y = yb + j as i32;
+                    for xc in (cx0..cx1).step_by(LANES) {
+                        let cov = r.chunk(xc, y);
+                        for (l, &c) in cov.iter().enumerate() {
+                            let x = xc + l as i32;
+                            let inside = x >= x0 && x < x1;
+                            prop_assert!(
+                                inside || c == 0.0,
+                                "pixel ({x}, {y}) has coverage {c} outside columns {x0}..{x1}"
+                            );
+                        }
+                    }
+                }
+                yb += ROW_BLOCK as i32;
+            }
+        }
     }
 }
