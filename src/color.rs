@@ -4,6 +4,8 @@
 //! compositing. Only output converts to sRGB-encoded values. This module is the single
 //! place those transfer curves live; nothing else may apply a gamma.
 
+use std::sync::OnceLock;
+
 /// sRGB encoding of one linear-light value (IEC 61966-2-1), clamped to `[0, 1]`.
 pub fn linear_to_srgb(v: f32) -> f32 {
     let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
@@ -39,6 +41,90 @@ pub fn srgb8_to_linear(rgb: [f32; 3]) -> [f32; 3] {
     rgb.map(|c| srgb_to_linear(c / 255.0))
 }
 
+/// Entries of the coarse table over `[0, 1]`.
+const COARSE: usize = 4096;
+
+/// Exact 8-bit sRGB encoding and decoding without `powf`.
+///
+/// [`linear_to_srgb8`] calls `powf` per channel, which dominates wherever many colours
+/// are encoded: window pixels, and every stroke colour quantised to what a Painter
+/// script stores. [`Srgb8`] gives the same code values from a table of the 255
+/// thresholds where the code steps up (found once by bisection on `linear_to_srgb8`
+/// itself), entered through a coarse table indexed by the value, so an encode is a
+/// multiply, a load and at most a step or two along the thresholds; decoding is one
+/// load from the 256 values of [`srgb_to_linear`]. It must stay a pure speed-up: a test
+/// checks it against the curves across `[0, 1]`.
+pub struct Srgb8 {
+    /// `lower[k]`: the smallest value whose code is at least `k` (`lower[0]` is 0).
+    lower: [f32; 256],
+    /// The code of `i / COARSE`, a lower bound for every value in `[i, i+1) / COARSE`.
+    coarse: Vec<u8>,
+    /// `decode[c]`: [`srgb_to_linear`] of code `c / 255`.
+    decode: [f32; 256],
+}
+
+impl Srgb8 {
+    /// The shared encoder (tables built on first use).
+    pub fn get() -> &'static Srgb8 {
+        static LUT: OnceLock<Srgb8> = OnceLock::new();
+        LUT.get_or_init(Srgb8::build)
+    }
+
+    fn build() -> Srgb8 {
+        let mut lower = [0.0f32; 256];
+        for (k, t) in lower.iter_mut().enumerate().skip(1) {
+            // Positive floats order like their bit patterns: bisect on the bits.
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if (linear_to_srgb8(f32::from_bits(mid)) as usize) >= k {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *t = f32::from_bits(lo);
+        }
+        let coarse = (0..=COARSE)
+            .map(|i| linear_to_srgb8(i as f32 / COARSE as f32))
+            .collect();
+        let decode = std::array::from_fn(|c| srgb_to_linear(c as f32 / 255.0));
+        Srgb8 {
+            lower,
+            coarse,
+            decode,
+        }
+    }
+
+    /// [`linear_to_srgb8`] of `v`.
+    #[inline]
+    pub fn encode(&self, v: f32) -> u8 {
+        if !(v > 0.0) {
+            return 0; // negative, zero and NaN
+        }
+        if v >= 1.0 {
+            return 255;
+        }
+        let mut k = self.coarse[(v * COARSE as f32) as usize];
+        while k < 255 && v >= self.lower[k as usize + 1] {
+            k += 1;
+        }
+        k
+    }
+
+    /// The linear value of 8-bit code `c`: exactly `srgb_to_linear(c / 255)`.
+    #[inline]
+    pub fn decode(&self, c: u8) -> f32 {
+        self.decode[c as usize]
+    }
+
+    /// `0x00RRGGBB` of a linear RGB triple.
+    #[inline]
+    pub fn pack(&self, r: f32, g: f32, b: f32) -> u32 {
+        ((self.encode(r) as u32) << 16) | ((self.encode(g) as u32) << 8) | self.encode(b) as u32
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -60,6 +146,37 @@ mod tests {
         for c in 0..=255u8 {
             let lin = srgb_to_linear(c as f32 / 255.0);
             assert_eq!(linear_to_srgb8(lin), c);
+        }
+    }
+
+    #[test]
+    fn encodes_exactly_like_linear_to_srgb8() {
+        let lut = Srgb8::get();
+        // Every 61st float in [0, 1], every threshold and its neighbours, and the edges.
+        let mut checked = 0;
+        for bits in (0..=1.0f32.to_bits()).step_by(61) {
+            let v = f32::from_bits(bits);
+            assert_eq!(lut.encode(v), linear_to_srgb8(v), "{v:e}");
+            checked += 1;
+        }
+        for &t in &lut.lower[1..] {
+            for v in [
+                t,
+                f32::from_bits(t.to_bits() - 1),
+                f32::from_bits(t.to_bits() + 1),
+            ] {
+                assert_eq!(lut.encode(v), linear_to_srgb8(v), "{v:e}");
+            }
+        }
+        for v in [-1.0, -0.0, 0.0, 1.0, 1.5, f32::NAN, f32::INFINITY] {
+            assert_eq!(lut.encode(v), linear_to_srgb8(v), "{v}");
+        }
+        assert!(checked > 10_000_000);
+        for c in 0..=255u8 {
+            assert_eq!(
+                lut.decode(c).to_bits(),
+                srgb_to_linear(c as f32 / 255.0).to_bits()
+            );
         }
     }
 }

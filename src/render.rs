@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use crate::brush::path::smoothstep;
 use crate::camera::Camera;
 use crate::canvas::{Canvas, CanvasConfig};
-use crate::color::{linear_to_srgb8, srgb8_to_linear};
+use crate::color::srgb8_to_linear;
 use crate::error::{Error, Result};
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{locate, scatter, Particle};
@@ -583,8 +583,10 @@ impl StrokeContext<'_> {
                 pressure: p.pressure,
                 tilt: 0.0,
             });
-            let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
-            q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
+            if i + 1 < k {
+                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
+                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
+            }
         }
         let flat_width = self.cam.pixels_at(p.width, anchor.depth);
         let width = if self.width_follows_surface {
@@ -653,8 +655,11 @@ impl StrokeContext<'_> {
 
 /// Rounds a linear colour to the nearest 8-bit sRGB value, as a Painter script stores it,
 /// so the raster path and the script path see exactly the same colour.
+/// (Through [`crate::color::Srgb8`]: the same values as
+/// `srgb8_to_linear(c.map(|v| linear_to_srgb8(v) as f32))`, without `powf`.)
 pub fn quantize(c: [f32; 3]) -> [f32; 3] {
-    srgb8_to_linear(c.map(|v| linear_to_srgb8(v) as f32))
+    let lut = crate::color::Srgb8::get();
+    c.map(|v| lut.decode(lut.encode(v)))
 }
 
 /// Loads a scene file and prepares it (convenience for the CLI and tools).

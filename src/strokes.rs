@@ -10,6 +10,7 @@
 //! down, pixel centres at half-integers (the pixel `(0, 0)` covers `[0,1)×[0,1)`).
 
 use glam::Vec2;
+use rayon::slice::ParallelSliceMut;
 
 /// A stable stroke identity: the object index in the high 32 bits, the particle index
 /// within the object in the low 32 bits. It never depends on scheduling.
@@ -95,8 +96,9 @@ impl Stroke {
 }
 
 /// Sorts strokes into painting order: far to near, ties broken by id.
+/// (A stable sort, on all cores: the order does not depend on the thread count.)
 pub fn sort_far_to_near(strokes: &mut [Stroke]) {
-    strokes.sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.id.cmp(&b.id)));
+    strokes.par_sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.id.cmp(&b.id)));
 }
 
 /// Sorts strokes far to near by depth plus a fixed per-stroke priority offset of up to
@@ -120,14 +122,15 @@ pub fn sort_in_layers(strokes: &mut [Stroke], bucket: f32) {
         let u = (s.seed >> 40) as f64 / (1u64 << 24) as f64;
         s.depth as f64 + bucket as f64 * u
     };
-    // Each key once, and the strokes moved once: sort (key, id, index) triples with the
-    // same stable comparison, then apply the permutation.
+    // Each key once, and the strokes moved once: sort (key, id, index) triples, then
+    // apply the permutation. The index breaks the last ties, so the order is the stable
+    // sort's, whichever threads sort which part.
     let mut order: Vec<(f64, StrokeId, usize)> = strokes
         .iter()
         .enumerate()
         .map(|(i, s)| (key(s), s.id, i))
         .collect();
-    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    order.par_sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     let mut taken: Vec<Option<Stroke>> = strokes
         .iter_mut()
         .map(|s| Some(std::mem::replace(s, Stroke::placeholder())))

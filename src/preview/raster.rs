@@ -42,8 +42,8 @@ use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R
 use crate::strokes::StrokeStream;
 
 use super::ribbon::{Ribbon, RibbonScratch, LANES, ROW_BLOCK};
-use super::srgb::Srgb8;
 use super::PreviewError;
+use crate::color::Srgb8;
 
 /// The volume term that keeps the film share finite on a dry or bare pixel; must equal
 /// the canvas's own mixing film (`canvas::MIX_FILM`) for the share to match production.
