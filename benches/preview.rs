@@ -9,7 +9,8 @@
 //! old path (the production canvas in reusable tiles), and reading the picture out as
 //! window pixels. Prints the stroke count first and, last, the CPU time of each step
 //! (steadier than wall time on a shared machine) and the median frame total (stream +
-//! paint) against the 40 ms target and the old path's, with their ratio.
+//! paint + read-out, what a window shows per frame) against the 40 ms target and the
+//! old path's, with their ratio.
 
 use std::time::Duration;
 
@@ -127,6 +128,13 @@ fn workload(c: &mut Criterion, fine: bool) {
     g.bench_function("frame_stream_and_paint", |b| {
         b.iter(|| preview.render(FRAME, None).expect("frame"))
     });
+    // What a window shows per frame: the frame and its read-out as window pixels.
+    g.bench_function("frame_stream_paint_and_read_out", |b| {
+        b.iter(|| {
+            preview.render(FRAME, None).expect("frame");
+            preview.write_rgb32(&mut buf);
+        })
+    });
     g.bench_function("frame_stream_and_paint_old", |b| {
         b.iter(|| old.render(FRAME, None).expect("frame"))
     });
@@ -146,11 +154,15 @@ fn workload(c: &mut Criterion, fine: bool) {
     // machine with N cores the wall time is about CPU time / N).
     let measure = |p: &mut Preview| {
         let n = 15;
+        let mut words = Vec::new();
         let cpu0 = cpu_seconds();
-        let mut t: Vec<(f64, f64, f64)> = (0..n)
+        let mut t: Vec<(f64, f64, f64, f64)> = (0..n)
             .map(|_| {
                 let s = p.render(FRAME, None).expect("frame");
-                (s.t_stream + s.t_paint, s.t_stream, s.t_paint)
+                let t0 = std::time::Instant::now();
+                p.write_rgb32(&mut words);
+                let r = t0.elapsed().as_secs_f64();
+                (s.t_stream + s.t_paint + r, s.t_stream, s.t_paint, r)
             })
             .collect();
         let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) / n as f64);
@@ -177,20 +189,23 @@ fn workload(c: &mut Criterion, fine: bool) {
         "{name}: CPU per step: stream {s_cpu:.1} ms, fast paint {p_cpu:.1} ms, read-out \
          {r_cpu:.1} ms"
     );
-    let ((new, new_s, new_p), new_cpu) = measure(&mut preview);
-    let ((was, was_s, was_p), was_cpu) = measure(&mut old);
+    let ((new, new_s, new_p, new_r), new_cpu) = measure(&mut preview);
+    let ((was, was_s, was_p, was_r), was_cpu) = measure(&mut old);
     eprintln!(
-        "{name}: frame (stream + paint) median {:.1} ms (stream {:.1}, paint {:.1}; CPU \
-         {:.1} ms) against the 40 ms target: {}; old path (exact stamp canvas) {:.1} ms \
-         (stream {:.1}, paint {:.1}; CPU {:.1} ms): {:.1}× faster (CPU {:.1}×)",
+        "{name}: frame (stream + paint + read-out) median {:.1} ms (stream {:.1}, paint \
+         {:.1}, read-out {:.1}; CPU {:.1} ms) against the 40 ms target: {}; old path \
+         (exact stamp canvas) {:.1} ms (stream {:.1}, paint {:.1}, read-out {:.1}; CPU \
+         {:.1} ms): {:.1}× faster (CPU {:.1}×)",
         new * 1e3,
         new_s * 1e3,
         new_p * 1e3,
+        new_r * 1e3,
         new_cpu * 1e3,
         if new <= 0.040 { "met" } else { "NOT met" },
         was * 1e3,
         was_s * 1e3,
         was_p * 1e3,
+        was_r * 1e3,
         was_cpu * 1e3,
         was / new,
         was_cpu / new_cpu

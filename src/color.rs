@@ -51,7 +51,7 @@ const COARSE: usize = 4096;
 /// script stores. [`Srgb8`] gives the same code values from a table of the 255
 /// thresholds where the code steps up (found once by bisection on `linear_to_srgb8`
 /// itself), entered through a coarse table indexed by the value, so an encode is a
-/// multiply, a load and at most a step or two along the thresholds; decoding is one
+/// multiply, a load and at most one step along the thresholds; decoding is one
 /// load from the 256 values of [`srgb_to_linear`]. It must stay a pure speed-up: a test
 /// checks it against the curves across `[0, 1]`.
 pub struct Srgb8 {
@@ -105,11 +105,12 @@ impl Srgb8 {
         if v >= 1.0 {
             return 255;
         }
-        let mut k = self.coarse[(v * COARSE as f32) as usize];
-        while k < 255 && v >= self.lower[k as usize + 1] {
-            k += 1;
-        }
-        k
+        // `v · COARSE` is exact (a power of two), so `k` is the code at the start of
+        // `v`'s cell. A cell is narrower than one code step everywhere (the curve is
+        // steepest at its knee, about 0.8 codes per cell), so the code is `k` or `k + 1`.
+        let k = self.coarse[(v * COARSE as f32) as usize];
+        let next = self.lower[(k as usize + 1).min(255)];
+        k + (k < 255 && v >= next) as u8
     }
 
     /// The linear value of 8-bit code `c`: exactly `srgb_to_linear(c / 255)`.

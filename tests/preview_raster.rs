@@ -45,10 +45,20 @@ fn stream(scene: Scene, frame: i64) -> StrokeStream {
     p.stream(frame, None, None).unwrap().0
 }
 
+/// The picture's linear RGB as bits, then its window pixels (read out as the tiles are
+/// painted), which must be exactly the 8-bit sRGB encoding of that linear picture.
 fn bits(r: &StampRaster) -> Vec<u32> {
-    r.to_linear_rgb()
-        .iter()
+    let rgb = r.to_linear_rgb();
+    let mut words = Vec::new();
+    r.write_rgb32(&mut words);
+    assert_eq!(words.len(), rgb.len());
+    for (w, p) in words.iter().zip(&rgb) {
+        let [a, b, c] = p.map(impasto::color::linear_to_srgb8);
+        assert_eq!(*w, (a as u32) << 16 | (b as u32) << 8 | c as u32, "{p:?}");
+    }
+    rgb.iter()
         .flat_map(|p| p.map(f32::to_bits))
+        .chain(words)
         .collect()
 }
 

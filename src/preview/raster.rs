@@ -85,6 +85,10 @@ struct Tile {
     h: usize,
     stride: usize,
     px: Vec<f32>,
+    /// The tile as `0x00RRGGBB` sRGB words, `w × h` row-major, from [`Tile::read_out`].
+    words: Vec<u32>,
+    /// Scratch: linear RGB of one row, planar.
+    rgb: [Vec<f32>; 3],
     /// Scratch: the lane chunks `(x, y)` of the stroke being painted.
     chunks: Vec<(i32, i32)>,
 }
@@ -100,6 +104,31 @@ impl Tile {
                 plane.fill(ground[f]);
             }
             rest.fill(0.0);
+        }
+    }
+
+    /// Converts the painted tile into [`Tile::words`]: each row's colour across its
+    /// columns (bare ground exactly the ground colour), then encoded.
+    #[inline(always)]
+    fn read_out(&mut self, ground: &Ground) {
+        let lut = Srgb8::get();
+        let (w, s) = (self.w, self.stride);
+        self.words.resize(w * self.h, 0);
+        for v in &mut self.rgb {
+            v.resize(w, 0.0);
+        }
+        for r in 0..self.h {
+            let i = r * FIELDS * s;
+            let ks: [&[f32]; 3] = std::array::from_fn(|f| &self.px[i + f * s..][..w]);
+            let [lr, lg, lb] = &mut self.rgb;
+            for c in 0..w {
+                let k = [ks[0][c], ks[1][c], ks[2][c]];
+                let [x, y, z] = if k == ground.ks { ground.rgb } else { rgb3(k) };
+                (lr[c], lg[c], lb[c]) = (x, y, z);
+            }
+            for (c, px) in self.words[r * w..][..w].iter_mut().enumerate() {
+                *px = lut.pack(lr[c], lg[c], lb[c]);
+            }
         }
     }
 
@@ -170,6 +199,14 @@ impl Tile {
         }
         self.chunks = chunks;
     }
+}
+
+/// The bare canvas: its per-channel `K/S` (what a cleared tile holds) and its linear
+/// RGB (what bare pixels read out as, exactly).
+#[derive(Clone, Copy, Default)]
+struct Ground {
+    ks: [f32; 3],
+    rgb: [f32; 3],
 }
 
 /// The film one stroke lays: per-channel `K/S`, volume per unit coverage, wetness.
@@ -255,18 +292,20 @@ fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
     mix(px.b, film.ks[2]);
 }
 
-/// Clears `tile` and paints the strokes of its bin in order.
+/// Clears `tile`, paints the strokes of its bin in order and reads the result out as
+/// window pixels while it is still in cache.
 #[inline(always)]
 fn paint_bin_body<const SIMD: bool>(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    ground: [f32; 3],
+    ground: &Ground,
 ) {
-    tile.clear(ground);
+    tile.clear(ground.ks);
     for &i in bin {
         tile.paint::<SIMD>(&strokes[i as usize]);
     }
+    tile.read_out(ground);
 }
 
 /// [`paint_bin_body`] compiled for AVX-512, with the hand-written kernels: a lane chunk
@@ -275,14 +314,14 @@ fn paint_bin_body<const SIMD: bool>(
 /// order), which a test checks against the portable build.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn paint_bin_avx512(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: [f32; 3]) {
+fn paint_bin_avx512(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: &Ground) {
     paint_bin_body::<true>(tile, bin, strokes, ground)
 }
 
 /// [`paint_bin_body`] compiled for AVX2: two registers per lane chunk.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn paint_bin_avx2(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: [f32; 3]) {
+fn paint_bin_avx2(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: &Ground) {
     paint_bin_body::<false>(tile, bin, strokes, ground)
 }
 
@@ -290,12 +329,12 @@ fn paint_bin(
     tile: &mut Tile,
     bin: &[u32],
     strokes: &[FastStroke],
-    ground: [f32; 3],
+    ground: &Ground,
     portable: bool,
 ) {
     #[cfg(target_arch = "x86_64")]
     if !portable && crate::simd::use_avx2() {
-        if std::arch::is_x86_feature_detected!("avx512f") && std::env::var("NO512").is_err() {
+        if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU has AVX-512F, the only requirement of `paint_bin_avx512`.
             unsafe { paint_bin_avx512(tile, bin, strokes, ground) };
         } else {
@@ -407,12 +446,15 @@ impl StampRaster {
             self.height,
             self.tile,
         );
-        let ground = ks3(self.ground);
+        let ground = Ground {
+            ks: ks3(self.ground),
+            rgb: self.ground,
+        };
         let tt1 = tt0.elapsed().as_secs_f64();
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
-            .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, ground, self.portable));
+            .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, &ground, self.portable));
         if std::env::var("PT").is_ok() {
             eprintln!(
                 "prep+bin {:.2} ms total {:.2} ms",
@@ -475,19 +517,13 @@ impl StampRaster {
         if w == 0 {
             return;
         }
-        let lut = Srgb8::get();
-        let gk = ks3(self.ground);
         let ts = self.tile as usize;
         out.par_chunks_mut(w * ts)
             .enumerate()
             .for_each(|(j, band)| {
                 for t in &self.tiles[j * self.tiles_x..(j + 1) * self.tiles_x] {
-                    for r in 0..t.h {
-                        let dst = &mut band[r * w + t.x0 as usize..][..t.w];
-                        for (c, px) in dst.iter_mut().enumerate() {
-                            let [r, g, b] = self.colour(gk, t, r, c);
-                            *px = lut.pack(r, g, b);
-                        }
+                    for (r, src) in t.words.chunks_exact(t.w).enumerate() {
+                        band[r * w + t.x0 as usize..][..t.w].copy_from_slice(src);
                     }
                 }
             });
