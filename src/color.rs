@@ -57,8 +57,9 @@ const COARSE: usize = 4096;
 pub struct Srgb8 {
     /// `lower[k]`: the smallest value whose code is at least `k` (`lower[0]` is 0).
     lower: [f32; 256],
-    /// The code of `i / COARSE`, a lower bound for every value in `[i, i+1) / COARSE`.
-    coarse: Vec<u8>,
+    /// The code of `i / COARSE`, a lower bound for every value in `[i, i+1) / COARSE`
+    /// (as words, so that lanes can gather them).
+    coarse: Box<[u32; COARSE + 1]>,
     /// `decode[c]`: [`srgb_to_linear`] of code `c / 255`.
     decode: [f32; 256],
 }
@@ -85,9 +86,9 @@ impl Srgb8 {
             }
             *t = f32::from_bits(lo);
         }
-        let coarse = (0..=COARSE)
-            .map(|i| linear_to_srgb8(i as f32 / COARSE as f32))
-            .collect();
+        let coarse = Box::new(std::array::from_fn(|i| {
+            linear_to_srgb8(i as f32 / COARSE as f32) as u32
+        }));
         let decode = std::array::from_fn(|c| srgb_to_linear(c as f32 / 255.0));
         Srgb8 {
             lower,
@@ -97,20 +98,22 @@ impl Srgb8 {
     }
 
     /// [`linear_to_srgb8`] of `v`.
-    #[inline]
+    #[inline(always)]
     pub fn encode(&self, v: f32) -> u8 {
-        if !(v > 0.0) {
-            return 0; // negative, zero and NaN
-        }
-        if v >= 1.0 {
-            return 255;
-        }
+        self.code(v) as u8
+    }
+
+    /// [`Srgb8::encode`] as a word, without a branch (so that a row of them runs in
+    /// lanes): negative values, zero and NaN read as 0, values of 1 and more as 1.
+    #[inline(always)]
+    fn code(&self, v: f32) -> u32 {
+        let v = if v > 0.0 { v.min(1.0) } else { 0.0 };
         // `v · COARSE` is exact (a power of two), so `k` is the code at the start of
         // `v`'s cell. A cell is narrower than one code step everywhere (the curve is
         // steepest at its knee, about 0.8 codes per cell), so the code is `k` or `k + 1`.
-        let k = self.coarse[(v * COARSE as f32) as usize];
+        let k = self.coarse[((v * COARSE as f32) as usize).min(COARSE)];
         let next = self.lower[(k as usize + 1).min(255)];
-        k + (k < 255 && v >= next) as u8
+        k + (k < 255 && v >= next) as u32
     }
 
     /// The linear value of 8-bit code `c`: exactly `srgb_to_linear(c / 255)`.
@@ -120,9 +123,68 @@ impl Srgb8 {
     }
 
     /// `0x00RRGGBB` of a linear RGB triple.
-    #[inline]
+    #[inline(always)]
     pub fn pack(&self, r: f32, g: f32, b: f32) -> u32 {
-        ((self.encode(r) as u32) << 16) | ((self.encode(g) as u32) << 8) | self.encode(b) as u32
+        (self.code(r) << 16) | (self.code(g) << 8) | self.code(b)
+    }
+
+    /// [`Srgb8::pack`] of each pixel of a planar row (`r`, `g`, `b` and `out` of one
+    /// length).
+    #[inline(always)]
+    pub fn pack_row(&self, r: &[f32], g: &[f32], b: &[f32], out: &mut [u32]) {
+        for (px, ((&x, &y), &z)) in out.iter_mut().zip(r.iter().zip(g).zip(b)) {
+            *px = self.pack(x, y, z);
+        }
+    }
+
+    /// [`Srgb8::pack_row`] sixteen pixels at a time in AVX-512 registers, the tables
+    /// gathered per lane: the same operations, so the same words.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    pub unsafe fn pack_row_avx512(&self, r: &[f32], g: &[f32], b: &[f32], out: &mut [u32]) {
+        use std::arch::x86_64::*;
+        let n = out.len().min(r.len()).min(g.len()).min(b.len());
+        let zero = _mm512_setzero_ps();
+        let code = |v: __m512| {
+            let pos = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(v, zero);
+            let v = _mm512_maskz_min_ps(pos, v, _mm512_set1_ps(1.0));
+            let i = _mm512_min_epi32(
+                _mm512_cvttps_epi32(_mm512_mul_ps(v, _mm512_set1_ps(COARSE as f32))),
+                _mm512_set1_epi32(COARSE as i32),
+            );
+            // SAFETY: every index is in 0..=COARSE, within the table.
+            let k = unsafe { _mm512_i32gather_epi32::<4>(i, self.coarse.as_ptr().cast()) };
+            let up = _mm512_min_epi32(
+                _mm512_add_epi32(k, _mm512_set1_epi32(1)),
+                _mm512_set1_epi32(255),
+            );
+            // SAFETY: every index is in 0..=255, within the table.
+            let next = unsafe { _mm512_i32gather_ps::<4>(up, self.lower.as_ptr()) };
+            let step = _mm512_cmp_epi32_mask::<_MM_CMPINT_LT>(k, _mm512_set1_epi32(255))
+                & _mm512_cmp_ps_mask::<_CMP_GE_OQ>(v, next);
+            _mm512_mask_add_epi32(k, step, k, _mm512_set1_epi32(1))
+        };
+        let mut c = 0;
+        while c + 16 <= n {
+            // SAFETY: `c + 16 <= n`, within every slice.
+            unsafe {
+                let x = code(_mm512_loadu_ps(r.as_ptr().add(c)));
+                let y = code(_mm512_loadu_ps(g.as_ptr().add(c)));
+                let z = code(_mm512_loadu_ps(b.as_ptr().add(c)));
+                let w = _mm512_or_si512(
+                    _mm512_or_si512(_mm512_slli_epi32::<16>(x), _mm512_slli_epi32::<8>(y)),
+                    z,
+                );
+                _mm512_storeu_si512(out.as_mut_ptr().add(c).cast(), w);
+            }
+            c += 16;
+        }
+        self.pack_row(&r[c..n], &g[c..n], &b[c..n], &mut out[c..n]);
     }
 }
 
@@ -178,6 +240,45 @@ mod tests {
                 lut.decode(c).to_bits(),
                 srgb_to_linear(c as f32 / 255.0).to_bits()
             );
+        }
+    }
+
+    #[test]
+    fn rows_pack_like_single_pixels_in_every_build() {
+        let lut = Srgb8::get();
+        let mut vals: Vec<f32> = (0..=1.0f32.to_bits())
+            .step_by(997)
+            .map(f32::from_bits)
+            .collect();
+        for &t in &lut.lower[1..] {
+            vals.extend([t, f32::from_bits(t.to_bits() - 1)]);
+        }
+        vals.extend([
+            -1.0,
+            -0.0,
+            1.0,
+            1.5,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ]);
+        // Three channels from rotated copies; a length that leaves a tail.
+        let n = vals.len() - 5;
+        let (r, g, b) = (&vals[..n], &vals[1..n + 1], &vals[2..n + 2]);
+        let want: Vec<u32> = (0..n).map(|i| lut.pack(r[i], g[i], b[i])).collect();
+        for i in (0..n).step_by(101) {
+            let [x, y, z] = [r[i], g[i], b[i]].map(|v| linear_to_srgb8(v) as u32);
+            assert_eq!(want[i], x << 16 | y << 8 | z, "{i}");
+        }
+        let mut got = vec![0; n];
+        lut.pack_row(r, g, b, &mut got);
+        assert!(got == want, "portable row");
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            got.fill(0);
+            // SAFETY: the CPU has AVX-512F.
+            unsafe { lut.pack_row_avx512(r, g, b, &mut got) };
+            assert!(got == want, "AVX-512 row");
         }
     }
 }

@@ -110,7 +110,7 @@ impl Tile {
     /// Converts the painted tile into [`Tile::words`]: each row's colour across its
     /// columns (bare ground exactly the ground colour), then encoded.
     #[inline(always)]
-    fn read_out(&mut self, ground: &Ground) {
+    fn read_out<const SIMD: bool>(&mut self, ground: &Ground) {
         let lut = Srgb8::get();
         let (w, s) = (self.w, self.stride);
         self.words.resize(w * self.h, 0);
@@ -126,9 +126,15 @@ impl Tile {
                 let [x, y, z] = if k == ground.ks { ground.rgb } else { rgb3(k) };
                 (lr[c], lg[c], lb[c]) = (x, y, z);
             }
-            for (c, px) in self.words[r * w..][..w].iter_mut().enumerate() {
-                *px = lut.pack(lr[c], lg[c], lb[c]);
+            let row = &mut self.words[r * w..][..w];
+            #[cfg(target_arch = "x86_64")]
+            if SIMD {
+                // SAFETY: `SIMD` is only set by `paint_bin_avx512`, which runs only where
+                // the CPU has AVX-512F.
+                unsafe { lut.pack_row_avx512(lr, lg, lb, row) };
+                continue;
             }
+            lut.pack_row(lr, lg, lb, row);
         }
     }
 
@@ -305,7 +311,7 @@ fn paint_bin_body<const SIMD: bool>(
     for &i in bin {
         tile.paint::<SIMD>(&strokes[i as usize]);
     }
-    tile.read_out(ground);
+    tile.read_out::<SIMD>(ground);
 }
 
 /// [`paint_bin_body`] compiled for AVX-512, with the hand-written kernels: a lane chunk
