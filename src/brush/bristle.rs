@@ -589,10 +589,11 @@ impl PreparedBristle {
                 lw4 += prof * load;
                 pw4 += prof;
             }
-            b.a[n] = a4.reduce_add();
-            b.vsum[n] = v4.reduce_add();
-            b.lw[n] = lw4.reduce_add();
-            b.pw[n] = pw4.reduce_add();
+            // The four lane sums at once: transposed, then added in lane order, which is
+            // `reduce_add`'s order, so the same bits.
+            let [c0, c1, c2, c3] = f32x4::transpose([a4, v4, lw4, pw4]);
+            let [a, vsum, lw, pw] = (((c0 + c1) + c2) + c3).to_array();
+            (b.a[n], b.vsum[n], b.lw[n], b.pw[n]) = (a, vsum, lw, pw);
         }
     }
 
