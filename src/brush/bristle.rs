@@ -573,9 +573,6 @@ impl PreparedBristle {
                 let d2 = dt * dt + b2;
                 let load = g.load - g.dep * cum;
                 let touch = d2.cmp_lt(rho2) & load.cmp_gt(zero);
-                if touch.none() {
-                    continue;
-                }
                 let inv = one / rho2;
                 // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
                 // share of the widened area.
