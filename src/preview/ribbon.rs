@@ -316,11 +316,12 @@ impl Ribbon {
     /// [`ROW_BLOCK`] rows `y, y+1, …`, clipped to `[cx0, cx1)`; `x0 ≥ x1` where a row
     /// reaches none. Coverage outside those columns is exactly 0.
     ///
-    /// Each segment reaches a row where the row crosses its capsule (the points within
-    /// [`Seg::cover`] of it): two end discs and the band between them, cut exactly. A
-    /// pixel can only be painted within the capsule of the segment nearest to it, so the
-    /// union over the segments is conservative. The rows of a block are lanes: the same
-    /// few operations for all of them, without branches.
+    /// Each segment reaches a row where the row crosses its capsule: the points within
+    /// its widest pressure half-width plus half the feather (plus a rounding allowance)
+    /// of it, two end discs and the band between them, cut exactly. A pixel can only be
+    /// painted within the capsule of the segment nearest to it, so the union over the
+    /// segments is conservative. The rows of a block are lanes: the same few operations
+    /// for all of them, without branches.
     #[inline(always)]
     pub fn row_block(&self, y: i32, cx0: i32, cx1: i32) -> [(i32, i32); ROW_BLOCK] {
         let mut yc = [0.0f32; ROW_BLOCK];
