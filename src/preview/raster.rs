@@ -24,10 +24,13 @@
 //! (`tests/preview_raster.rs`) with documented bounds. There is no height, so no impasto
 //! lighting, and no depth or coverage pass; a preview file is the unshaded picture.
 //! Tiles are kept between frames and cleared as they are painted; strokes are binned
-//! into tiles in painting order and tiles paint in parallel. Each pixel's value depends
-//! only on the strokes over it, in order, and each stroke's coverage only on the pixel's
-//! position, so the picture is bit-identical for any tile size and thread count
-//! (tested).
+//! into tiles in painting order and tiles paint in parallel. A stroke's rows are cut to
+//! its capsules ([`Ribbon::row_block`]) and its lane chunks listed before any is painted,
+//! so the branchy row geometry stays out of the chunks' arithmetic. Each tile is read
+//! out as window pixels as soon as it is painted, while it is in cache. Each pixel's
+//! value depends only on the strokes over it, in order, and each stroke's coverage only
+//! on the pixel's position, so the picture and its window pixels are bit-identical for
+//! any tile size and thread count (tested).
 //!
 //! The lane chunks are 16 pixels: one AVX-512 register. Where the CPU has AVX-512F the
 //! chunk kernels are hand-written intrinsics (stable since Rust 1.89, the crate's
