@@ -104,7 +104,7 @@ impl Srgb8 {
     }
 
     /// [`Srgb8::encode`] as a word, without a branch (so that a row of them runs in
-    /// lanes): negative values, zero and NaN read as 0, values of 1 and more as 1.
+    /// lanes): negative values, zero and NaN encode as 0, values of 1 and more as 255.
     #[inline(always)]
     fn code(&self, v: f32) -> u32 {
         let v = if v > 0.0 { v.min(1.0) } else { 0.0 };

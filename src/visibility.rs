@@ -122,7 +122,18 @@ impl DepthBuffer {
         let rows_of = |band: usize, rows: &mut [f32], hit_rows: &mut [SurfaceHit]| {
             let y0 = band * BAND;
             let y1 = y0 + rows.len() / w.max(1);
-            raster_band(&tris, &bins[band], w, y0, y1, rows, hit_rows);
+            let bin = &bins[band];
+            raster_band(
+                Band {
+                    tris: &tris,
+                    bin,
+                    w,
+                    y0,
+                    y1,
+                },
+                rows,
+                hit_rows,
+            );
         };
         if with_hits {
             depth
@@ -210,52 +221,40 @@ fn clip_near(v: [Vec3; 3], near: f32, emit: &mut impl FnMut([Vec3; 3], [Vec3; 3]
     }
 }
 
-/// The triangles `bin` of `tris`, in order, into the band of rows `y0..y1`.
-fn raster_band(
-    tris: &[ScreenTri],
-    bin: &[u32],
+/// One band of the raster: the triangles `bin` of `tris`, in order, into rows `y0..y1`
+/// of a buffer `w` pixels wide.
+#[derive(Clone, Copy)]
+struct Band<'a> {
+    tris: &'a [ScreenTri],
+    bin: &'a [u32],
     w: usize,
     y0: usize,
     y1: usize,
-    rows: &mut [f32],
-    hits: &mut [SurfaceHit],
-) {
+}
+
+/// Rasterises `band` into `rows` (and `hits`, unless empty), in the widest build the
+/// CPU has.
+fn raster_band(band: Band, rows: &mut [f32], hits: &mut [SurfaceHit]) {
     #[cfg(target_arch = "x86_64")]
     if crate::simd::use_avx2() {
         // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement.
-        unsafe { raster_band_avx2(tris, bin, w, y0, y1, rows, hits) };
+        unsafe { raster_band_avx2(band, rows, hits) };
         return;
     }
-    raster_band_body(tris, bin, w, y0, y1, rows, hits)
+    raster_band_body(band, rows, hits)
 }
 
 /// [`raster_band`] compiled for AVX2 (see [`crate::simd`]): the same bits, wider lanes.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn raster_band_avx2(
-    tris: &[ScreenTri],
-    bin: &[u32],
-    w: usize,
-    y0: usize,
-    y1: usize,
-    rows: &mut [f32],
-    hits: &mut [SurfaceHit],
-) {
-    raster_band_body(tris, bin, w, y0, y1, rows, hits)
+fn raster_band_avx2(band: Band, rows: &mut [f32], hits: &mut [SurfaceHit]) {
+    raster_band_body(band, rows, hits)
 }
 
 #[inline(always)]
-fn raster_band_body(
-    tris: &[ScreenTri],
-    bin: &[u32],
-    w: usize,
-    y0: usize,
-    y1: usize,
-    rows: &mut [f32],
-    hits: &mut [SurfaceHit],
-) {
-    for &i in bin {
-        raster_tri(&tris[i as usize], w, y0, y1, rows, hits);
+fn raster_band_body(band: Band, rows: &mut [f32], hits: &mut [SurfaceHit]) {
+    for &i in band.bin {
+        raster_tri(&band.tris[i as usize], band.w, band.y0, band.y1, rows, hits);
     }
 }
 
@@ -449,7 +448,8 @@ mod tests {
                 raster_tri(t, w, 0, h, &mut full, &mut hits);
             }
             let mut depth = vec![f32::INFINITY; w * h];
-            raster_band(&tris, &bin, w, 0, h, &mut depth, &mut []);
+            let band = Band { tris: &tris, bin: &bin, w, y0: 0, y1: h };
+            raster_band(band, &mut depth, &mut []);
             let mut portable = vec![f32::INFINITY; w * h];
             for t in &tris {
                 raster_tri(t, w, 0, h, &mut portable, &mut []);

@@ -874,12 +874,7 @@ mod tests {
             pts in proptest::collection::vec((0.0f32..48.0, 0.0f32..48.0, 0.0f32..=1.0, -1.0f32..=1.0), 2..7),
             width in 1.0f32..30.0, seed in any::<u64>(),
         ) {
-            let toml: String = PARAMS
-                .iter()
-                .zip(&shares)
-                .map(|(p, u)| format!("{} = {}\n", p.name, p.min + u * (p.max - p.min)))
-                .collect();
-            let params: BrushParams = toml::from_str(&toml).expect("in-range parameters");
+            let params = crate::brush::params::params_at_shares(&shares);
             let stroke = Stroke {
                 id: 1,
                 points: pts

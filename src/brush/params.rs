@@ -157,6 +157,19 @@ pub fn markdown_table() -> String {
     out
 }
 
+/// Parameters placed at `shares` (each in `[0, 1]`) of their ranges, in [`PARAMS`]
+/// order, read through their TOML form as a preset file would be: for property tests
+/// that sweep every parameter.
+#[cfg(test)]
+pub(crate) fn params_at_shares(shares: &[f32]) -> BrushParams {
+    let toml: String = PARAMS
+        .iter()
+        .zip(shares)
+        .map(|(p, u)| format!("{} = {}\n", p.name, p.min + u * (p.max - p.min)))
+        .collect();
+    toml::from_str(&toml).expect("in-range parameters")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

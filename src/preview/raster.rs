@@ -126,7 +126,7 @@ impl Tile {
             let [lr, lg, lb] = &mut self.rgb;
             for c in 0..w {
                 let k = [ks[0][c], ks[1][c], ks[2][c]];
-                let [x, y, z] = if k == ground.ks { ground.rgb } else { rgb3(k) };
+                let [x, y, z] = ground.colour(k);
                 (lr[c], lg[c], lb[c]) = (x, y, z);
             }
             let row = &mut self.words[r * w..][..w];
@@ -216,6 +216,18 @@ impl Tile {
 struct Ground {
     ks: [f32; 3],
     rgb: [f32; 3],
+}
+
+impl Ground {
+    /// Linear RGB of a pixel holding `ks`: bare ground shows the ground colour exactly.
+    #[inline(always)]
+    fn colour(&self, ks: [f32; 3]) -> [f32; 3] {
+        if ks == self.ks {
+            self.rgb
+        } else {
+            rgb3(ks)
+        }
+    }
 }
 
 /// The film one stroke lays: per-channel `K/S`, volume per unit coverage, wetness.
@@ -364,7 +376,7 @@ pub struct StampRaster {
     height: u32,
     tiles: Vec<Tile>,
     tiles_x: usize,
-    ground: [f32; 3],
+    ground: Ground,
     portable: bool,
 }
 
@@ -377,7 +389,7 @@ impl StampRaster {
             height: 0,
             tiles: Vec::new(),
             tiles_x: 0,
-            ground: [0.0; 3],
+            ground: Ground::default(),
             portable: false,
         }
     }
@@ -401,8 +413,8 @@ impl StampRaster {
 
     /// Lays out tiles for the stream's raster size (kept if it did not change).
     fn layout(&mut self, stream: &StrokeStream) {
-        let ground_ks = *Pigment::from_linear_rgb(stream.canvas.ground).ks();
-        self.ground = rgb_of_ks(&ground_ks);
+        let rgb = rgb_of_ks(Pigment::from_linear_rgb(stream.canvas.ground).ks());
+        self.ground = Ground { ks: ks3(rgb), rgb };
         if self.width == stream.width && self.height == stream.height && !self.tiles.is_empty() {
             return;
         }
@@ -430,7 +442,6 @@ impl StampRaster {
     /// used, but every stroke is painted with the stamp footprint whatever its model.
     pub fn paint(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
         self.layout(stream);
-        let tt0 = std::time::Instant::now();
         let strokes: Vec<FastStroke> = stream
             .strokes
             .par_iter()
@@ -455,34 +466,11 @@ impl StampRaster {
             self.height,
             self.tile,
         );
-        let ground = Ground {
-            ks: ks3(self.ground),
-            rgb: self.ground,
-        };
-        let tt1 = tt0.elapsed().as_secs_f64();
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
-            .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, &ground, self.portable));
-        if std::env::var("PT").is_ok() {
-            eprintln!(
-                "prep+bin {:.2} ms total {:.2} ms",
-                tt1 * 1e3,
-                tt0.elapsed().as_secs_f64() * 1e3
-            );
-        }
+            .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, &self.ground, self.portable));
         Ok(())
-    }
-
-    /// Linear RGB of column `c` of row `r` of tile `t`: bare ground shows the ground colour exactly.
-    #[inline]
-    fn colour(&self, ground_ks: [f32; 3], t: &Tile, r: usize, c: usize) -> [f32; 3] {
-        let ks = t.ks(r, c);
-        if ks == ground_ks {
-            self.ground
-        } else {
-            rgb3(ks)
-        }
     }
 
     /// Which pixels hold paint (any stroke changed them from the bare ground), row-major
@@ -490,12 +478,11 @@ impl StampRaster {
     pub fn painted_mask(&self) -> Vec<bool> {
         let w = self.width as usize;
         let mut out = vec![false; w * self.height as usize];
-        let gk = ks3(self.ground);
         for t in &self.tiles {
             for r in 0..t.h {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
-                    out[dst + c] = t.ks(r, c) != gk;
+                    out[dst + c] = t.ks(r, c) != self.ground.ks;
                 }
             }
         }
@@ -506,12 +493,11 @@ impl StampRaster {
     pub fn to_linear_rgb(&self) -> Vec<[f32; 3]> {
         let w = self.width as usize;
         let mut out = vec![[0.0; 3]; w * self.height as usize];
-        let gk = ks3(self.ground);
         for t in &self.tiles {
             for r in 0..t.h {
                 let dst = (t.y0 as usize + r) * w + t.x0 as usize;
                 for c in 0..t.w {
-                    out[dst + c] = self.colour(gk, t, r, c);
+                    out[dst + c] = self.ground.colour(t.ks(r, c));
                 }
             }
         }

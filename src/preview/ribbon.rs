@@ -25,6 +25,7 @@
 
 use glam::Vec2;
 
+use crate::brush::bristle::finite_or;
 use crate::brush::BrushParams;
 use crate::strokes::Stroke;
 
@@ -62,7 +63,7 @@ pub struct Seg {
     reach_box: [f32; 4],
     /// The distance beyond which this segment's coverage is exactly 0, tight (the
     /// widest pressure half-width plus half the feather) plus a rounding allowance,
-    /// pixels; the radius of the capsule [`Ribbon::row_columns`] cuts each row with.
+    /// pixels; the radius of the capsule [`Ribbon::row_block`] cuts each row with.
     cover: f32,
 }
 
@@ -110,14 +111,6 @@ struct Knot {
     p: Vec2,
     s: f32,
     w: f32,
-}
-
-fn finite_or(v: f32, d: f32) -> f32 {
-    if v.is_finite() {
-        v
-    } else {
-        d
-    }
 }
 
 /// Reusable scratch space for [`Ribbon::new_in`].
@@ -590,12 +583,7 @@ mod tests {
             width in 0.5f32..40.0, far in prop_oneof![Just(0.0f32), Just(3000.5f32)],
             start in 0i32..ROW_BLOCK as i32,
         ) {
-            let toml: String = crate::brush::PARAMS
-                .iter()
-                .zip(&shares)
-                .map(|(p, u)| format!("{} = {}\n", p.name, p.min + u * (p.max - p.min)))
-                .collect();
-            let params: BrushParams = toml::from_str(&toml).expect("in-range parameters");
+            let params = crate::brush::params::params_at_shares(&shares);
             // Kind 0 repeats the last point, 1 keeps its x, 2 its y, 3 moves freely.
             let mut path: Vec<(f32, f32, f32)> = Vec::new();
             for &(kind, x, y, p) in &pts {
