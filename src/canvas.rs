@@ -244,6 +244,69 @@ impl Canvas {
         }
     }
 
+    /// A canvas of no pixels at the origin (a placeholder whose memory is none).
+    pub fn empty() -> Canvas {
+        Canvas {
+            x0: 0,
+            y0: 0,
+            full_width: 0,
+            full_height: 0,
+            pigment: Array3::zeros((0, 0, BANDS)),
+            volume: Array2::zeros((0, 0)),
+            wetness: Array2::zeros((0, 0)),
+            height: Array2::zeros((0, 0)),
+            grain: Array2::zeros((0, 0)),
+            coverage: Array2::zeros((0, 0)),
+            depth: Array2::zeros((0, 0)),
+        }
+    }
+
+    /// Makes this canvas what [`Canvas::with_grain`] would give for `grain` at
+    /// `(x0, y0)`, reusing its memory when the size matches (a tile of the last frame,
+    /// say), so that no page is mapped and zeroed again. Every value is overwritten.
+    pub fn reset_with_grain(
+        &mut self,
+        config: &CanvasConfig,
+        (x0, y0): (i32, i32),
+        grain: ndarray::ArrayView2<f32>,
+        full_width: u32,
+        full_height: u32,
+    ) {
+        let (h, w) = grain.dim();
+        let fits = self.volume.dim() == (h, w)
+            && self.pigment.dim() == (h, w, BANDS)
+            && [
+                &self.wetness,
+                &self.height,
+                &self.grain,
+                &self.coverage,
+                &self.depth,
+            ]
+            .iter()
+            .all(|f| f.dim() == (h, w));
+        if !fits {
+            *self = Canvas::with_grain(config, (x0, y0), grain.to_owned(), full_width, full_height);
+            return;
+        }
+        let ground = *Pigment::from_linear_rgb(config.ground).ks();
+        for cell in self
+            .pigment
+            .as_slice_mut()
+            .expect("canvas fields are in standard layout")
+            .chunks_exact_mut(BANDS)
+        {
+            cell.copy_from_slice(&ground);
+        }
+        self.volume.fill(0.0);
+        self.wetness.fill(0.0);
+        self.height.fill(0.0);
+        self.coverage.fill(0.0);
+        self.depth.fill(f32::INFINITY);
+        self.grain.assign(&grain);
+        (self.x0, self.y0) = (x0, y0);
+        (self.full_width, self.full_height) = (full_width, full_height);
+    }
+
     /// The whole frame canvas.
     pub fn new(config: &CanvasConfig, width: u32, height: u32) -> Canvas {
         Canvas::new_region(

@@ -146,6 +146,36 @@ pub struct Compositor {
     spare: Option<Canvas>,
     /// The last frame's grain, with the settings and size it was computed for.
     grain: Option<(GrainConfig, (usize, usize), Array2<f32>)>,
+    /// Tile canvases of the last frame, for the next one.
+    tiles: TilePool,
+}
+
+/// Tile canvases whose painting is done, kept for the next tiles: a tile is about
+/// 56 bytes a pixel (229 KB at 64×64), above the allocator's threshold for mapping
+/// fresh pages, so allocating each tile anew costs page faults and zeroing in the
+/// kernel, more than clearing a kept one. The pool holds at most the tiles that were
+/// alive at once, the bands in flight.
+#[derive(Debug, Default)]
+struct TilePool {
+    spare: std::sync::Mutex<Vec<Canvas>>,
+}
+
+impl TilePool {
+    /// A tile canvas to reset and paint: a kept one, or an empty one.
+    fn take(&self) -> Canvas {
+        self.spare
+            .lock()
+            .ok()
+            .and_then(|mut v| v.pop())
+            .unwrap_or_else(Canvas::empty)
+    }
+
+    /// Keeps `tile`'s memory for a later [`TilePool::take`].
+    fn give(&self, tile: Canvas) {
+        if let Ok(mut v) = self.spare.lock() {
+            v.push(tile);
+        }
+    }
 }
 
 impl Compositor {
@@ -155,6 +185,7 @@ impl Compositor {
             opts,
             spare: None,
             grain: None,
+            tiles: TilePool::default(),
         }
     }
 
@@ -182,7 +213,7 @@ impl Compositor {
                     .iter()
                     .all(|f| f.dim() == size)
         });
-        paint_into(stream, &self.opts, grain, spare)
+        paint_into(stream, &self.opts, grain, spare, &self.tiles)
     }
 }
 
@@ -191,6 +222,7 @@ fn paint_into(
     opts: &CompositeOptions,
     grain: &Array2<f32>,
     spare: Option<Canvas>,
+    pool: &TilePool,
 ) -> Result<Canvas> {
     if !(1..=4096).contains(&opts.tile_size) {
         return Err(Error::Invalid(format!(
@@ -266,10 +298,10 @@ fn paint_into(
                     .map(|k| {
                         let x0 = k * ts;
                         let x1 = (x0 + ts).min(w);
-                        let tile_grain = grain
-                            .slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize])
-                            .to_owned();
-                        let mut tile = Canvas::with_grain(
+                        let tile_grain =
+                            grain.slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize]);
+                        let mut tile = pool.take();
+                        tile.reset_with_grain(
                             &stream.canvas,
                             (x0, y0),
                             tile_grain,
@@ -295,6 +327,7 @@ fn paint_into(
                         cov[d..d + tw].copy_from_slice(&t.coverage[o..o + tw]);
                         dep[d..d + tw].copy_from_slice(&t.depth[o..o + tw]);
                     }
+                    pool.give(tile);
                 }
             });
     }

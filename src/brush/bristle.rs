@@ -148,6 +148,21 @@ struct HairLanes {
     side: f32x4,
 }
 
+/// A group of padding hairs only: it touches no pixel, and every sum it adds to is an
+/// exact `+0`. [`hair_lanes`] ends the table with one, past every window, so that
+/// [`PreparedBristle::hairs`] can pad the shorter window of a pixel pair with it.
+const NULL_GROUP: HairLanes = HairLanes {
+    u: f32x4::new([1.0e6; LANES]),
+    u2: f32x4::ZERO,
+    limp: f32x4::ZERO,
+    r2: f32x4::ZERO,
+    load: f32x4::ZERO,
+    dep: f32x4::ZERO,
+    weight: f32x4::ZERO,
+    side: f32x4::ZERO,
+};
+
+/// The hairs as [`HairLanes`] groups, then one [`NULL_GROUP`].
 fn hair_lanes(hairs: &[Hair], spacing: f32) -> Vec<HairLanes> {
     hairs
         .chunks(LANES)
@@ -170,6 +185,7 @@ fn hair_lanes(hairs: &[Hair], spacing: f32) -> Vec<HairLanes> {
                 side: lane(&|h| 0.5 * h.u, 0.0),
             }
         })
+        .chain(std::iter::once(NULL_GROUP))
         .collect()
 }
 
@@ -522,16 +538,18 @@ impl PreparedBristle {
 
     /// Phase 3: the bristles in each accepted pixel's window, four at a time as
     /// `f32x4` lanes, branch-free; their contact, volume, load-weighted profile and
-    /// profile sums.
+    /// profile sums. First each pixel's window becomes a range of whole hair groups
+    /// (pixels whose window is empty are dropped); then the sums run per pixel, or, in
+    /// the AVX2 build, for two pixels at once in the two halves of 8-lane registers
+    /// ([`PreparedBristle::hair_pair_avx2`]), with the same arithmetic per lane, so the
+    /// same bits.
     #[inline(always)]
-    fn hairs(&self, b: &mut Block) {
-        let (zero, one, r2px) = (f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
-        let flow = f32x4::splat(self.flow);
+    fn hairs<const AVX2: bool>(&self, b: &mut Block) {
+        let mut act = 0;
         for n in 0..b.n {
             if !b.ok[n] {
                 continue;
             }
-            // Non-negative, so truncation is the floor.
             // The hairs with an index in `[lo_f, hi_f]`; both are finite or `±∞` here, and
             // non-negative after the clamp, so truncation is the floor.
             let lo = fast_ceil(b.lo[n].clamp(0.0, 1.0e6)) as i32 as usize;
@@ -547,51 +565,178 @@ impl PreparedBristle {
                 b.ok[n] = false;
                 continue;
             }
-            let (h, sp) = (b.h[n], b.sp[n]);
-            let c = 0.15 + 0.85 * b.p[n];
-            let b2 = b.beyond[n] * b.beyond[n];
-            let (hh, hsp) = (f32x4::splat(h * h), f32x4::splat(h * sp));
-            let hv = f32x4::splat(h);
-            let (off, toff, cum) = (
-                f32x4::splat(b.off[n]),
-                f32x4::splat(b.toff[n]),
-                f32x4::splat(b.cum[n]),
-            );
-            let (tilt, t, b2, cv) = (
-                f32x4::splat(b.tilt[n]),
-                f32x4::splat(b.t[n]),
-                f32x4::splat(b2),
-                f32x4::splat(c),
-            );
-            let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
             // Whole groups of hairs around the window; padding hairs never touch.
-            for g in &self.lanes[lo / LANES..=hi / LANES] {
-                let ti = hv * g.u + hsp * g.u2 + off * g.limp + toff;
-                let dt = t - ti;
-                let rho_sq = g.r2 * hh;
-                let rho2 = rho_sq + r2px;
-                let d2 = dt * dt + b2;
-                let load = g.load - g.dep * cum;
-                let touch = d2.cmp_lt(rho2) & load.cmp_gt(zero);
-                let inv = one / rho2;
-                // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
-                // share of the widened area.
-                let qd = one - d2 * inv;
-                let prof = touch.blend(qd * qd * (rho_sq * inv).sqrt(), zero);
-                let load = touch.blend(load, zero);
-                let side = (one + tilt * g.side).max(zero);
-                let k = prof * cv * g.weight * side;
-                a4 += k * (flow * load).min(one);
-                v4 += k * load;
-                lw4 += prof * load;
-                pw4 += prof;
-            }
-            // The four lane sums at once: transposed, then added in lane order, which is
-            // `reduce_add`'s order, so the same bits.
-            let [c0, c1, c2, c3] = f32x4::transpose([a4, v4, lw4, pw4]);
-            let [a, vsum, lw, pw] = (((c0 + c1) + c2) + c3).to_array();
-            (b.a[n], b.vsum[n], b.lw[n], b.pw[n]) = (a, vsum, lw, pw);
+            b.g0[n] = (lo / LANES) as u32;
+            b.g1[n] = (hi / LANES + 1) as u32;
+            b.act[act] = n as u8;
+            act += 1;
         }
+        let mut k = 0;
+        #[cfg(target_arch = "x86_64")]
+        if AVX2 {
+            while k + 1 < act {
+                // SAFETY: `AVX2` is true only in the AVX2 build of the paint, which runs
+                // only where the CPU has AVX2 (see `PreparedStroke::paint`).
+                unsafe { self.hair_pair_avx2(b, b.act[k] as usize, b.act[k + 1] as usize) };
+                k += 2;
+            }
+        }
+        for k in k..act {
+            self.hair_sums(b, b.act[k] as usize);
+        }
+    }
+
+    /// The per-pixel values the hair sums of pixel `n` use, in the order
+    /// `[h², h·sp, h, off, toff, cum, tilt, t, beyond², contact]`.
+    #[inline(always)]
+    fn hair_inputs(b: &Block, n: usize) -> [f32; 10] {
+        let (h, sp) = (b.h[n], b.sp[n]);
+        let c = 0.15 + 0.85 * b.p[n];
+        let b2 = b.beyond[n] * b.beyond[n];
+        [
+            h * h,
+            h * sp,
+            h,
+            b.off[n],
+            b.toff[n],
+            b.cum[n],
+            b.tilt[n],
+            b.t[n],
+            b2,
+            c,
+        ]
+    }
+
+    /// The hair sums of pixel `n`, over its groups `g0..g1`, as `f32x4` lanes.
+    #[inline(always)]
+    fn hair_sums(&self, b: &mut Block, n: usize) {
+        let (zero, one, r2px) = (f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
+        let flow = f32x4::splat(self.flow);
+        let [hh, hsp, hv, off, toff, cum, tilt, t, b2, cv] =
+            Self::hair_inputs(b, n).map(f32x4::splat);
+        let (mut a4, mut v4, mut lw4, mut pw4) = (zero, zero, zero, zero);
+        for g in &self.lanes[b.g0[n] as usize..b.g1[n] as usize] {
+            let ti = hv * g.u + hsp * g.u2 + off * g.limp + toff;
+            let dt = t - ti;
+            let rho_sq = g.r2 * hh;
+            let rho2 = rho_sq + r2px;
+            let d2 = dt * dt + b2;
+            let load = g.load - g.dep * cum;
+            let touch = d2.cmp_lt(rho2) & load.cmp_gt(zero);
+            let inv = one / rho2;
+            // Prefiltered bump: widened by the pixel, amplitude kept to the bristle's
+            // share of the widened area.
+            let qd = one - d2 * inv;
+            let prof = touch.blend(qd * qd * (rho_sq * inv).sqrt(), zero);
+            let load = touch.blend(load, zero);
+            // `fast_max`/`fast_min` are `max`/`min` whenever the second operand is not
+            // NaN (here a constant), without the NaN blend.
+            let side = (one + tilt * g.side).fast_max(zero);
+            let k = prof * cv * g.weight * side;
+            a4 += k * (flow * load).fast_min(one);
+            v4 += k * load;
+            lw4 += prof * load;
+            pw4 += prof;
+        }
+        // The four lane sums at once: transposed, then added in lane order, which is
+        // `reduce_add`'s order, so the same bits.
+        let [c0, c1, c2, c3] = f32x4::transpose([a4, v4, lw4, pw4]);
+        let [a, vsum, lw, pw] = (((c0 + c1) + c2) + c3).to_array();
+        (b.a[n], b.vsum[n], b.lw[n], b.pw[n]) = (a, vsum, lw, pw);
+    }
+
+    /// [`PreparedBristle::hair_sums`] for pixels `na` and `nb` at once: `na` in the low
+    /// four lanes of 8-lane AVX registers, `nb` in the high four. The shorter window is
+    /// padded with [`NULL_GROUP`], whose terms are exact zeros added to non-negative
+    /// sums, so each pixel gets the bits [`PreparedBristle::hair_sums`] gives it: every
+    /// lane runs the same IEEE operations in the same order (`max`/`min` against a
+    /// constant, a mask `and` for the blend to zero).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn hair_pair_avx2(&self, b: &mut Block, na: usize, nb: usize) {
+        use std::arch::x86_64::*;
+        let (pa, pb) = (Self::hair_inputs(b, na), Self::hair_inputs(b, nb));
+        let pair = |i: usize| _mm256_set_m128(_mm_set1_ps(pb[i]), _mm_set1_ps(pa[i]));
+        let (hh, hsp, hv, off, toff) = (pair(0), pair(1), pair(2), pair(3), pair(4));
+        let (cum, tilt, t, b2, cv) = (pair(5), pair(6), pair(7), pair(8), pair(9));
+        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+        let (r2px, flow) = (_mm256_set1_ps(PIXEL_R2), _mm256_set1_ps(self.flow));
+        let (a0, a1) = (b.g0[na] as usize, b.g1[na] as usize);
+        let (b0, b1) = (b.g0[nb] as usize, b.g1[nb] as usize);
+        let null = self.lanes.len() - 1;
+        let (mut a8, mut v8, mut lw8, mut pw8) = (zero, zero, zero, zero);
+        for k in 0..(a1 - a0).max(b1 - b0) {
+            let ga = &self.lanes[if a0 + k < a1 { a0 + k } else { null }];
+            let gb = &self.lanes[if b0 + k < b1 { b0 + k } else { null }];
+            // SAFETY: each pointer is to a whole `f32x4`, four `f32`s.
+            let ld = |x: &f32x4, y: &f32x4| unsafe {
+                _mm256_set_m128(
+                    _mm_loadu_ps(y.as_array_ref().as_ptr()),
+                    _mm_loadu_ps(x.as_array_ref().as_ptr()),
+                )
+            };
+            let (u, u2, limp, r2) = (
+                ld(&ga.u, &gb.u),
+                ld(&ga.u2, &gb.u2),
+                ld(&ga.limp, &gb.limp),
+                ld(&ga.r2, &gb.r2),
+            );
+            let (gload, dep) = (ld(&ga.load, &gb.load), ld(&ga.dep, &gb.dep));
+            let (weight, gside) = (ld(&ga.weight, &gb.weight), ld(&ga.side, &gb.side));
+            let ti = _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_add_ps(_mm256_mul_ps(hv, u), _mm256_mul_ps(hsp, u2)),
+                    _mm256_mul_ps(off, limp),
+                ),
+                toff,
+            );
+            let dt = _mm256_sub_ps(t, ti);
+            let rho_sq = _mm256_mul_ps(r2, hh);
+            let rho2 = _mm256_add_ps(rho_sq, r2px);
+            let d2 = _mm256_add_ps(_mm256_mul_ps(dt, dt), b2);
+            let load = _mm256_sub_ps(gload, _mm256_mul_ps(dep, cum));
+            let touch = _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_LT_OQ>(d2, rho2),
+                _mm256_cmp_ps::<_CMP_GT_OQ>(load, zero),
+            );
+            let inv = _mm256_div_ps(one, rho2);
+            let qd = _mm256_sub_ps(one, _mm256_mul_ps(d2, inv));
+            let bump = _mm256_mul_ps(
+                _mm256_mul_ps(qd, qd),
+                _mm256_sqrt_ps(_mm256_mul_ps(rho_sq, inv)),
+            );
+            let prof = _mm256_and_ps(touch, bump);
+            let load = _mm256_and_ps(touch, load);
+            let side = _mm256_max_ps(_mm256_add_ps(one, _mm256_mul_ps(tilt, gside)), zero);
+            let kk = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(prof, cv), weight), side);
+            a8 = _mm256_add_ps(
+                a8,
+                _mm256_mul_ps(kk, _mm256_min_ps(_mm256_mul_ps(flow, load), one)),
+            );
+            v8 = _mm256_add_ps(v8, _mm256_mul_ps(kk, load));
+            lw8 = _mm256_add_ps(lw8, _mm256_mul_ps(prof, load));
+            pw8 = _mm256_add_ps(pw8, prof);
+        }
+        // The 4×4 transpose within each half, then the adds in lane order.
+        let (t0, t1) = (_mm256_unpacklo_ps(a8, v8), _mm256_unpackhi_ps(a8, v8));
+        let (t2, t3) = (_mm256_unpacklo_ps(lw8, pw8), _mm256_unpackhi_ps(lw8, pw8));
+        let (t0, t1, t2, t3) = (
+            _mm256_castps_pd(t0),
+            _mm256_castps_pd(t1),
+            _mm256_castps_pd(t2),
+            _mm256_castps_pd(t3),
+        );
+        let c0 = _mm256_castpd_ps(_mm256_unpacklo_pd(t0, t2));
+        let c1 = _mm256_castpd_ps(_mm256_unpackhi_pd(t0, t2));
+        let c2 = _mm256_castpd_ps(_mm256_unpacklo_pd(t1, t3));
+        let c3 = _mm256_castpd_ps(_mm256_unpackhi_pd(t1, t3));
+        let sum = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(c0, c1), c2), c3);
+        let mut out = [0.0f32; 8];
+        // SAFETY: `out` holds eight `f32`s.
+        unsafe { _mm256_storeu_ps(out.as_mut_ptr(), sum) };
+        (b.a[na], b.vsum[na], b.lw[na], b.pw[na]) = (out[0], out[1], out[2], out[3]);
+        (b.a[nb], b.vsum[nb], b.lw[nb], b.pw[nb]) = (out[4], out[5], out[6], out[7]);
     }
 
     /// Phase 4: grain gating, wet edge and the film volume, branch-free over the block;
@@ -629,12 +774,17 @@ impl PreparedBristle {
 
     /// Evaluates the block's pixels and lays their paint; empties the block.
     #[inline(always)]
-    fn flush(&self, b: &mut Block, px: &mut crate::canvas::CanvasFields, lay: &Lay) {
+    fn flush<const AVX2: bool>(
+        &self,
+        b: &mut Block,
+        px: &mut crate::canvas::CanvasFields,
+        lay: &Lay,
+    ) {
         if b.n == 0 {
             return;
         }
         self.prologue(b);
-        self.hairs(b);
+        self.hairs::<AVX2>(b);
         self.epilogue(b);
         for n in 0..b.n {
             if b.ok[n] {
@@ -678,6 +828,12 @@ struct Block {
     ok: [bool; BLOCK],
     lo: [f32; BLOCK],
     hi: [f32; BLOCK],
+    /// First hair group of the window.
+    g0: [u32; BLOCK],
+    /// One past the last hair group of the window.
+    g1: [u32; BLOCK],
+    /// The pixels with a non-empty window, by index.
+    act: [u8; BLOCK],
     scale: [f32; BLOCK],
     common: [f32; BLOCK],
     a: [f32; BLOCK],
@@ -715,6 +871,9 @@ impl Block {
             ok: [false; BLOCK],
             lo: z,
             hi: z,
+            g0: [0; BLOCK],
+            g1: [0; BLOCK],
+            act: [0; BLOCK],
             scale: z,
             common: z,
             a: z,
@@ -739,7 +898,7 @@ impl PreparedStroke for PreparedBristle {
             unsafe { self.paint_avx2(canvas) };
             return;
         }
-        self.paint_body(canvas)
+        self.paint_body::<false>(canvas)
     }
 }
 
@@ -749,11 +908,11 @@ impl PreparedBristle {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn paint_avx2(&self, canvas: &mut Canvas) {
-        self.paint_body(canvas)
+        self.paint_body::<true>(canvas)
     }
 
     #[inline(always)]
-    fn paint_body(&self, canvas: &mut Canvas) {
+    fn paint_body<const AVX2: bool>(&self, canvas: &mut Canvas) {
         if self.opacity <= 0.0 {
             return;
         }
@@ -810,11 +969,11 @@ impl PreparedBristle {
                     block.grain[n] = px.grain[i];
                     block.n += keep as usize;
                     if block.n == BLOCK {
-                        self.flush(block, &mut px, &lay);
+                        self.flush::<AVX2>(block, &mut px, &lay);
                     }
                 }
             }
-            self.flush(block, &mut px, &lay);
+            self.flush::<AVX2>(block, &mut px, &lay);
         }
         SCRATCH.set(Some(scratch));
     }
