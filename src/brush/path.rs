@@ -192,21 +192,27 @@ impl PathFrame {
         if !(reach >= 0.0) {
             return;
         }
+        // Every value below is finite or infinite, never NaN: the path's points are
+        // finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises (an axis-parallel
+        // direction takes the `k ≈ 0` branch of `clip`). So plain comparisons stand in
+        // for `f32::min`/`max`, without their NaN handling, for the same values.
+        let min = |a: f32, b: f32| if b < a { b } else { a };
+        let max = |a: f32, b: f32| if b > a { b } else { a };
         let r2 = reach * reach;
         for (i, seg) in self.segs.iter().enumerate() {
             let b = seg.b;
-            if yc < seg.a.y.min(b.y) - reach || yc > seg.a.y.max(b.y) + reach {
+            if yc < min(seg.a.y, b.y) - reach || yc > max(seg.a.y, b.y) + reach {
                 continue;
             }
             let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
             for end in [seg.a, b] {
                 let dy = yc - end.y;
                 let q = r2 - dy * dy;
-                if q >= 0.0 {
-                    let w = q.sqrt();
-                    lo = lo.min(end.x - w);
-                    hi = hi.max(end.x + w);
-                }
+                // Without a branch: `q` is `+0` or more where the row meets the disk.
+                let w = max(q, 0.0).sqrt();
+                let meets = q >= 0.0;
+                lo = if meets { min(lo, end.x - w) } else { lo };
+                hi = if meets { max(hi, end.x + w) } else { hi };
             }
             // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
             let (dx, dy) = (seg.dir.x, seg.dir.y);
@@ -216,25 +222,22 @@ impl PathFrame {
             let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
                 // lo_v <= k·X + c <= hi_v
                 if k.abs() < 1e-12 {
-                    if c < lo_v || c > hi_v {
-                        empty = true;
-                    }
+                    empty |= c < lo_v || c > hi_v;
                 } else {
                     let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
-                    x0 = x0.max(p.min(q));
-                    x1 = x1.min(p.max(q));
+                    x0 = max(x0, min(p, q));
+                    x1 = min(x1, max(p, q));
                 }
             };
             clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
             clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
-            if !empty && x0 <= x1 && x0.is_finite() && x1.is_finite() {
-                lo = lo.min(seg.a.x + x0);
-                hi = hi.max(seg.a.x + x1);
-            }
+            let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
+            lo = if body { min(lo, seg.a.x + x0) } else { lo };
+            hi = if body { max(hi, seg.a.x + x1) } else { hi };
             if lo > hi || lo.is_nan() || hi.is_nan() {
                 continue;
             }
-            let pad = 1e-3 + 1e-6 * (lo.abs().max(hi.abs()) + reach);
+            let pad = 1e-3 + 1e-6 * (max(lo.abs(), hi.abs()) + reach);
             out.push(RowSpan {
                 lo: lo - pad,
                 hi: hi + pad,
