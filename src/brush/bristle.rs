@@ -922,6 +922,20 @@ impl PreparedBristle {
         if x0 >= x1 || y0 >= y1 {
             return;
         }
+        // Only the rows where the path comes near these columns can hold a span that
+        // meets them (a stroke's bounds are a box; a tile often holds only its corner).
+        let Some((ry0, ry1)) =
+            self.frame
+                .rows_near_columns(x0 as f32 + 0.5, x1 as f32 - 0.5, self.span_reach)
+        else {
+            return;
+        };
+        // Rows whose centre `y + 0.5` lies in `[ry0, ry1]`, widened by a row.
+        let y0 = y0.max((ry0.max(-1.0e9) - 0.5).floor() as i32);
+        let y1 = y1.min((ry1.min(1.0e9) - 0.5).ceil() as i32 + 1);
+        if y0 >= y1 {
+            return;
+        }
         let (canvas_x0, canvas_y0) = (canvas.x0, canvas.y0);
         let mut px = canvas.fields();
         let lay = Lay {

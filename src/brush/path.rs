@@ -246,6 +246,31 @@ impl PathFrame {
         }
     }
 
+    /// A range `[lo, hi]` of y holding every point within `reach` of the path whose x
+    /// lies in `[x0, x1]`, or `None` if there is none: the rows a tile spanning those
+    /// columns can skip without asking [`PathFrame::row_spans`]. Conservative: the
+    /// segments whose x extent comes within `reach` (plus a margin for rounding) of the
+    /// columns, each taken whole, widened by `reach` and the margin.
+    pub fn rows_near_columns(&self, x0: f32, x1: f32, reach: f32) -> Option<(f32, f32)> {
+        if !(reach >= 0.0) {
+            return None;
+        }
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for seg in &self.segs {
+            let (ax, bx) = (seg.a.x.min(seg.b.x), seg.a.x.max(seg.b.x));
+            let (ay, by) = (seg.a.y.min(seg.b.y), seg.a.y.max(seg.b.y));
+            // Row spans are exact up to a pad of `1e-3 + 1e-6 · |coordinate|`; this margin
+            // is ten times that, at least.
+            let m = 1.0e-2 + 1.0e-5 * (ax.abs().max(bx.abs()).max(ay.abs()).max(by.abs()) + reach);
+            let r = reach + m;
+            if bx + r >= x0 && ax - r <= x1 {
+                lo = lo.min(ay - r);
+                hi = hi.max(by + r);
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+
     /// Arc-length range `(s0, s1)` of segment `i`.
     pub fn segment_range(&self, i: usize) -> (f32, f32) {
         let g = &self.segs[i];
@@ -693,6 +718,30 @@ mod tests {
                 let p = f.locate(q);
                 let (d_row, d_loc) = (row.t[k].hypot(row.beyond[k]), p.t.hypot(p.beyond));
                 prop_assert!((d_row - d_loc).abs() < tol, "distance {d_row} vs {d_loc} at {q}");
+            }
+        }
+
+        /// `rows_near_columns` is conservative: every row whose spans meet the columns
+        /// `[x0, x1]` lies in its range, on paths with many segments, far coordinates
+        /// and repeated points.
+        #[test]
+        fn rows_near_columns_hold_every_meeting_row(
+            pts in proptest::collection::vec((-60.0f32..60.0, -60.0f32..60.0), 1..9),
+            far in prop_oneof![Just(0.0f32), Just(3000.0f32)],
+            x0 in -70.0f32..70.0, w in 0.0f32..40.0, reach in 0.0f32..20.0,
+        ) {
+            let pts: Vec<(f32, f32)> = pts.iter().map(|&(x, y)| (x + far, y + far)).collect();
+            let f = frame(&pts);
+            let (x0, x1) = (x0 + far, x0 + far + w);
+            let range = f.rows_near_columns(x0, x1, reach);
+            let mut spans = Vec::new();
+            for i in 0..=640 {
+                let yc = far - 90.0 + i as f32 * 0.28125;
+                f.row_spans(yc, reach, &mut spans);
+                if spans.iter().any(|s| s.lo <= x1 && s.hi >= x0) {
+                    let (lo, hi) = range.expect("a row meets the columns, so a range");
+                    prop_assert!(lo <= yc && yc <= hi, "row {yc} outside {lo}..{hi}");
+                }
             }
         }
 
