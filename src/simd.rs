@@ -8,6 +8,10 @@
 //! is a speed switch only, and output stays identical from machine to machine; the test
 //! `tests/simd_portable.rs` renders with both and compares the bytes.
 //!
+//! One loop is written out for AVX2 by hand: the bristle hair sums of two pixels at once
+//! (`brush::bristle`), which the compiler cannot pair up by itself. It uses the same IEEE
+//! operations per lane, in the same order, as the portable loop beside it.
+//!
 //! Set `IMPASTO_PORTABLE=1` in the environment to force the baseline build. This module
 //! must not offer anything that changes results: no fused multiply-add, no approximate
 //! reciprocals.

@@ -167,23 +167,35 @@ fn hair_lanes(hairs: &[Hair], spacing: f32) -> Vec<HairLanes> {
     hairs
         .chunks(LANES)
         .map(|c| {
-            let lane = |f: &dyn Fn(&Hair) -> f32, pad: f32| {
-                let mut v = [pad; LANES];
+            // Padding lanes are those of the null group.
+            let mut g = NULL_GROUP;
+            let lanes = [
+                &mut g.u,
+                &mut g.u2,
+                &mut g.limp,
+                &mut g.r2,
+                &mut g.load,
+                &mut g.dep,
+                &mut g.weight,
+                &mut g.side,
+            ];
+            for (f, lane) in lanes.into_iter().enumerate() {
+                let mut v = lane.to_array();
                 for (v, h) in v.iter_mut().zip(c) {
-                    *v = f(h);
+                    *v = match f {
+                        0 => h.u,
+                        1 => h.u + h.zeta * spacing,
+                        2 => h.limp,
+                        3 => h.r * h.r,
+                        4 => h.load,
+                        5 => h.dep,
+                        6 => h.weight,
+                        _ => 0.5 * h.u,
+                    };
                 }
-                f32x4::new(v)
-            };
-            HairLanes {
-                u: lane(&|h| h.u, 1.0e6),
-                u2: lane(&|h| h.u + h.zeta * spacing, 0.0),
-                limp: lane(&|h| h.limp, 0.0),
-                r2: lane(&|h| h.r * h.r, 0.0),
-                load: lane(&|h| h.load, 0.0),
-                dep: lane(&|h| h.dep, 0.0),
-                weight: lane(&|h| h.weight, 0.0),
-                side: lane(&|h| 0.5 * h.u, 0.0),
+                *lane = f32x4::new(v);
             }
+            g
         })
         .chain(std::iter::once(NULL_GROUP))
         .collect()
@@ -360,15 +372,18 @@ impl BrushModel for Bristle {
         let mut samples = Vec::with_capacity(m);
         let mut cum = 0.0f32;
         let mut prev_c = 0.0f32;
+        // Every argument of the segment searches below grows with `j`, so each search
+        // resumes where the last one ended.
+        let (mut at_s, mut at_lo, mut at_hi) = (0, 0, 0);
         for j in 0..m {
             let s = j as f32 * ds;
-            let (p_raw, tilt) = frame.pressure_tilt_at(s);
+            let (p_raw, tilt) = frame.pressure_tilt_in(frame.seek(s, &mut at_s), s);
             let p = p_raw.clamp(0.0, 1.0) * taper(s, len, params.taper);
             let h =
                 (half * (1.0 - params.pressure_spread + params.pressure_spread * p)).max(MIN_HALF);
             let kappa = if len > 0.0 {
-                let a = frame.dir_at((s - probe).max(0.0));
-                let b = frame.dir_at((s + probe).min(len));
+                let a = frame.dir_of(frame.seek((s - probe).max(0.0), &mut at_lo));
+                let b = frame.dir_of(frame.seek((s + probe).min(len), &mut at_hi));
                 (a.perp_dot(b) / (2.0 * probe)).clamp(-1.0 / half, 1.0 / half)
             } else {
                 0.0
@@ -382,7 +397,10 @@ impl BrushModel for Bristle {
             }
             prev_c = c;
             let end = len - s;
-            let pile = params.plow * (-(((end - 0.4 * half) / (0.6 * half)).powi(2))).exp();
+            // `exp` of less than -104 is exactly 0 in `f32` (below the least subnormal),
+            // so the call is skipped there, for the same value.
+            let arg = -(((end - 0.4 * half) / (0.6 * half)).powi(2));
+            let pile = params.plow * if arg < -104.0 { 0.0 } else { arg.exp() };
             samples.push(Sample {
                 p,
                 h,

@@ -280,12 +280,41 @@ impl PathFrame {
     /// Direction of travel at arc length `s` (of the segment holding it).
     pub fn dir_at(&self, s: f32) -> Vec2 {
         let i = self.segs.partition_point(|g| g.s0 + g.len < s);
+        self.dir_of(i)
+    }
+
+    /// The segment holding arc length `s`, as [`PathFrame::dir_at`] and
+    /// [`PathFrame::pressure_tilt_at`] find it, searched forward from `*from`, which must
+    /// not be past it (as when `s` only grows between calls); `*from` moves to it.
+    /// The segment ends grow with the index, so this is the same index as the binary
+    /// search's.
+    #[inline]
+    pub fn seek(&self, s: f32, from: &mut usize) -> usize {
+        let mut i = *from;
+        while i < self.segs.len() && self.segs[i].s0 + self.segs[i].len < s {
+            i += 1;
+        }
+        *from = i;
+        i
+    }
+
+    /// Direction of travel of the segment a search for an arc length returned (`i` may
+    /// be one past the last segment, meaning the last).
+    #[inline]
+    pub fn dir_of(&self, i: usize) -> Vec2 {
         self.segs[i.min(self.segs.len() - 1)].dir
     }
 
     /// Interpolated `(pressure, tilt)` at arc length `s`.
     pub fn pressure_tilt_at(&self, s: f32) -> (f32, f32) {
         let i = self.segs.partition_point(|g| g.s0 + g.len < s);
+        self.pressure_tilt_in(i, s)
+    }
+
+    /// [`PathFrame::pressure_tilt_at`] for `s`, given the segment a search for `s`
+    /// returned.
+    #[inline]
+    pub fn pressure_tilt_in(&self, i: usize, s: f32) -> (f32, f32) {
         let seg = &self.segs[i.min(self.segs.len() - 1)];
         let f = if seg.len > 0.0 {
             ((s - seg.s0) / seg.len).clamp(0.0, 1.0)
