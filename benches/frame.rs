@@ -70,11 +70,17 @@ fn frame(stream: &StrokeStream, cfg: &ShadeConfig) -> usize {
     std::hint::black_box(shaded.rgb.len())
 }
 
-/// One frame of a batch render, as `impasto render` paints it: the compositor keeps the
-/// previous frame's canvas memory and grain (`Renderer::recycle`).
-fn batch_frame(comp: &mut Compositor, stream: &StrokeStream, cfg: &ShadeConfig) -> usize {
+/// One frame of a batch render, as `impasto render` paints and shades it: the compositor
+/// keeps the previous frame's canvas memory and grain (`Renderer::recycle`), and the
+/// shading reuses the previous frame's pass buffers (`FramePasses::refill`).
+fn batch_frame(
+    comp: &mut Compositor,
+    shaded: &mut shade::Shaded,
+    stream: &StrokeStream,
+    cfg: &ShadeConfig,
+) -> usize {
     let canvas = comp.paint(stream).expect("paint");
-    let shaded = shade::shade(&canvas, cfg).expect("shade");
+    shade::shade_into(&canvas, cfg, shaded).expect("shade");
     comp.recycle(canvas);
     std::hint::black_box(shaded.rgb.len())
 }
@@ -147,8 +153,12 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| pool.install(|| frame(stream, &cfg)))
             });
             let mut comp = Compositor::default();
+            let mut shaded = shade::Shaded {
+                rgb: Default::default(),
+                normal: Default::default(),
+            };
             g.bench_function(format!("{name}/{threads}t/batch"), |b| {
-                b.iter(|| pool.install(|| batch_frame(&mut comp, stream, &cfg)))
+                b.iter(|| pool.install(|| batch_frame(&mut comp, &mut shaded, stream, &cfg)))
             });
         }
     }

@@ -140,6 +140,8 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
         };
     let progress = Progress::new(job.frames.len(), a.quiet);
     let mut result = Ok(());
+    // A finished frame's pass buffers, reused by the next frame.
+    let mut spare = None;
     for &frame in &job.frames {
         let path = PathBuf::from(expand_pattern(&job.pattern, frame));
         let files = match targets(&path, job.out_opts.format) {
@@ -153,7 +155,7 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
             progress.skipped(frame, &path);
             continue;
         }
-        match render_frame(&job, frame, &path, &files) {
+        match render_frame(&job, frame, &path, &files, &mut spare) {
             Ok(r) => {
                 progress.done(&r);
                 if let Some(w) = stats.as_mut() {
@@ -189,6 +191,7 @@ fn render_frame(
     frame: i64,
     path: &Path,
     files: &[(PathBuf, FileKind)],
+    spare: &mut Option<FramePasses>,
 ) -> anyhow::Result<FrameRecord> {
     let t = Instant::now();
     let (canvas, _stream, stats) = job.renderer.render(frame, &job.opts)?;
@@ -197,7 +200,13 @@ fn render_frame(
         remove_stale_temps(f);
     }
     let t_shade = Instant::now();
-    let mut passes = FramePasses::from_canvas(&canvas, &job.shade)?;
+    let mut passes = match spare.take() {
+        Some(mut p) => {
+            p.refill(&canvas, &job.shade)?;
+            p
+        }
+        None => FramePasses::from_canvas(&canvas, &job.shade)?,
+    };
     let t_shade = t_shade.elapsed().as_secs_f64();
     let t_motion = Instant::now();
     if files.iter().any(|(_, k)| *k == FileKind::Exr) {
@@ -207,7 +216,8 @@ fn render_frame(
     let t_write = Instant::now();
     let written = write_passes(&passes, path, &job.out_opts)?;
     let t_write = t_write.elapsed().as_secs_f64();
-    drop(passes);
+    // The next frame shades into these buffers.
+    *spare = Some(passes);
     job.renderer.recycle(canvas);
     let (rss_kb, peak_rss_kb) = memory_kb();
     Ok(FrameRecord {

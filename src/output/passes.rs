@@ -57,6 +57,34 @@ impl FramePasses {
         })
     }
 
+    /// [`FramePasses::from_canvas`] into this frame's buffers (a finished frame's, in a
+    /// batch render), reusing each whose shape fits instead of allocating and
+    /// page-faulting five full-frame arrays again. The motion pass is dropped. The
+    /// values are those `from_canvas` gives.
+    pub fn refill(&mut self, canvas: &Canvas, cfg: &ShadeConfig) -> Result<(), ShadeError> {
+        let mut shaded = shade::Shaded {
+            rgb: std::mem::take(&mut self.rgb),
+            normal: std::mem::take(&mut self.normal),
+        };
+        shade::shade_into(canvas, cfg, &mut shaded)?;
+        (self.rgb, self.normal) = (shaded.rgb, shaded.normal);
+        for (dst, src) in [
+            (&mut self.alpha, &canvas.coverage),
+            (&mut self.depth, &canvas.depth),
+            (&mut self.height, &canvas.height),
+        ] {
+            if dst.dim() == src.dim() {
+                dst.assign(src);
+            } else {
+                *dst = src.clone();
+            }
+        }
+        (self.x0, self.y0) = (canvas.x0, canvas.y0);
+        (self.full_width, self.full_height) = (canvas.full_width, canvas.full_height);
+        self.motion = None;
+        Ok(())
+    }
+
     /// Width in pixels.
     pub fn width(&self) -> usize {
         self.alpha.ncols()
