@@ -44,7 +44,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{fast_ceil, smoothstep, span_columns, taper, PathFrame, RowNearest, RowSpan};
+use super::path::{ceil_with, smoothstep, span_columns, taper, PathFrame, RowNearest, RowSpan};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -570,7 +570,7 @@ impl PreparedBristle {
             }
             // The hairs with an index in `[lo_f, hi_f]`; both are finite or `±∞` here, and
             // non-negative after the clamp, so truncation is the floor.
-            let lo = fast_ceil(b.lo[n].clamp(0.0, 1.0e6)) as i32 as usize;
+            let lo = ceil_with::<AVX2>(b.lo[n].clamp(0.0, 1.0e6)) as i32 as usize;
             let hi = (b.hi[n].min(1.0e6) as i32 as usize).min(self.n_hairs - 1);
             // Unit tests can widen the window to every hair, to check it misses none.
             #[cfg(test)]
@@ -978,10 +978,10 @@ impl PreparedBristle {
                 if spans.is_empty() {
                     continue;
                 }
-                let Some((rx0, rx1)) = span_columns(spans, x0, x1) else {
+                let Some((rx0, rx1)) = span_columns::<AVX2>(spans, x0, x1) else {
                     continue;
                 };
-                self.frame.nearest_row(yc, spans, rx0, rx1, row);
+                self.frame.nearest_row::<AVX2>(yc, spans, rx0, rx1, row);
                 let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
                 for k in 0..row.len {
                     // Branch-free gather: every pixel is written to the next slot, and

@@ -337,7 +337,14 @@ impl PathFrame {
     /// [`RowNearest::NONE`]. Every lane is computed branch-free from its own centre, so
     /// the pass vectorises and no value depends on where the row starts.
     #[inline(always)]
-    pub fn nearest_row(&self, yc: f32, spans: &[RowSpan], x0: i32, x1: i32, out: &mut RowNearest) {
+    pub fn nearest_row<const ROUND: bool>(
+        &self,
+        yc: f32,
+        spans: &[RowSpan],
+        x0: i32,
+        x1: i32,
+        out: &mut RowNearest,
+    ) {
         let n = (x1 - x0).max(0) as usize;
         // Every lane array is padded by a chunk, so a chunk that starts inside the row
         // always fits; lanes past the row are never read.
@@ -362,9 +369,11 @@ impl PathFrame {
             // Clamped near the row first, which changes no result and keeps the
             // libm-free rounding in range.
             let (fx0, fx1) = (x0 as f32 - 1.0, x1 as f32 + 1.0);
-            let a = (fast_ceil((sp.lo - 0.5).max(fx0).min(fx1)).max(x0 as f32) as i32).max(x0);
-            let b =
-                ((fast_floor((sp.hi - 0.5).max(fx0).min(fx1)) + 1.0).min(x1 as f32) as i32).min(x1);
+            let a =
+                (ceil_with::<ROUND>((sp.lo - 0.5).max(fx0).min(fx1)).max(x0 as f32) as i32).max(x0);
+            let b = ((floor_with::<ROUND>((sp.hi - 0.5).max(fx0).min(fx1)) + 1.0).min(x1 as f32)
+                as i32)
+                .min(x1);
             if a >= b {
                 continue;
             }
@@ -619,6 +628,26 @@ pub fn fast_ceil(x: f32) -> f32 {
     -fast_floor(-x)
 }
 
+/// [`fast_floor`], or with `ROUND` the rounding instruction: `x.floor()`, plus `0.0` so
+/// that it never returns `-0`, as `fast_floor` never does; the same value for the same
+/// finite, in-range `x`. Pass `ROUND = true` only in code compiled with SSE4.1 (the AVX2
+/// builds, see [`crate::simd`]), where `floor` is one instruction and shorter than the
+/// two conversions of `fast_floor`; elsewhere it is a libm call.
+#[inline(always)]
+pub fn floor_with<const ROUND: bool>(x: f32) -> f32 {
+    if ROUND {
+        x.floor() + 0.0
+    } else {
+        fast_floor(x)
+    }
+}
+
+/// [`fast_ceil`], or with `ROUND` the rounding instruction (see [`floor_with`]).
+#[inline(always)]
+pub fn ceil_with<const ROUND: bool>(x: f32) -> f32 {
+    -floor_with::<ROUND>(-x)
+}
+
 /// Hermite smoothstep of `x` between `e0` and `e1`.
 #[inline]
 pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
@@ -674,13 +703,17 @@ impl Taper {
 
 /// The pixel columns `[x0, x1)` of a row that the union of `spans` can reach, clipped to
 /// the paint bounds `[bx0, bx1)`; `None` when nothing is left.
-#[inline]
-pub fn span_columns(spans: &[RowSpan], bx0: i32, bx1: i32) -> Option<(i32, i32)> {
+#[inline(always)]
+pub fn span_columns<const ROUND: bool>(
+    spans: &[RowSpan],
+    bx0: i32,
+    bx1: i32,
+) -> Option<(i32, i32)> {
     let lo = spans.iter().map(|s| s.lo).fold(f32::INFINITY, f32::min);
     let hi = spans.iter().map(|s| s.hi).fold(f32::NEG_INFINITY, f32::max);
     let (f0, f1) = (bx0 as f32 - 1.0, bx1 as f32 + 1.0);
-    let x0 = (fast_floor((lo - 0.5).max(f0).min(f1)).max(bx0 as f32) as i32).max(bx0);
-    let x1 = (fast_ceil((hi + 0.5).max(f0).min(f1)).min(bx1 as f32) as i32).min(bx1);
+    let x0 = (floor_with::<ROUND>((lo - 0.5).max(f0).min(f1)).max(bx0 as f32) as i32).max(bx0);
+    let x1 = (ceil_with::<ROUND>((hi + 0.5).max(f0).min(f1)).min(bx1 as f32) as i32).min(bx1);
     (x0 < x1).then_some((x0, x1))
 }
 
@@ -714,6 +747,27 @@ mod tests {
         }
     }
 
+    /// Both roundings of `floor_with`/`ceil_with` give the same bits, zeros included.
+    #[test]
+    fn both_roundings_give_the_same_bits() {
+        let mut xs = vec![
+            0.0f32, -0.0, 0.5, -0.5, 1.0, -1.0, 1.0e6, -1.0e6, 123456.5, -7.25,
+        ];
+        xs.extend((0..2000).map(|i| (i as f32 - 1000.0) * 0.37));
+        for x in xs {
+            assert_eq!(
+                floor_with::<true>(x).to_bits(),
+                floor_with::<false>(x).to_bits(),
+                "{x}"
+            );
+            assert_eq!(
+                ceil_with::<true>(x).to_bits(),
+                ceil_with::<false>(x).to_bits(),
+                "{x}"
+            );
+        }
+    }
+
     proptest! {
         /// The row pass gives every pixel the stroke-space position on a nearest segment
         /// that `locate` defines (up to rounding), wherever the row and its pixel range
@@ -727,7 +781,14 @@ mod tests {
             let mut spans = Vec::new();
             f.row_spans(yc, reach, &mut spans);
             let mut row = RowNearest::default();
-            f.nearest_row(yc, &spans, start, 40, &mut row);
+            f.nearest_row::<false>(yc, &spans, start, 40, &mut row);
+            let mut rounded = RowNearest::default();
+            f.nearest_row::<true>(yc, &spans, start, 40, &mut rounded);
+            prop_assert!(
+                row.seg[..row.len] == rounded.seg[..row.len]
+                    && (0..row.len).all(|k| row.d2[k].to_bits() == rounded.d2[k].to_bits()),
+                "the two roundings chose differently"
+            );
             for k in 0..row.len {
                 if row.seg[k] == RowNearest::NONE || row.d2[k] > reach * reach {
                     continue;

@@ -102,7 +102,7 @@ impl StampShape {
         if row.spans.is_empty() {
             return None;
         }
-        let (rx0, rx1) = span_columns(&row.spans, x0, x1)?;
+        let (rx0, rx1) = span_columns::<false>(&row.spans, x0, x1)?;
         self.frame
             .nearest_row_foot(yc, &row.spans, rx0, rx1, &mut row.foot);
         let inv_feather = 1.0 / self.feather;
