@@ -426,9 +426,14 @@ impl BrushModel for Bristle {
                 let j0 = ((s0 / ds) as usize).saturating_sub(1);
                 let j1 = ((s1 / ds) as usize + 2).min(samples.len());
                 let win = &samples[j0.min(j1.saturating_sub(1))..j1];
-                let mx = |f: &dyn Fn(&Sample) -> f32| win.iter().map(f).fold(0.0f32, f32::max);
-                let (h, sp) = (mx(&|m| m.h), mx(&|m| m.sp));
-                let (off, toff) = (mx(&|m| m.off.abs()), mx(&|m| m.tilt_off.abs()));
+                // The window's largest values, each folded from 0 in sample order.
+                let (mut h, mut sp, mut off, mut toff) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+                for m in win {
+                    h = h.max(m.h);
+                    sp = sp.max(m.sp);
+                    off = off.max(m.off.abs());
+                    toff = toff.max(m.tilt_off.abs());
+                }
                 let rho = hair_reach(r_max, h);
                 let local = h * (1.0 + sp * (1.0 + spacing)).max(0.0)
                     + off * (mean_limp + limp_var)
