@@ -20,7 +20,9 @@
 //! tiles and copies them straight into its rows, so bands run in parallel without a lock
 //! or a serial assembly pass. Memory is the frame canvas, the grain, the tiles of the
 //! bands in flight (about one band per thread), the prepared strokes, and the bins,
-//! whose size is the number of (stroke, tile) overlaps.
+//! whose size is the number of (stroke, tile) overlaps. A finished tile's canvas goes
+//! back to a pool for the next tile to reset and reuse, so tiles do not map and zero
+//! fresh pages (a 64-pixel tile is 229 KB, above the allocator's threshold for that).
 //!
 //! A [`Compositor`] does the same and keeps state between frames: the grain, recomputed
 //! only when its settings or the frame size change, and the memory of a finished canvas

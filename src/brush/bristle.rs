@@ -20,7 +20,9 @@
 //! pixel centre is mapped to stroke space `(s, t)`; the tables are interpolated at `s`;
 //! only the few bristles whose positions can reach `t` are examined (their order across
 //! the brush is preserved by construction, so a small index window suffices; they are
-//! evaluated four at a time, branch-free, as `wide::f32x4` lanes). Each
+//! evaluated four at a time, branch-free, as `wide::f32x4` lanes, and in the AVX2 build
+//! for two pixels at once, one in each half of an 8-lane register, with the same
+//! arithmetic per lane). Each
 //! contributes a smooth bump profile, prefiltered by the pixel size so sub-pixel
 //! bristles do not alias, weighted by contact and by its remaining load. The grain then
 //! gates the result: the brush reaches `grain_fill` deep into the tooth at full
