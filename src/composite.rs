@@ -148,16 +148,14 @@ pub struct Compositor {
     spare: Option<Canvas>,
     /// The last frame's grain, with the settings and size it was computed for.
     grain: Option<(GrainConfig, (usize, usize), Array2<f32>)>,
-    /// Tile canvases of the last frame, for the next one.
-    tiles: TilePool,
 }
 
 /// Tile canvases whose painting is done, kept for the next tiles. A tile is 56 bytes a
 /// pixel (229 KB at 64×64; its pigment array alone, 128 KiB, reaches glibc's default
 /// threshold for mapping fresh pages), and allocating each tile anew cost page faults
 /// and zeroing in the kernel, more than clearing a kept one: an empty 1080p frame took
-/// 0.070 s CPU that way and takes 0.031 s with the pool. The pool holds at most the
-/// tiles that were alive at once, the bands in flight.
+/// about 0.064 s CPU that way and 0.034 s with the pool. The pool holds at most the
+/// tiles that were alive at once, the bands in flight, and lives for one frame.
 #[derive(Debug, Default)]
 struct TilePool {
     spare: std::sync::Mutex<Vec<Canvas>>,
@@ -188,7 +186,6 @@ impl Compositor {
             opts,
             spare: None,
             grain: None,
-            tiles: TilePool::default(),
         }
     }
 
@@ -216,7 +213,7 @@ impl Compositor {
                     .iter()
                     .all(|f| f.dim() == size)
         });
-        paint_into(stream, &self.opts, grain, spare, &self.tiles)
+        paint_into(stream, &self.opts, grain, spare)
     }
 }
 
@@ -225,8 +222,12 @@ fn paint_into(
     opts: &CompositeOptions,
     grain: &Array2<f32>,
     spare: Option<Canvas>,
-    pool: &TilePool,
 ) -> Result<Canvas> {
+    // Tiles of finished bands are reused by later bands of this frame. The pool is the
+    // frame's: kept across frames, its tiles would hold memory that the shading and the
+    // encoders reuse otherwise, and a batch render's peak memory would creep up as the
+    // work stealing happened to keep more tiles alive at once.
+    let pool = TilePool::default();
     if !(1..=4096).contains(&opts.tile_size) {
         return Err(Error::Invalid(format!(
             "tile size {} is outside 1–4096 pixels",
