@@ -153,10 +153,7 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| pool.install(|| frame(stream, &cfg)))
             });
             let mut comp = Compositor::default();
-            let mut shaded = shade::Shaded {
-                rgb: Default::default(),
-                normal: Default::default(),
-            };
+            let mut shaded = shade::Shaded::default();
             g.bench_function(format!("{name}/{threads}t/batch"), |b| {
                 b.iter(|| pool.install(|| batch_frame(&mut comp, &mut shaded, stream, &cfg)))
             });

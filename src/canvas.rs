@@ -170,6 +170,15 @@ impl CanvasFields<'_> {
     }
 }
 
+/// Sets every pixel of `pigment` (`BANDS` values per pixel) to the ground colour of
+/// `config`.
+fn fill_ground(config: &CanvasConfig, pigment: &mut [f32]) {
+    let ground = *Pigment::from_linear_rgb(config.ground).ks();
+    for cell in pigment.chunks_exact_mut(BANDS) {
+        cell.copy_from_slice(&ground);
+    }
+}
+
 /// A rectangle of paint state.
 #[derive(Clone, Debug)]
 pub struct Canvas {
@@ -222,12 +231,9 @@ impl Canvas {
         full_height: u32,
     ) -> Canvas {
         let (h, w) = grain.dim();
-        let ground = *Pigment::from_linear_rgb(config.ground).ks();
         let mut pigment = Array3::zeros((h, w, BANDS));
         if let Some(px) = pigment.as_slice_mut() {
-            for cell in px.chunks_exact_mut(BANDS) {
-                cell.copy_from_slice(&ground);
-            }
+            fill_ground(config, px);
         }
         Canvas {
             x0,
@@ -272,31 +278,17 @@ impl Canvas {
         full_width: u32,
         full_height: u32,
     ) {
-        let (h, w) = grain.dim();
-        let fits = self.volume.dim() == (h, w)
-            && self.pigment.dim() == (h, w, BANDS)
-            && [
-                &self.wetness,
-                &self.height,
-                &self.grain,
-                &self.coverage,
-                &self.depth,
-            ]
-            .iter()
-            .all(|f| f.dim() == (h, w));
-        if !fits {
+        let shape = grain.dim();
+        if !(self.paint_has_shape(shape) && self.grain.dim() == shape) {
             *self = Canvas::with_grain(config, (x0, y0), grain.to_owned(), full_width, full_height);
             return;
         }
-        let ground = *Pigment::from_linear_rgb(config.ground).ks();
-        for cell in self
-            .pigment
-            .as_slice_mut()
-            .expect("canvas fields are in standard layout")
-            .chunks_exact_mut(BANDS)
-        {
-            cell.copy_from_slice(&ground);
-        }
+        fill_ground(
+            config,
+            self.pigment
+                .as_slice_mut()
+                .expect("canvas fields are in standard layout"),
+        );
         self.volume.fill(0.0);
         self.wetness.fill(0.0);
         self.height.fill(0.0);
@@ -305,6 +297,21 @@ impl Canvas {
         self.grain.assign(&grain);
         (self.x0, self.y0) = (x0, y0);
         (self.full_width, self.full_height) = (full_width, full_height);
+    }
+
+    /// Whether every paint field (all but the grain) has the shape `(rows, cols)`, so that
+    /// a canvas of that size can reuse this one's memory.
+    pub fn paint_has_shape(&self, shape: (usize, usize)) -> bool {
+        self.pigment.dim() == (shape.0, shape.1, BANDS)
+            && [
+                &self.volume,
+                &self.wetness,
+                &self.height,
+                &self.coverage,
+                &self.depth,
+            ]
+            .iter()
+            .all(|f| f.dim() == shape)
     }
 
     /// The whole frame canvas.

@@ -206,13 +206,7 @@ impl Compositor {
             self.grain = Some((cfg, size, g));
         }
         let grain = &self.grain.as_ref().expect("grain was just cached").2;
-        let spare = self.spare.take().filter(|c| {
-            c.volume.dim() == size
-                && c.pigment.dim() == (size.0, size.1, BANDS)
-                && [&c.wetness, &c.height, &c.coverage, &c.depth]
-                    .iter()
-                    .all(|f| f.dim() == size)
-        });
+        let spare = self.spare.take().filter(|c| c.paint_has_shape(size));
         paint_into(stream, &self.opts, grain, spare)
     }
 }

@@ -46,7 +46,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{ceil_with, smoothstep, span_columns, taper, PathFrame, RowNearest, RowSpan};
+use super::path::{
+    ceil_with, floor_with, smoothstep, span_columns, taper, PathFrame, RowNearest, RowSpan,
+};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
@@ -169,35 +171,25 @@ fn hair_lanes(hairs: &[Hair], spacing: f32) -> Vec<HairLanes> {
     hairs
         .chunks(LANES)
         .map(|c| {
-            // Padding lanes are those of the null group.
-            let mut g = NULL_GROUP;
-            let lanes = [
-                &mut g.u,
-                &mut g.u2,
-                &mut g.limp,
-                &mut g.r2,
-                &mut g.load,
-                &mut g.dep,
-                &mut g.weight,
-                &mut g.side,
-            ];
-            for (f, lane) in lanes.into_iter().enumerate() {
-                let mut v = lane.to_array();
+            // One field of the group's hairs; padding lanes keep the null group's value.
+            let lane = |pad: f32x4, f: fn(&Hair, f32) -> f32| {
+                let mut v = pad.to_array();
                 for (v, h) in v.iter_mut().zip(c) {
-                    *v = match f {
-                        0 => h.u,
-                        1 => h.u + h.zeta * spacing,
-                        2 => h.limp,
-                        3 => h.r * h.r,
-                        4 => h.load,
-                        5 => h.dep,
-                        6 => h.weight,
-                        _ => 0.5 * h.u,
-                    };
+                    *v = f(h, spacing);
                 }
-                *lane = f32x4::new(v);
+                f32x4::new(v)
+            };
+            let n = NULL_GROUP;
+            HairLanes {
+                u: lane(n.u, |h, _| h.u),
+                u2: lane(n.u2, |h, spacing| h.u + h.zeta * spacing),
+                limp: lane(n.limp, |h, _| h.limp),
+                r2: lane(n.r2, |h, _| h.r * h.r),
+                load: lane(n.load, |h, _| h.load),
+                dep: lane(n.dep, |h, _| h.dep),
+                weight: lane(n.weight, |h, _| h.weight),
+                side: lane(n.side, |h, _| 0.5 * h.u),
             }
-            g
         })
         .chain(std::iter::once(NULL_GROUP))
         .collect()
@@ -956,8 +948,8 @@ impl PreparedBristle {
             return;
         };
         // Rows whose centre `y + 0.5` lies in `[ry0, ry1]`, widened by a row.
-        let y0 = y0.max((ry0.max(-1.0e9) - 0.5).floor() as i32);
-        let y1 = y1.min((ry1.min(1.0e9) - 0.5).ceil() as i32 + 1);
+        let y0 = y0.max(floor_with::<AVX2>(ry0.max(-1.0e9) - 0.5) as i32);
+        let y1 = y1.min(ceil_with::<AVX2>(ry1.min(1.0e9) - 0.5) as i32 + 1);
         if y0 >= y1 {
             return;
         }

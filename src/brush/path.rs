@@ -277,17 +277,10 @@ impl PathFrame {
         (g.s0, g.s0 + g.len)
     }
 
-    /// Direction of travel at arc length `s` (of the segment holding it).
-    pub fn dir_at(&self, s: f32) -> Vec2 {
-        let i = self.segs.partition_point(|g| g.s0 + g.len < s);
-        self.dir_of(i)
-    }
-
-    /// The segment holding arc length `s`, as [`PathFrame::dir_at`] and
-    /// [`PathFrame::pressure_tilt_at`] find it, searched forward from `*from`, which must
-    /// not be past it (as when `s` only grows between calls); `*from` moves to it.
-    /// The segment ends grow with the index, so this is the same index as the binary
-    /// search's.
+    /// The segment holding arc length `s`: the first whose end `s0 + len` is not before
+    /// `s` (one past the last if there is none), searched forward from `*from`, which must
+    /// not be past it (as when `s` only grows between calls); `*from` moves to it. The
+    /// segment ends grow with the index, so this is the index a binary search finds.
     #[inline]
     pub fn seek(&self, s: f32, from: &mut usize) -> usize {
         let mut i = *from;
@@ -298,21 +291,15 @@ impl PathFrame {
         i
     }
 
-    /// Direction of travel of the segment a search for an arc length returned (`i` may
-    /// be one past the last segment, meaning the last).
+    /// Direction of travel of segment `i`, as [`PathFrame::seek`] returns it (one past
+    /// the last segment means the last).
     #[inline]
     pub fn dir_of(&self, i: usize) -> Vec2 {
         self.segs[i.min(self.segs.len() - 1)].dir
     }
 
-    /// Interpolated `(pressure, tilt)` at arc length `s`.
-    pub fn pressure_tilt_at(&self, s: f32) -> (f32, f32) {
-        let i = self.segs.partition_point(|g| g.s0 + g.len < s);
-        self.pressure_tilt_in(i, s)
-    }
-
-    /// [`PathFrame::pressure_tilt_at`] for `s`, given the segment a search for `s`
-    /// returned.
+    /// Interpolated `(pressure, tilt)` at arc length `s`, on segment `i`, which
+    /// [`PathFrame::seek`] returned for `s`.
     #[inline]
     pub fn pressure_tilt_in(&self, i: usize, s: f32) -> (f32, f32) {
         let seg = &self.segs[i.min(self.segs.len() - 1)];
@@ -622,12 +609,6 @@ pub fn fast_floor(x: f32) -> f32 {
     }
 }
 
-/// `x.ceil()` for finite `x` well inside the i32 range, without a libm call.
-#[inline]
-pub fn fast_ceil(x: f32) -> f32 {
-    -fast_floor(-x)
-}
-
 /// [`fast_floor`], or with `ROUND` the rounding instruction: `x.floor()`, plus `0.0` so
 /// that it never returns `-0`, as `fast_floor` never does; the same value for the same
 /// finite, in-range `x`. Pass `ROUND = true` only in code compiled with SSE4.1 (the AVX2
@@ -642,7 +623,8 @@ pub fn floor_with<const ROUND: bool>(x: f32) -> f32 {
     }
 }
 
-/// [`fast_ceil`], or with `ROUND` the rounding instruction (see [`floor_with`]).
+/// `x.ceil()` for finite `x` well inside the i32 range: `-floor(-x)` by
+/// [`floor_with`], so without a libm call unless `ROUND`.
 #[inline(always)]
 pub fn ceil_with<const ROUND: bool>(x: f32) -> f32 {
     -floor_with::<ROUND>(-x)
@@ -739,11 +721,11 @@ mod tests {
         for i in -40_000..40_000 {
             let x = i as f32 * 0.0137;
             assert_eq!(fast_floor(x), x.floor(), "{x}");
-            assert_eq!(fast_ceil(x), x.ceil(), "{x}");
+            assert_eq!(ceil_with::<false>(x), x.ceil(), "{x}");
         }
         for x in [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1.0e6, -1.0e6, 123456.5] {
             assert_eq!(fast_floor(x), x.floor(), "{x}");
-            assert_eq!(fast_ceil(x), x.ceil(), "{x}");
+            assert_eq!(ceil_with::<false>(x), x.ceil(), "{x}");
         }
     }
 

@@ -200,13 +200,8 @@ fn render_frame(
         remove_stale_temps(f);
     }
     let t_shade = Instant::now();
-    let mut passes = match spare.take() {
-        Some(mut p) => {
-            p.refill(&canvas, &job.shade)?;
-            p
-        }
-        None => FramePasses::from_canvas(&canvas, &job.shade)?,
-    };
+    let mut passes = spare.take().unwrap_or_default();
+    passes.refill(&canvas, &job.shade)?;
     let t_shade = t_shade.elapsed().as_secs_f64();
     let t_motion = Instant::now();
     if files.iter().any(|(_, k)| *k == FileKind::Exr) {

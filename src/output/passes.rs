@@ -13,7 +13,7 @@ use crate::canvas::Canvas;
 use crate::shade::{self, ShadeConfig, ShadeError};
 
 /// Every pass of one frame, in the canvas rectangle's local `[row, col]` layout.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct FramePasses {
     /// Absolute x of the rectangle's left column (the EXR data window origin).
     pub x0: i32,
@@ -42,25 +42,14 @@ pub struct FramePasses {
 impl FramePasses {
     /// Shades `canvas` and collects its passes (no motion).
     pub fn from_canvas(canvas: &Canvas, cfg: &ShadeConfig) -> Result<FramePasses, ShadeError> {
-        let shaded = shade::shade(canvas, cfg)?;
-        Ok(FramePasses {
-            x0: canvas.x0,
-            y0: canvas.y0,
-            full_width: canvas.full_width,
-            full_height: canvas.full_height,
-            rgb: shaded.rgb,
-            alpha: canvas.coverage.clone(),
-            depth: canvas.depth.clone(),
-            height: canvas.height.clone(),
-            normal: shaded.normal,
-            motion: None,
-        })
+        let mut passes = FramePasses::default();
+        passes.refill(canvas, cfg)?;
+        Ok(passes)
     }
 
-    /// [`FramePasses::from_canvas`] into this frame's buffers (a finished frame's, in a
-    /// batch render), reusing each whose shape fits instead of allocating and
-    /// page-faulting five full-frame arrays again. The motion pass is dropped. The
-    /// values are those `from_canvas` gives.
+    /// Shades `canvas` and collects its passes (no motion) into this frame's buffers (a
+    /// finished frame's, in a batch render), reusing each whose shape fits instead of
+    /// allocating and page-faulting five full-frame arrays again.
     pub fn refill(&mut self, canvas: &Canvas, cfg: &ShadeConfig) -> Result<(), ShadeError> {
         let mut shaded = shade::Shaded {
             rgb: std::mem::take(&mut self.rgb),

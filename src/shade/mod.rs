@@ -27,7 +27,7 @@ pub use light::Light;
 pub use normals::normals_from_height;
 
 /// The result of the shade pass, in the canvas rectangle's local `[row, col]` layout.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Shaded {
     /// Shaded linear RGB, shape `[h, w, 3]`; equals the canvas colour when shading is off.
     pub rgb: Array3<f32>,
@@ -94,10 +94,7 @@ pub fn smooth_height(src: &[f32], w: usize, h: usize, passes: u32) -> Vec<f32> {
 ///
 /// The canvas colour comes from [`Canvas::pigment_at`] (bare pixels hold the ground).
 pub fn shade(canvas: &Canvas, cfg: &ShadeConfig) -> Result<Shaded, ShadeError> {
-    let mut out = Shaded {
-        rgb: Array3::zeros((0, 0, 3)),
-        normal: Array3::zeros((0, 0, 3)),
-    };
+    let mut out = Shaded::default();
     shade_into(canvas, cfg, &mut out)?;
     Ok(out)
 }
