@@ -41,10 +41,113 @@ fn inv_or_zero(v: Vec2) -> Vec2 {
     Vec2::new(f(v.x), f(v.y))
 }
 
+/// Segments [`PathFrame::row_spans`] clips together, one per vector lane.
+const OCTET: usize = 8;
+
+/// The row-clipping constants of up to [`OCTET`] segments, one field per array. Lanes
+/// past the path's end hold a segment at `y = 10³⁰`, whose values are computed and never
+/// used.
+#[derive(Clone, Debug)]
+struct Octet {
+    ax: [f32; OCTET],
+    ay: [f32; OCTET],
+    bx: [f32; OCTET],
+    by: [f32; OCTET],
+    dx: [f32; OCTET],
+    dy: [f32; OCTET],
+    inv_dx: [f32; OCTET],
+    inv_dy: [f32; OCTET],
+    len: [f32; OCTET],
+}
+
+impl Octet {
+    fn new(segs: &[Segment]) -> Octet {
+        let far =
+            |f: fn(&Segment) -> f32, pad: f32| std::array::from_fn(|l| segs.get(l).map_or(pad, f));
+        Octet {
+            ax: far(|g| g.a.x, 0.0),
+            ay: far(|g| g.a.y, 1.0e30),
+            bx: far(|g| g.b.x, 0.0),
+            by: far(|g| g.b.y, 1.0e30),
+            dx: far(|g| g.dir.x, 1.0),
+            dy: far(|g| g.dir.y, 0.0),
+            inv_dx: far(|g| g.inv_dir.x, 1.0),
+            inv_dy: far(|g| g.inv_dir.y, 0.0),
+            len: far(|g| g.len, 0.0),
+        }
+    }
+
+    /// Lane `l`'s part of [`PathFrame::rows_near_columns`]: the y range `(lo, hi, near)`
+    /// of its segment widened by `reach` and the margin, and whether its x extent comes
+    /// that near the columns `[x0, x1]`.
+    #[inline(always)]
+    fn rows_near(&self, l: usize, x0: f32, x1: f32, reach: f32) -> (f32, f32, bool) {
+        let (ax, bx) = (self.ax[l].min(self.bx[l]), self.ax[l].max(self.bx[l]));
+        let (ay, by) = (self.ay[l].min(self.by[l]), self.ay[l].max(self.by[l]));
+        // Row spans are exact up to a pad of `1e-3 + 1e-6 · |coordinate|`; this margin is
+        // ten times that, at least.
+        let m = 1.0e-2 + 1.0e-5 * (ax.abs().max(bx.abs()).max(ay.abs()).max(by.abs()) + reach);
+        let r = reach + m;
+        (ay - r, by + r, bx + r >= x0 && ax - r <= x1)
+    }
+
+    /// Lane `l`'s chord of the row `y = yc` through its segment's `reach`-capsule:
+    /// `(lo, hi, meets)`, before the rounding pad. A capsule is convex, so its chord is
+    /// one interval: the hull of the chords of its two end disks and of its body (the
+    /// points whose foot lies on the segment and whose lateral distance is at most
+    /// `reach`). Branch-free, so that a loop over the lanes vectorises.
+    #[inline(always)]
+    fn clip(&self, l: usize, yc: f32, reach: f32) -> (f32, f32, bool) {
+        // Every value below is finite or infinite, never NaN, for a real segment: the
+        // path's points are finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises
+        // (an axis-parallel direction takes the `k ≈ 0` side of `clip`). So plain
+        // comparisons stand in for `f32::min`/`max`, without their NaN handling, for the
+        // same values.
+        let min = |a: f32, b: f32| if b < a { b } else { a };
+        let max = |a: f32, b: f32| if b > a { b } else { a };
+        let (ax, ay, bx, by) = (self.ax[l], self.ay[l], self.bx[l], self.by[l]);
+        let in_rows = !(yc < min(ay, by) - reach || yc > max(ay, by) + reach);
+        let r2 = reach * reach;
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (ex, ey) in [(ax, ay), (bx, by)] {
+            let dy = yc - ey;
+            let q = r2 - dy * dy;
+            // `q` is `+0` or more where the row meets the disk.
+            let w = max(q, 0.0).sqrt();
+            let meets = q >= 0.0;
+            lo = if meets { min(lo, ex - w) } else { lo };
+            hi = if meets { max(hi, ex + w) } else { hi };
+        }
+        // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
+        let (dx, dy) = (self.dx[l], self.dy[l]);
+        let ry = yc - ay;
+        let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
+        let mut empty = false;
+        let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
+            // lo_v <= k·X + c <= hi_v
+            let flat = k.abs() < 1e-12;
+            let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
+            empty |= flat & (c < lo_v || c > hi_v);
+            x0 = if flat { x0 } else { max(x0, min(p, q)) };
+            x1 = if flat { x1 } else { min(x1, max(p, q)) };
+        };
+        clip(dx, self.inv_dx[l], ry * dy, 0.0, self.len[l]);
+        clip(-dy, -self.inv_dy[l], dx * ry, -reach, reach);
+        let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
+        lo = if body { min(lo, ax + x0) } else { lo };
+        hi = if body { max(hi, ax + x1) } else { hi };
+        let meets = in_rows & !(lo > hi || lo.is_nan() || hi.is_nan());
+        (lo, hi, meets)
+    }
+}
+
 /// A stroke path prepared for `(s, t)` queries.
 #[derive(Clone, Debug)]
 pub struct PathFrame {
     segs: Vec<Segment>,
+    /// The segments' row-clipping constants, eight to an [`Octet`], for
+    /// [`PathFrame::row_spans`].
+    octets: Vec<Octet>,
     /// Total arc length in pixels.
     pub length: f32,
 }
@@ -112,7 +215,12 @@ impl PathFrame {
                 inv_dir: Vec2::new(1.0, 0.0),
             });
         }
-        PathFrame { segs, length: s }
+        let octets = segs.chunks(OCTET).map(Octet::new).collect();
+        PathFrame {
+            segs,
+            octets,
+            length: s,
+        }
     }
 
     /// Stroke-space position of point `q` (a pixel centre), from the nearest segment.
@@ -186,63 +294,34 @@ impl PathFrame {
     /// the hull of the chords of its two end disks and of its body (the points whose foot
     /// lies on the segment and whose lateral distance is at most `reach`). The ranges are
     /// exact up to a small margin for rounding, so they may be a hair wide, never short.
-    #[inline]
+    #[inline(always)]
     pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
         out.clear();
         if !(reach >= 0.0) {
             return;
         }
-        // Every value below is finite or infinite, never NaN: the path's points are
-        // finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises (an axis-parallel
-        // direction takes the `k ≈ 0` branch of `clip`). So plain comparisons stand in
-        // for `f32::min`/`max`, without their NaN handling, for the same values.
-        let min = |a: f32, b: f32| if b < a { b } else { a };
-        let max = |a: f32, b: f32| if b > a { b } else { a };
-        let r2 = reach * reach;
-        for (i, seg) in self.segs.iter().enumerate() {
-            let b = seg.b;
-            if yc < min(seg.a.y, b.y) - reach || yc > max(seg.a.y, b.y) + reach {
-                continue;
+        let mut base = 0;
+        for oc in &self.octets {
+            // Each lane runs the same operations as every other, without a branch, so
+            // the eight segments are clipped in one vector pass; lanes past the path's
+            // last segment are masked off here.
+            let (mut lo, mut hi) = ([0.0f32; OCTET], [0.0f32; OCTET]);
+            let mut keep = [false; OCTET];
+            for l in 0..OCTET {
+                (lo[l], hi[l], keep[l]) = oc.clip(l, yc, reach);
             }
-            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-            for end in [seg.a, b] {
-                let dy = yc - end.y;
-                let q = r2 - dy * dy;
-                // Without a branch: `q` is `+0` or more where the row meets the disk.
-                let w = max(q, 0.0).sqrt();
-                let meets = q >= 0.0;
-                lo = if meets { min(lo, end.x - w) } else { lo };
-                hi = if meets { max(hi, end.x + w) } else { hi };
-            }
-            // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
-            let (dx, dy) = (seg.dir.x, seg.dir.y);
-            let ry = yc - seg.a.y;
-            let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
-            let mut empty = false;
-            let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
-                // lo_v <= k·X + c <= hi_v
-                if k.abs() < 1e-12 {
-                    empty |= c < lo_v || c > hi_v;
-                } else {
-                    let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
-                    x0 = max(x0, min(p, q));
-                    x1 = min(x1, max(p, q));
+            let real = (self.segs.len() - base).min(OCTET);
+            for l in 0..real {
+                if keep[l] {
+                    let pad = 1e-3 + 1e-6 * (lo[l].abs().max(hi[l].abs()) + reach);
+                    out.push(RowSpan {
+                        lo: lo[l] - pad,
+                        hi: hi[l] + pad,
+                        seg: base + l,
+                    });
                 }
-            };
-            clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
-            clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
-            let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
-            lo = if body { min(lo, seg.a.x + x0) } else { lo };
-            hi = if body { max(hi, seg.a.x + x1) } else { hi };
-            if lo > hi || lo.is_nan() || hi.is_nan() {
-                continue;
             }
-            let pad = 1e-3 + 1e-6 * (max(lo.abs(), hi.abs()) + reach);
-            out.push(RowSpan {
-                lo: lo - pad,
-                hi: hi + pad,
-                seg: i,
-            });
+            base += OCTET;
         }
     }
 
@@ -251,21 +330,23 @@ impl PathFrame {
     /// columns can skip without asking [`PathFrame::row_spans`]. Conservative: the
     /// segments whose x extent comes within `reach` (plus a margin for rounding) of the
     /// columns, each taken whole, widened by `reach` and the margin.
+    #[inline(always)]
     pub fn rows_near_columns(&self, x0: f32, x1: f32, reach: f32) -> Option<(f32, f32)> {
         if !(reach >= 0.0) {
             return None;
         }
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for seg in &self.segs {
-            let (ax, bx) = (seg.a.x.min(seg.b.x), seg.a.x.max(seg.b.x));
-            let (ay, by) = (seg.a.y.min(seg.b.y), seg.a.y.max(seg.b.y));
-            // Row spans are exact up to a pad of `1e-3 + 1e-6 · |coordinate|`; this margin
-            // is ten times that, at least.
-            let m = 1.0e-2 + 1.0e-5 * (ax.abs().max(bx.abs()).max(ay.abs()).max(by.abs()) + reach);
-            let r = reach + m;
-            if bx + r >= x0 && ax - r <= x1 {
-                lo = lo.min(ay - r);
-                hi = hi.max(by + r);
+        for (k, oc) in self.octets.iter().enumerate() {
+            let (mut lo8, mut hi8) = ([0.0f32; OCTET], [0.0f32; OCTET]);
+            let mut near = [false; OCTET];
+            for l in 0..OCTET {
+                (lo8[l], hi8[l], near[l]) = oc.rows_near(l, x0, x1, reach);
+            }
+            for l in 0..(self.segs.len() - k * OCTET).min(OCTET) {
+                if near[l] {
+                    lo = lo.min(lo8[l]);
+                    hi = hi.max(hi8[l]);
+                }
             }
         }
         (lo <= hi).then_some((lo, hi))
@@ -750,6 +831,61 @@ mod tests {
         }
     }
 
+    /// [`PathFrame::row_spans`] one segment at a time, with branches: the chords as
+    /// they were computed before the segments were clipped eight at a time.
+    fn row_spans_one_by_one(f: &PathFrame, yc: f32, reach: f32) -> Vec<RowSpan> {
+        let mut out = Vec::new();
+        if !(reach >= 0.0) {
+            return out;
+        }
+        let r2 = reach * reach;
+        for (i, seg) in f.segs.iter().enumerate() {
+            let b = seg.b;
+            if yc < seg.a.y.min(b.y) - reach || yc > seg.a.y.max(b.y) + reach {
+                continue;
+            }
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for end in [seg.a, b] {
+                let dy = yc - end.y;
+                let q = r2 - dy * dy;
+                if q >= 0.0 {
+                    let w = q.sqrt();
+                    lo = lo.min(end.x - w);
+                    hi = hi.max(end.x + w);
+                }
+            }
+            let (dx, dy) = (seg.dir.x, seg.dir.y);
+            let ry = yc - seg.a.y;
+            let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
+            let mut empty = false;
+            let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
+                if k.abs() < 1e-12 {
+                    empty |= c < lo_v || c > hi_v;
+                } else {
+                    let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
+                    x0 = x0.max(p.min(q));
+                    x1 = x1.min(p.max(q));
+                }
+            };
+            clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
+            clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
+            if !empty && x0 <= x1 && x0.is_finite() && x1.is_finite() {
+                lo = lo.min(seg.a.x + x0);
+                hi = hi.max(seg.a.x + x1);
+            }
+            if lo > hi || lo.is_nan() || hi.is_nan() {
+                continue;
+            }
+            let pad = 1e-3 + 1e-6 * (lo.abs().max(hi.abs()) + reach);
+            out.push(RowSpan {
+                lo: lo - pad,
+                hi: hi + pad,
+                seg: i,
+            });
+        }
+        out
+    }
+
     proptest! {
         /// The row pass gives every pixel the stroke-space position on a nearest segment
         /// that `locate` defines (up to rounding), wherever the row and its pixel range
@@ -815,6 +951,29 @@ mod tests {
                     prop_assert!(lo <= yc && yc <= hi, "row {yc} outside {lo}..{hi}");
                 }
             }
+        }
+
+        /// The segments clipped eight at a time give the spans, bit for bit, that they
+        /// give one at a time, on paths of up to three octets, axis-parallel segments
+        /// and a zero or infinite reach included.
+        #[test]
+        fn octets_clip_as_single_segments(
+            pts in proptest::collection::vec(
+                (-60i32..60, -60i32..60, 0u8..4)
+                    .prop_map(|(x, y, k)| (x as f32 * 0.5, y as f32 * if k == 0 { 0.0 } else { 0.37 })),
+                2..26,
+            ),
+            yc in -30.0f32..30.0,
+            reach in prop_oneof![Just(0.0f32), Just(f32::INFINITY), 0.0f32..25.0],
+        ) {
+            let f = frame(&pts);
+            let mut spans = Vec::new();
+            f.row_spans(yc, reach, &mut spans);
+            let want = row_spans_one_by_one(&f, yc, reach);
+            let bits = |v: &[RowSpan]| {
+                v.iter().map(|s| (s.lo.to_bits(), s.hi.to_bits(), s.seg)).collect::<Vec<_>>()
+            };
+            prop_assert_eq!(bits(&spans), bits(&want));
         }
 
         /// Every point of a row within `reach` of a segment lies in that segment's span,
