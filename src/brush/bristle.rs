@@ -806,7 +806,7 @@ impl PreparedBristle {
         for n in 0..b.n {
             if b.ok[n] {
                 px.lay(
-                    b.idx[n],
+                    b.idx[n] as usize,
                     &Lay {
                         coverage: b.alpha[n],
                         volume: b.volume[n],
@@ -816,6 +816,97 @@ impl PreparedBristle {
             }
         }
         b.n = 0;
+    }
+}
+
+/// Pixels of a row [`PreparedBristle::gather_avx2`] takes at once.
+const GATHER: usize = 8;
+
+/// For each 8-bit mask, the lanes whose bit is set, in order, one byte each, then
+/// zeros: the permutation that packs the kept lanes of a vector to its front.
+static PACK: [u64; 256] = {
+    let mut t = [0u64; 256];
+    let mut m = 0;
+    while m < 256 {
+        let (mut v, mut k, mut l) = (0u64, 0, 0);
+        while l < 8 {
+            if m & (1 << l) != 0 {
+                v |= (l as u64) << (8 * k);
+                k += 1;
+            }
+            l += 1;
+        }
+        t[m] = v;
+        m += 1;
+    }
+    t
+};
+
+impl PreparedBristle {
+    /// The scalar gather of [`PreparedBristle::paint_body`] for the [`GATHER`] pixels
+    /// of `row` from `k` at once: the kept ones (within reach of their nearest segment,
+    /// and in the row) are packed, in order, to the block's next slots. The same pixels,
+    /// in the same order, with the same values; only the block's fill differs. The
+    /// block must have [`GATHER`] free slots.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn gather_avx2(
+        &self,
+        row: &RowNearest,
+        k: usize,
+        base: usize,
+        grain: &[f32],
+        reach2: f32,
+        block: &mut Block,
+    ) {
+        use std::arch::x86_64::*;
+        let valid = (row.len - k).min(GATHER);
+        let n = block.n;
+        assert!(n + GATHER <= BLOCK && k + GATHER <= row.s.len().min(row.t.len()));
+        assert!(k + GATHER <= row.beyond.len().min(row.d2.len()).min(row.seg.len()));
+        assert!(base + valid <= grain.len() && !self.seg_cut2.is_empty());
+        // SAFETY: every load reads `GATHER` lanes inside the row's padded arrays, or,
+        // for the grain, only the `valid` lanes the mask enables; the cuts are read at
+        // indices clamped to the table; every store writes `GATHER` slots from `n`,
+        // inside the block (all checked above).
+        unsafe {
+            let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+            let in_row = _mm256_cmpgt_epi32(_mm256_set1_epi32(valid as i32), lanes);
+            // Kept: `!(d2 > reach²) & !(d2 >= cut)`, as in the scalar gather (a NaN
+            // distance is kept there too, and the brush rejects it later).
+            let d2 = _mm256_loadu_ps(row.d2.as_ptr().add(k));
+            let seg = _mm256_loadu_si256(row.seg.as_ptr().add(k).cast());
+            let last = _mm256_set1_epi32((self.seg_cut2.len() - 1) as i32);
+            let cut = _mm256_i32gather_ps::<4>(self.seg_cut2.as_ptr(), _mm256_min_epu32(seg, last));
+            let kept = _mm256_and_ps(
+                _mm256_and_ps(
+                    _mm256_cmp_ps::<_CMP_NGT_UQ>(d2, _mm256_set1_ps(reach2)),
+                    _mm256_cmp_ps::<_CMP_NGE_UQ>(d2, cut),
+                ),
+                _mm256_castsi256_ps(in_row),
+            );
+            let keep = _mm256_movemask_ps(kept) as u32;
+            let perm = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(PACK[keep as usize] as i64));
+            let pack = |src: *const f32, dst: *mut f32| {
+                let v = _mm256_loadu_ps(src);
+                _mm256_storeu_ps(dst, _mm256_permutevar8x32_ps(v, perm));
+            };
+            pack(row.s.as_ptr().add(k), block.s.as_mut_ptr().add(n));
+            pack(row.t.as_ptr().add(k), block.t.as_mut_ptr().add(n));
+            pack(row.beyond.as_ptr().add(k), block.beyond.as_mut_ptr().add(n));
+            let g = _mm256_maskload_ps(grain.as_ptr().add(base + k), in_row);
+            _mm256_storeu_ps(
+                block.grain.as_mut_ptr().add(n),
+                _mm256_permutevar8x32_ps(g, perm),
+            );
+            let idx = _mm256_add_epi32(_mm256_set1_epi32((base + k) as i32), lanes);
+            _mm256_storeu_si256(
+                block.idx.as_mut_ptr().add(n).cast(),
+                _mm256_permutevar8x32_epi32(idx, perm),
+            );
+            block.n = n + keep.count_ones() as usize;
+        }
     }
 }
 
@@ -829,7 +920,7 @@ const BLOCK: usize = 64;
 /// own; which pixels share a block changes nothing.
 struct Block {
     n: usize,
-    idx: [usize; BLOCK],
+    idx: [u32; BLOCK],
     s: [f32; BLOCK],
     t: [f32; BLOCK],
     beyond: [f32; BLOCK],
@@ -982,6 +1073,20 @@ impl PreparedBristle {
                 };
                 self.frame.nearest_row::<AVX2>(yc, spans, rx0, rx1, row);
                 let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;
+                #[cfg(target_arch = "x86_64")]
+                if AVX2 {
+                    let mut k = 0;
+                    while k < row.len {
+                        if block.n > BLOCK - GATHER {
+                            self.flush::<AVX2>(block, &mut px, &lay);
+                        }
+                        // SAFETY: `AVX2` is true only in the AVX2 build of the paint,
+                        // which runs only where the CPU has AVX2.
+                        unsafe { self.gather_avx2(row, k, base, px.grain, reach2, block) };
+                        k += GATHER;
+                    }
+                    continue;
+                }
                 for k in 0..row.len {
                     // Branch-free gather: every pixel is written to the next slot, and
                     // the slot is kept only if the pixel is within reach of its nearest
@@ -993,7 +1098,7 @@ impl PreparedBristle {
                     let keep = !(d2 > reach2) & !(d2 >= cut);
                     let i = base + k;
                     let n = block.n;
-                    block.idx[n] = i;
+                    block.idx[n] = i as u32;
                     block.s[n] = row.s[k];
                     block.t[n] = row.t[k];
                     block.beyond[n] = row.beyond[k];
