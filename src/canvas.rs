@@ -148,19 +148,24 @@ impl CanvasFields<'_> {
         let cell: &mut [f32; BANDS] = (&mut self.pigment[i * BANDS..i * BANDS + BANDS])
             .try_into()
             .expect("BANDS values per pixel");
+        // Mixed on copies, so that the compiler sees no aliasing between the brush's
+        // load and the cell and mixes the bands as one vector; the same operations per
+        // band.
+        let (load, mut mix) = (*l.ks, *cell);
         if pk == 0.0 {
             // No pickup (the stamp, or a dry pixel): `carried` is exactly `load`.
-            for (px, &load) in cell.iter_mut().zip(l.ks) {
+            for (px, &load) in mix.iter_mut().zip(&load) {
                 let under = *px;
                 *px = under + (load - under) * share;
             }
         } else {
-            for (px, &load) in cell.iter_mut().zip(l.ks) {
+            for (px, &load) in mix.iter_mut().zip(&load) {
                 let under = *px;
                 let carried = load + (under - load) * pk;
                 *px = under + (carried - under) * share;
             }
         }
+        *cell = mix;
         let cov = self.coverage[i];
         self.coverage[i] = cov + (1.0 - cov) * a;
         let depth = &mut self.depth[i];

@@ -87,8 +87,10 @@ struct Hair {
     weight: f32,
 }
 
-/// Path-dependent quantities at one arc length.
+/// Path-dependent quantities at one arc length. Eight `f32`s in this order (`repr(C)`),
+/// so the AVX2 prologue loads a sample as one vector.
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
 struct Sample {
     /// Pressure after the taper, `[0, 1]`.
     p: f32,
@@ -495,9 +497,19 @@ impl PreparedBristle {
     /// branch-free over fixed-size arrays so that it vectorises; a rejected pixel gets
     /// `ok = false` and its other values are never used.
     #[inline(always)]
-    fn prologue(&self, b: &mut Block) {
+    fn prologue<const AVX2: bool>(&self, b: &mut Block) {
         let last = self.samples.len() - 1;
-        for n in 0..b.n {
+        #[cfg(target_arch = "x86_64")]
+        let vector = AVX2 && last > 0;
+        #[cfg(not(target_arch = "x86_64"))]
+        let vector = false;
+        #[cfg(target_arch = "x86_64")]
+        if vector {
+            // SAFETY: `AVX2` is true only in the AVX2 build of the paint, which runs only
+            // where the CPU has AVX2.
+            unsafe { self.tables_avx2(b) };
+        }
+        for n in 0..if vector { 0 } else { b.n } {
             let smp = if last == 0 {
                 self.samples[0]
             } else {
@@ -550,6 +562,89 @@ impl PreparedBristle {
             b.hi[n] = hi_f;
             b.scale[n] = scale;
             b.common[n] = common;
+        }
+    }
+
+    /// The first part of [`PreparedBristle::prologue`] for eight pixels at a time: each
+    /// pixel's two samples are loaded as vectors and interpolated with the same
+    /// operations per field as [`Sample::lerp`], and an 8×8 transpose turns the eight
+    /// pixels' samples into the block's per-field arrays. The same bits as the scalar
+    /// loop. The path must have at least two samples.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn tables_avx2(&self, b: &mut Block) {
+        use std::arch::x86_64::*;
+        const _: () = assert!(std::mem::size_of::<Sample>() == 32);
+        let last = self.samples.len() - 1;
+        assert!(last > 0 && b.lanes() <= BLOCK);
+        let base = self.samples.as_ptr().cast::<f32>();
+        for n0 in (0..b.lanes()).step_by(8) {
+            let mut r = [_mm256_setzero_ps(); 8];
+            for (l, r) in r.iter_mut().enumerate() {
+                // Lanes past `n` hold stale positions from earlier pixels (or zeros),
+                // which index the table like any other; their values are never used.
+                let f = (b.s[n0 + l] * self.inv_ds).max(0.0);
+                let j = (f as i32 as usize).min(last - 1);
+                let fr = (f - j as f32).clamp(0.0, 1.0);
+                // SAFETY: `j + 1 <= last`, so both samples, eight `f32`s each, are in
+                // the table.
+                let (a, c) = unsafe {
+                    (
+                        _mm256_loadu_ps(base.add(8 * j)),
+                        _mm256_loadu_ps(base.add(8 * j + 8)),
+                    )
+                };
+                *r = _mm256_add_ps(a, _mm256_mul_ps(_mm256_sub_ps(c, a), _mm256_set1_ps(fr)));
+            }
+            let (t0, t1) = (
+                _mm256_unpacklo_ps(r[0], r[1]),
+                _mm256_unpackhi_ps(r[0], r[1]),
+            );
+            let (t2, t3) = (
+                _mm256_unpacklo_ps(r[2], r[3]),
+                _mm256_unpackhi_ps(r[2], r[3]),
+            );
+            let (t4, t5) = (
+                _mm256_unpacklo_ps(r[4], r[5]),
+                _mm256_unpackhi_ps(r[4], r[5]),
+            );
+            let (t6, t7) = (
+                _mm256_unpacklo_ps(r[6], r[7]),
+                _mm256_unpackhi_ps(r[6], r[7]),
+            );
+            // Fields k and k + 4 of pixels 0-3 (`u`) and 4-7 (`v`).
+            let u = [
+                _mm256_shuffle_ps::<0x44>(t0, t2),
+                _mm256_shuffle_ps::<0xEE>(t0, t2),
+                _mm256_shuffle_ps::<0x44>(t1, t3),
+                _mm256_shuffle_ps::<0xEE>(t1, t3),
+            ];
+            let v = [
+                _mm256_shuffle_ps::<0x44>(t4, t6),
+                _mm256_shuffle_ps::<0xEE>(t4, t6),
+                _mm256_shuffle_ps::<0x44>(t5, t7),
+                _mm256_shuffle_ps::<0xEE>(t5, t7),
+            ];
+            let fields: [&mut [f32; BLOCK]; 8] = [
+                &mut b.p,
+                &mut b.h,
+                &mut b.sp,
+                &mut b.off,
+                &mut b.toff,
+                &mut b.tilt,
+                &mut b.cum,
+                &mut b.pile,
+            ];
+            for (k, dst) in fields.into_iter().enumerate() {
+                let col = if k < 4 {
+                    _mm256_permute2f128_ps::<0x20>(u[k], v[k])
+                } else {
+                    _mm256_permute2f128_ps::<0x31>(u[k - 4], v[k - 4])
+                };
+                // SAFETY: `n0 + 8 <= lanes() <= BLOCK`.
+                unsafe { _mm256_storeu_ps(dst.as_mut_ptr().add(n0), col) };
+            }
         }
     }
 
@@ -800,7 +895,7 @@ impl PreparedBristle {
         if b.n == 0 {
             return;
         }
-        self.prologue(b);
+        self.prologue::<AVX2>(b);
         self.hairs::<AVX2>(b);
         self.epilogue(b);
         for n in 0..b.n {
