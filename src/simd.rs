@@ -8,12 +8,16 @@
 //! is a speed switch only, and output stays identical from machine to machine; the test
 //! `tests/simd_portable.rs` renders with both and compares the bytes.
 //!
-//! Two loops are written out for AVX2 by hand, in `brush::bristle`, because the compiler
-//! cannot vectorise them by itself: the bristle hair sums of two pixels at once, with the
-//! same IEEE operations per lane, in the same order, as the portable loop beside it; and
-//! the gather of a row's candidate pixels into a block, which packs the kept lanes of
-//! eight pixels to the front with one permutation from a table (the same pixels, in the
-//! same order, as the scalar gather; no arithmetic at all).
+//! A few loops are written out for AVX2 by hand, because the compiler does not vectorise
+//! them well by itself. Each uses the same IEEE operations per lane, in the same order,
+//! as the portable loop beside it, so the same bits:
+//!
+//! - the nearest-segment pass of a row (`brush::path`), whose selects the compiler turns
+//!   into masked stores that the next loads cannot forward from;
+//! - in `brush::bristle`: the hair sums of two pixels at once; the interpolation of the
+//!   path tables, eight pixels at a time with a transpose; and the gather of a row's
+//!   candidate pixels into a block, which packs the kept lanes of eight pixels to the
+//!   front with one permutation from a table (no arithmetic at all).
 //!
 //! Set `IMPASTO_PORTABLE=1` in the environment to force the baseline build. This module
 //! must not offer anything that changes results: no fused multiply-add, no approximate

@@ -403,9 +403,12 @@ impl PathFrame {
     /// on it (`s`, `t`, `beyond`, as [`PathFrame::locate`] defines them). Ties go to the
     /// lowest segment index, as in [`PathFrame::locate_among`]; pixels no span holds get
     /// [`RowNearest::NONE`]. Every lane is computed branch-free from its own centre, so
-    /// the pass vectorises and no value depends on where the row starts.
+    /// the pass vectorises and no value depends on where the row starts. With `AVX2`
+    /// (for code compiled with it; see [`crate::simd`]) the spans are rounded with the
+    /// rounding instruction and, where the CPU has AVX2, the lanes run in the hand-written
+    /// [`SegLane::chunk_avx2`]; both give the same bits as the portable pass.
     #[inline(always)]
-    pub fn nearest_row<const ROUND: bool>(
+    pub fn nearest_row<const AVX2: bool>(
         &self,
         yc: f32,
         spans: &[RowSpan],
@@ -432,14 +435,17 @@ impl PathFrame {
         }
         out.yc = yc;
         let last_seg = self.segs.len() - 1;
+        // The check is a cached load; it keeps this safe function sound on any CPU.
+        #[cfg(target_arch = "x86_64")]
+        let avx2 = AVX2 && std::arch::is_x86_feature_detected!("avx2");
         for sp in spans {
             // Pixels whose centre `x + 0.5` lies in `[lo, hi]`.
             // Clamped near the row first, which changes no result and keeps the
             // libm-free rounding in range.
             let (fx0, fx1) = (x0 as f32 - 1.0, x1 as f32 + 1.0);
             let a =
-                (ceil_with::<ROUND>((sp.lo - 0.5).max(fx0).min(fx1)).max(x0 as f32) as i32).max(x0);
-            let b = ((floor_with::<ROUND>((sp.hi - 0.5).max(fx0).min(fx1)) + 1.0).min(x1 as f32)
+                (ceil_with::<AVX2>((sp.lo - 0.5).max(fx0).min(fx1)).max(x0 as f32) as i32).max(x0);
+            let b = ((floor_with::<AVX2>((sp.hi - 0.5).max(fx0).min(fx1)) + 1.0).min(x1 as f32)
                 as i32)
                 .min(x1);
             if a >= b {
@@ -462,6 +468,12 @@ impl PathFrame {
             // Whole chunks from `ia`, masked to `[ia, ib)`: short spans (the usual case)
             // then run as one or two vector passes instead of a scalar tail.
             for c in (ia..ib).step_by(ROW_CHUNK) {
+                #[cfg(target_arch = "x86_64")]
+                if avx2 {
+                    // SAFETY: the CPU has AVX2 (checked above).
+                    unsafe { lane.chunk_avx2(a + (c - ia) as i32, ib - c, c, out) };
+                    continue;
+                }
                 lane.chunk(a + (c - ia) as i32, ib - c, c, out);
             }
         }
@@ -636,6 +648,80 @@ impl SegLane {
         out.s[r.clone()].copy_from_slice(&s_o);
         out.t[r.clone()].copy_from_slice(&t_o);
         out.beyond[r].copy_from_slice(&b_o);
+    }
+}
+
+impl SegLane {
+    /// [`SegLane::chunk`] in AVX2 registers: the same IEEE operations per lane, in the
+    /// same order (`max`/`min` against `0` and `len` are `clamp_foot`'s comparisons; the
+    /// selects are blends), so the same bits. Written out because the compiler turns
+    /// the portable chunk's selects into masked stores to the stack, which the loads
+    /// after them cannot forward from.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn chunk_avx2(&self, xa: i32, valid: usize, c: usize, out: &mut RowNearest) {
+        use std::arch::x86_64::*;
+        const L: usize = ROW_CHUNK;
+        const _: () = assert!(L == 8);
+        assert!(c + L <= out.d2.len().min(out.seg.len()).min(out.s.len()));
+        assert!(c + L <= out.t.len().min(out.beyond.len()));
+        let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let x = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(xa), lanes));
+        let rx = _mm256_sub_ps(x, _mm256_set1_ps(self.ax));
+        let along = _mm256_add_ps(
+            _mm256_mul_ps(rx, _mm256_set1_ps(self.dx)),
+            _mm256_set1_ps(self.al_c),
+        );
+        let perp = _mm256_sub_ps(
+            _mm256_set1_ps(self.pp_c),
+            _mm256_mul_ps(_mm256_set1_ps(self.dy), rx),
+        );
+        let (zero, len) = (_mm256_setzero_ps(), _mm256_set1_ps(self.len));
+        // `clamp_foot`: `along > 0 ? along : 0`, then `u < len ? u : len`.
+        let u = _mm256_min_ps(_mm256_max_ps(along, zero), len);
+        let e = _mm256_sub_ps(along, u);
+        let d2 = _mm256_add_ps(_mm256_mul_ps(e, e), _mm256_mul_ps(perp, perp));
+        let mask = |b: bool| _mm256_castsi256_ps(_mm256_set1_epi32(-(b as i32)));
+        let below = _mm256_cmp_ps::<_CMP_LT_OQ>(along, zero);
+        let above = _mm256_cmp_ps::<_CMP_GT_OQ>(along, len);
+        let before = _mm256_and_ps(mask(self.first), below);
+        let after = _mm256_and_ps(mask(self.last), above);
+        let ends = _mm256_or_ps(before, after);
+        let wedge = _mm256_andnot_ps(ends, _mm256_or_ps(below, above));
+        let r = _mm256_sqrt_ps(d2);
+        let sign = _mm256_set1_ps(-0.0);
+        let signed = _mm256_blendv_ps(
+            r,
+            _mm256_xor_ps(r, sign),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(perp, zero),
+        );
+        let t = _mm256_blendv_ps(perp, signed, wedge);
+        let beyond = _mm256_blendv_ps(
+            _mm256_and_ps(after, _mm256_sub_ps(along, len)),
+            _mm256_xor_ps(along, sign),
+            before,
+        );
+        let s = _mm256_add_ps(_mm256_set1_ps(self.s0), u);
+        let in_span = _mm256_cmpgt_epi32(_mm256_set1_epi32(valid.min(L) as i32), lanes);
+        // SAFETY: `c + L` is within every lane array (checked above).
+        unsafe {
+            let d2p = out.d2.as_mut_ptr().add(c);
+            let d2o = _mm256_loadu_ps(d2p);
+            let better = _mm256_and_ps(
+                _mm256_castsi256_ps(in_span),
+                _mm256_cmp_ps::<_CMP_LT_OQ>(d2, d2o),
+            );
+            let keep = |p: *mut f32, v: __m256| {
+                _mm256_storeu_ps(p, _mm256_blendv_ps(_mm256_loadu_ps(p), v, better));
+            };
+            keep(d2p, d2);
+            keep(out.s.as_mut_ptr().add(c), s);
+            keep(out.t.as_mut_ptr().add(c), t);
+            keep(out.beyond.as_mut_ptr().add(c), beyond);
+            let segp = out.seg.as_mut_ptr().add(c).cast::<f32>();
+            keep(segp, _mm256_castsi256_ps(_mm256_set1_epi32(self.id as i32)));
+        }
     }
 }
 
@@ -902,10 +988,15 @@ mod tests {
             f.nearest_row::<false>(yc, &spans, start, 40, &mut row);
             let mut rounded = RowNearest::default();
             f.nearest_row::<true>(yc, &spans, start, 40, &mut rounded);
+            let bits = |r: &RowNearest, k: usize| {
+                [r.d2[k], r.s[k], r.t[k], r.beyond[k]].map(f32::to_bits)
+            };
             prop_assert!(
                 row.seg[..row.len] == rounded.seg[..row.len]
-                    && (0..row.len).all(|k| row.d2[k].to_bits() == rounded.d2[k].to_bits()),
-                "the two roundings chose differently"
+                    && (0..row.len).all(|k| {
+                        row.seg[k] == RowNearest::NONE || bits(&row, k) == bits(&rounded, k)
+                    }),
+                "the portable and the AVX2 pass chose differently"
             );
             for k in 0..row.len {
                 if row.seg[k] == RowNearest::NONE || row.d2[k] > reach * reach {
