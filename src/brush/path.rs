@@ -406,7 +406,7 @@ impl PathFrame {
     /// the pass vectorises and no value depends on where the row starts. With `AVX2`
     /// (for code compiled with it; see [`crate::simd`]) the spans are rounded with the
     /// rounding instruction and, where the CPU has AVX2, the lanes run in the hand-written
-    /// [`SegLane::chunk_avx2`]; both give the same bits as the portable pass.
+    /// `SegLane::chunk_avx2`; both give the same bits as the portable pass.
     #[inline(always)]
     pub fn nearest_row<const AVX2: bool>(
         &self,
