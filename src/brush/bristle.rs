@@ -580,22 +580,45 @@ impl PreparedBristle {
         assert!(last > 0 && b.lanes() <= BLOCK);
         let base = self.samples.as_ptr().cast::<f32>();
         for n0 in (0..b.lanes()).step_by(8) {
+            // Each lane's table position, as the scalar loop computes it: `f` (a NaN
+            // becomes 0, as with `f32::max`), the sample `j = min(⌊f⌋, last - 1)`
+            // (clamping `f` first gives the same `j` and keeps the conversion in range),
+            // and `fr = f - j` clamped to `[0, 1]` by comparisons, as `f32::clamp` does.
+            // Lanes past `n` hold stale positions from earlier pixels (or zeros), which
+            // index the table like any other; their values are never used.
+            // SAFETY: `n0 + 8 <= lanes() <= BLOCK`.
+            let s = unsafe { _mm256_loadu_ps(b.s.as_ptr().add(n0)) };
+            let f = _mm256_max_ps(
+                _mm256_mul_ps(s, _mm256_set1_ps(self.inv_ds)),
+                _mm256_setzero_ps(),
+            );
+            let top = _mm256_set1_ps((last - 1) as f32);
+            let j = _mm256_cvttps_epi32(_mm256_min_ps(f, top));
+            let x = _mm256_sub_ps(f, _mm256_cvtepi32_ps(j));
+            let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+            let x = _mm256_blendv_ps(x, zero, _mm256_cmp_ps::<_CMP_LT_OQ>(x, zero));
+            let fr = _mm256_blendv_ps(x, one, _mm256_cmp_ps::<_CMP_GT_OQ>(x, one));
+            let (mut js, mut frs) = ([0i32; 8], [0.0f32; 8]);
+            // SAFETY: both arrays hold eight lanes.
+            unsafe {
+                _mm256_storeu_si256(js.as_mut_ptr().cast(), j);
+                _mm256_storeu_ps(frs.as_mut_ptr(), fr);
+            }
             let mut r = [_mm256_setzero_ps(); 8];
             for (l, r) in r.iter_mut().enumerate() {
-                // Lanes past `n` hold stale positions from earlier pixels (or zeros),
-                // which index the table like any other; their values are never used.
-                let f = (b.s[n0 + l] * self.inv_ds).max(0.0);
-                let j = (f as i32 as usize).min(last - 1);
-                let fr = (f - j as f32).clamp(0.0, 1.0);
-                // SAFETY: `j + 1 <= last`, so both samples, eight `f32`s each, are in
-                // the table.
+                let j = js[l] as usize;
+                // SAFETY: `0 <= j <= last - 1`, so both samples, eight `f32`s each, are
+                // in the table.
                 let (a, c) = unsafe {
                     (
                         _mm256_loadu_ps(base.add(8 * j)),
                         _mm256_loadu_ps(base.add(8 * j + 8)),
                     )
                 };
-                *r = _mm256_add_ps(a, _mm256_mul_ps(_mm256_sub_ps(c, a), _mm256_set1_ps(fr)));
+                *r = _mm256_add_ps(
+                    a,
+                    _mm256_mul_ps(_mm256_sub_ps(c, a), _mm256_set1_ps(frs[l])),
+                );
             }
             let (t0, t1) = (
                 _mm256_unpacklo_ps(r[0], r[1]),
