@@ -174,23 +174,24 @@ fn hair_lanes(hairs: &[Hair], spacing: f32) -> Vec<HairLanes> {
         .chunks(LANES)
         .map(|c| {
             // One field of the group's hairs; padding lanes keep the null group's value.
-            let lane = |pad: f32x4, f: fn(&Hair, f32) -> f32| {
+            // Generic rather than a `fn` pointer, so that each field's loop is inlined.
+            fn lane(c: &[Hair], pad: f32x4, f: impl Fn(&Hair) -> f32) -> f32x4 {
                 let mut v = pad.to_array();
                 for (v, h) in v.iter_mut().zip(c) {
-                    *v = f(h, spacing);
+                    *v = f(h);
                 }
                 f32x4::new(v)
-            };
+            }
             let n = NULL_GROUP;
             HairLanes {
-                u: lane(n.u, |h, _| h.u),
-                u2: lane(n.u2, |h, spacing| h.u + h.zeta * spacing),
-                limp: lane(n.limp, |h, _| h.limp),
-                r2: lane(n.r2, |h, _| h.r * h.r),
-                load: lane(n.load, |h, _| h.load),
-                dep: lane(n.dep, |h, _| h.dep),
-                weight: lane(n.weight, |h, _| h.weight),
-                side: lane(n.side, |h, _| 0.5 * h.u),
+                u: lane(c, n.u, |h| h.u),
+                u2: lane(c, n.u2, |h| h.u + h.zeta * spacing),
+                limp: lane(c, n.limp, |h| h.limp),
+                r2: lane(c, n.r2, |h| h.r * h.r),
+                load: lane(c, n.load, |h| h.load),
+                dep: lane(c, n.dep, |h| h.dep),
+                weight: lane(c, n.weight, |h| h.weight),
+                side: lane(c, n.side, |h| 0.5 * h.u),
             }
         })
         .chain(std::iter::once(NULL_GROUP))
@@ -416,39 +417,36 @@ impl BrushModel for Bristle {
                 + hair_reach(r_max, smp.h)
         };
         let reach = samples.iter().map(lateral).fold(0.0, f32::max) * 1.05 + 1.0;
-        let seg_cut2: Vec<f32> = (0..frame.segment_count())
-            .map(|i| {
-                let (s0, s1) = frame.segment_range(i);
-                let j0 = ((s0 / ds) as usize).saturating_sub(1);
-                let j1 = ((s1 / ds) as usize + 2).min(samples.len());
-                let win = &samples[j0.min(j1.saturating_sub(1))..j1];
-                // The window's largest values, each folded from 0 in sample order.
-                let (mut h, mut sp, mut off, mut toff) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-                for m in win {
-                    h = h.max(m.h);
-                    sp = sp.max(m.sp);
-                    off = off.max(m.off.abs());
-                    toff = toff.max(m.tilt_off.abs());
-                }
-                let rho = hair_reach(r_max, h);
-                let local = h * (1.0 + sp * (1.0 + spacing)).max(0.0)
-                    + off * (mean_limp + limp_var)
-                    + toff
-                    + rho;
-                let cut = (local * local + rho * rho) * 1.01 + 0.01;
-                let finite = win.iter().all(|m| {
-                    m.h.is_finite()
-                        && m.sp.is_finite()
-                        && m.off.is_finite()
-                        && m.tilt_off.is_finite()
-                });
-                if finite && cut.is_finite() {
-                    cut
-                } else {
-                    f32::INFINITY
-                }
-            })
-            .collect();
+        // One more entry than segments, pushed below, so the table is allocated once.
+        let mut seg_cut2 = Vec::with_capacity(frame.segment_count() + 1);
+        seg_cut2.extend((0..frame.segment_count()).map(|i| {
+            let (s0, s1) = frame.segment_range(i);
+            let j0 = ((s0 / ds) as usize).saturating_sub(1);
+            let j1 = ((s1 / ds) as usize + 2).min(samples.len());
+            let win = &samples[j0.min(j1.saturating_sub(1))..j1];
+            // The window's largest values, each folded from 0 in sample order.
+            let (mut h, mut sp, mut off, mut toff) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+            for m in win {
+                h = h.max(m.h);
+                sp = sp.max(m.sp);
+                off = off.max(m.off.abs());
+                toff = toff.max(m.tilt_off.abs());
+            }
+            let rho = hair_reach(r_max, h);
+            let local = h * (1.0 + sp * (1.0 + spacing)).max(0.0)
+                + off * (mean_limp + limp_var)
+                + toff
+                + rho;
+            let cut = (local * local + rho * rho) * 1.01 + 0.01;
+            let finite = win.iter().all(|m| {
+                m.h.is_finite() && m.sp.is_finite() && m.off.is_finite() && m.tilt_off.is_finite()
+            });
+            if finite && cut.is_finite() {
+                cut
+            } else {
+                f32::INFINITY
+            }
+        }));
         let bounds = point_bounds(&points, reach);
         // A pixel is painted only by its nearest segment, and only when its squared
         // distance is below both `2 · reach²` and that segment's cut, so rows are
@@ -457,7 +455,6 @@ impl BrushModel for Bristle {
         let cut_max = seg_cut2.iter().copied().fold(0.0f32, f32::max);
         let span_reach = (2.0f32.sqrt() * reach).min(cut_max.sqrt());
         // The cut of "no segment" ([`RowNearest::NONE`], clamped to the last entry).
-        let mut seg_cut2 = seg_cut2;
         seg_cut2.push(f32::NEG_INFINITY);
         Box::new(PreparedBristle {
             frame,
