@@ -694,7 +694,10 @@ impl PreparedBristle {
                 (lo, hi)
             };
             if lo > hi {
-                b.ok[n] = false;
+                // No hair can reach: zero sums, which the epilogue rejects (`a <= 0`).
+                // Written as sums rather than to `ok`, whose bytes the epilogue reads as
+                // a vector: a byte store there would stall that load.
+                Self::put_sums::<AVX2>(b, n, [0.0; 4]);
                 continue;
             }
             // Whole groups of hairs around the window; padding hairs never touch.
@@ -714,7 +717,58 @@ impl PreparedBristle {
             }
         }
         for k in k..act {
-            self.hair_sums(b, b.act[k] as usize);
+            let n = b.act[k] as usize;
+            let sums = self.hair_sums(b, n);
+            Self::put_sums::<AVX2>(b, n, sums);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if AVX2 {
+            // SAFETY: as above.
+            unsafe { Self::sums_to_fields_avx2(b) };
+        }
+    }
+
+    /// Stores pixel `n`'s hair sums `[a, vsum, lw, pw]`: in the AVX2 build as one
+    /// 16-byte row of `sums` (turned into the per-field arrays by
+    /// [`PreparedBristle::sums_to_fields_avx2`]), otherwise straight into those arrays.
+    #[inline(always)]
+    fn put_sums<const AVX2: bool>(b: &mut Block, n: usize, sums: [f32; 4]) {
+        if AVX2 {
+            b.sums[n] = sums;
+        } else {
+            (b.a[n], b.vsum[n], b.lw[n], b.pw[n]) = (sums[0], sums[1], sums[2], sums[3]);
+        }
+    }
+
+    /// The block's `sums` rows, eight pixels at a time, transposed into `a`, `vsum`,
+    /// `lw` and `pw` with whole-vector stores. The hair sums are stored per pixel; read
+    /// back as eight-lane vectors by the epilogue, those scalar stores could not be
+    /// forwarded and stalled it. Moves bits only.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn sums_to_fields_avx2(b: &mut Block) {
+        use std::arch::x86_64::*;
+        assert!(b.lanes() <= BLOCK);
+        for n0 in (0..b.lanes()).step_by(8) {
+            // SAFETY: `n0 + 8 <= lanes() <= BLOCK`, so every row read and every field
+            // lane written is in the block.
+            unsafe {
+                let row = |l: usize| _mm_loadu_ps(b.sums[n0 + l].as_ptr());
+                let m = |l: usize| _mm256_set_m128(row(l + 4), row(l));
+                let (m0, m1, m2, m3) = (m(0), m(1), m(2), m(3));
+                // `[a, a, v, v]` and `[lw, lw, pw, pw]` of pixels (0, 1) and (2, 3) in
+                // the low half, (4, 5) and (6, 7) in the high half.
+                let (t0, t1) = (_mm256_unpacklo_ps(m0, m1), _mm256_unpackhi_ps(m0, m1));
+                let (t2, t3) = (_mm256_unpacklo_ps(m2, m3), _mm256_unpackhi_ps(m2, m3));
+                let put = |dst: &mut [f32; BLOCK], v: __m256| {
+                    _mm256_storeu_ps(dst.as_mut_ptr().add(n0), v)
+                };
+                put(&mut b.a, _mm256_shuffle_ps::<0x44>(t0, t2));
+                put(&mut b.vsum, _mm256_shuffle_ps::<0xEE>(t0, t2));
+                put(&mut b.lw, _mm256_shuffle_ps::<0x44>(t1, t3));
+                put(&mut b.pw, _mm256_shuffle_ps::<0xEE>(t1, t3));
+            }
         }
     }
 
@@ -739,9 +793,10 @@ impl PreparedBristle {
         ]
     }
 
-    /// The hair sums of pixel `n`, over its groups `g0..g1`, as `f32x4` lanes.
+    /// The hair sums `[a, vsum, lw, pw]` of pixel `n`, over its groups `g0..g1`, as
+    /// `f32x4` lanes.
     #[inline(always)]
-    fn hair_sums(&self, b: &mut Block, n: usize) {
+    fn hair_sums(&self, b: &Block, n: usize) -> [f32; 4] {
         let (zero, one, r2px) = (f32x4::ZERO, f32x4::ONE, f32x4::splat(PIXEL_R2));
         let flow = f32x4::splat(self.flow);
         let [hh, hsp, hv, off, toff, cum, tilt, t, b2, cv] =
@@ -773,8 +828,7 @@ impl PreparedBristle {
         // The four lane sums at once: transposed, then added in lane order, which is
         // `reduce_add`'s order, so the same bits.
         let [c0, c1, c2, c3] = f32x4::transpose([a4, v4, lw4, pw4]);
-        let [a, vsum, lw, pw] = (((c0 + c1) + c2) + c3).to_array();
-        (b.a[n], b.vsum[n], b.lw[n], b.pw[n]) = (a, vsum, lw, pw);
+        (((c0 + c1) + c2) + c3).to_array()
     }
 
     /// [`PreparedBristle::hair_sums`] for pixels `na` and `nb` at once: `na` in the low
@@ -864,11 +918,11 @@ impl PreparedBristle {
         let c2 = _mm256_castpd_ps(_mm256_unpacklo_pd(t1, t3));
         let c3 = _mm256_castpd_ps(_mm256_unpackhi_pd(t1, t3));
         let sum = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(c0, c1), c2), c3);
-        let mut out = [0.0f32; 8];
-        // SAFETY: `out` holds eight `f32`s.
-        unsafe { _mm256_storeu_ps(out.as_mut_ptr(), sum) };
-        (b.a[na], b.vsum[na], b.lw[na], b.pw[na]) = (out[0], out[1], out[2], out[3]);
-        (b.a[nb], b.vsum[nb], b.lw[nb], b.pw[nb]) = (out[4], out[5], out[6], out[7]);
+        // SAFETY: each row of `sums` holds four `f32`s.
+        unsafe {
+            _mm_storeu_ps(b.sums[na].as_mut_ptr(), _mm256_castps256_ps128(sum));
+            _mm_storeu_ps(b.sums[nb].as_mut_ptr(), _mm256_extractf128_ps::<1>(sum));
+        }
     }
 
     /// Phase 4: grain gating, wet edge and the film volume, branch-free over the block;
@@ -1059,6 +1113,8 @@ struct Block {
     act: [u8; BLOCK],
     scale: [f32; BLOCK],
     common: [f32; BLOCK],
+    /// Hair sums `[a, vsum, lw, pw]` per pixel, as the AVX2 build stores them.
+    sums: [[f32; 4]; BLOCK],
     a: [f32; BLOCK],
     vsum: [f32; BLOCK],
     lw: [f32; BLOCK],
@@ -1099,6 +1155,7 @@ impl Block {
             act: [0; BLOCK],
             scale: z,
             common: z,
+            sums: [[0.0; 4]; BLOCK],
             a: z,
             vsum: z,
             lw: z,
