@@ -252,7 +252,15 @@ fn paint_into(
             c.full_width = stream.width;
             c.full_height = stream.height;
             if c.grain.dim() == grain.dim() {
-                c.grain.assign(grain);
+                // Row by row on the pool: a serial copy of 8 MB per 1080p frame held up
+                // every thread.
+                match (c.grain.as_slice_mut(), grain.as_slice()) {
+                    (Some(dst), Some(src)) => dst
+                        .par_chunks_mut(wu.max(1))
+                        .zip(src.par_chunks(wu.max(1)))
+                        .for_each(|(d, s)| d.copy_from_slice(s)),
+                    _ => c.grain.assign(grain),
+                }
             } else {
                 c.grain = grain.clone();
             }
@@ -329,5 +337,8 @@ fn paint_into(
                 }
             });
     }
+    // Freed on the pool as well: a prepared stroke is a few small blocks, and freeing
+    // those of 20,000 strokes took 13 ms on one thread while the other waited.
+    prepared.into_par_iter().with_min_len(256).for_each(drop);
     Ok(frame)
 }
