@@ -88,9 +88,10 @@ struct Hair {
 }
 
 /// Path-dependent quantities at one arc length. Eight `f32`s in this order (`repr(C)`),
-/// so the AVX2 prologue loads a sample as one vector.
+/// so the AVX2 prologue loads a sample as one vector, aligned to 32 bytes so that the
+/// load never spans two cache lines.
 #[derive(Clone, Copy, Debug, Default)]
-#[repr(C)]
+#[repr(C, align(32))]
 struct Sample {
     /// Pressure after the taper, `[0, 1]`.
     p: f32,
@@ -1086,9 +1087,11 @@ const BLOCK: usize = 64;
 /// phases ([`PreparedBristle::prologue`], [`PreparedBristle::hairs`],
 /// [`PreparedBristle::epilogue`]) so that the per-pixel scalar work vectorises across
 /// pixels while the bristle sums vectorise across hairs. Every pixel's arithmetic is its
-/// own; which pixels share a block changes nothing.
+/// own; which pixels share a block changes nothing. Every array is a multiple of 64
+/// bytes and laid out in order from a 64-byte boundary (`n` comes last), so the eight-lane
+/// loads and stores at multiples of eight pixels never span two cache lines.
+#[repr(C, align(64))]
 struct Block {
-    n: usize,
     idx: [u32; BLOCK],
     s: [f32; BLOCK],
     t: [f32; BLOCK],
@@ -1121,6 +1124,7 @@ struct Block {
     pw: [f32; BLOCK],
     alpha: [f32; BLOCK],
     volume: [f32; BLOCK],
+    n: usize,
 }
 
 impl Block {
