@@ -16,11 +16,11 @@
 //! from one pixel to the next.
 //!
 //! The grain is evaluated once per frame and cut into the tiles. The frame is split into
-//! bands one tile high, which own disjoint rows of the frame canvas: a band paints its
-//! tiles and copies them straight into its rows, so bands run in parallel without a lock
-//! or a serial assembly pass. Memory is the frame canvas, the grain, the tiles of the
-//! bands in flight (about one band per thread), the prepared strokes, and the bins,
-//! whose size is the number of (stroke, tile) overlaps. A finished tile's canvas goes
+//! bands one tile high, which own disjoint rows of the frame canvas, and each band cuts
+//! its rows into the pieces of its tiles: a tile is painted and at once copied into its
+//! pieces, so tiles and bands run in parallel without a lock or a serial assembly pass.
+//! Memory is the frame canvas, the grain, about one tile per thread, the prepared
+//! strokes, and the bins, whose size is the number of (stroke, tile) overlaps. A finished tile's canvas goes
 //! back to a pool for the next tile to reset and reuse, so tiles do not map and zero
 //! fresh pages (see `TilePool`).
 //!
@@ -155,7 +155,7 @@ pub struct Compositor {
 /// threshold for mapping fresh pages), and allocating each tile anew cost page faults
 /// and zeroing in the kernel, more than clearing a kept one: an empty 1080p frame took
 /// about 0.064 s CPU that way and 0.034 s with the pool. The pool holds at most the
-/// tiles that were alive at once, the bands in flight, and lives for one frame.
+/// tiles that were alive at once (about one per thread) and lives for one frame.
 #[derive(Debug, Default)]
 struct TilePool {
     spare: std::sync::Mutex<Vec<Canvas>>,
@@ -239,9 +239,9 @@ fn paint_into(
         opts.tile_size,
     );
     // The grain is computed once for the frame and cut into tiles. The frame is split
-    // into bands one tile high; each band paints its tiles (in parallel) and copies them
-    // into its own rows of the frame, so bands run in parallel with no lock, and at most
-    // one band of tiles per thread is alive besides the frame.
+    // into bands one tile high; each band paints its tiles in parallel, and each tile is
+    // copied into its own piece of the band's rows as soon as it is painted, so no lock
+    // is needed and about one tile per thread is alive besides the frame.
     let (wu, hu) = (w as usize, h as usize);
     let mut frame = match spare {
         // Every value is overwritten below: the tiles write every pixel of every field
@@ -299,42 +299,63 @@ fn paint_into(
             .for_each(|(j, (((((pig, vol), wet), hgt), cov), dep))| {
                 let y0 = j as i32 * ts;
                 let y1 = (y0 + ts).min(h);
-                let tiles: Vec<Canvas> = (0..tx)
-                    .into_par_iter()
-                    .map(|k| {
-                        let x0 = k * ts;
-                        let x1 = (x0 + ts).min(w);
-                        let tile_grain =
-                            grain.slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize]);
-                        let mut tile = pool.take();
-                        tile.reset_with_grain(
-                            &stream.canvas,
-                            (x0, y0),
-                            tile_grain,
-                            stream.width,
-                            stream.height,
-                        );
-                        for &i in &bins[(j as i32 * tx + k) as usize] {
-                            prepared[i as usize].paint(&mut tile);
-                        }
-                        tile
-                    })
+                // Each tile's rows of the band, cut out before the tiles run, so that a
+                // tile copies itself into the frame as soon as it is painted, while its
+                // fields are still in cache, and its canvas goes straight back to the
+                // pool: per tile, per row, the six fields' pieces.
+                let mut rows: Vec<Vec<[&mut [f32]; 6]>> = (0..tx)
+                    .map(|_| Vec::with_capacity((y1 - y0) as usize))
                     .collect();
-                for mut tile in tiles {
-                    let (tw, x0) = (tile.width(), tile.x0 as usize);
+                let tsu = ts as usize;
+                for (((((p, v), wt), hg), c), d) in pig
+                    .chunks_mut(wu * BANDS)
+                    .zip(vol.chunks_mut(wu))
+                    .zip(wet.chunks_mut(wu))
+                    .zip(hgt.chunks_mut(wu))
+                    .zip(cov.chunks_mut(wu))
+                    .zip(dep.chunks_mut(wu))
+                {
+                    let pieces = p
+                        .chunks_mut(tsu * BANDS)
+                        .zip(v.chunks_mut(tsu))
+                        .zip(wt.chunks_mut(tsu))
+                        .zip(hg.chunks_mut(tsu))
+                        .zip(c.chunks_mut(tsu))
+                        .zip(d.chunks_mut(tsu));
+                    for (k, (((((p, v), wt), hg), c), d)) in pieces.enumerate() {
+                        rows[k].push([p, v, wt, hg, c, d]);
+                    }
+                }
+                rows.into_par_iter().enumerate().for_each(|(k, mut rows)| {
+                    let k = k as i32;
+                    let x0 = k * ts;
+                    let x1 = (x0 + ts).min(w);
+                    let tile_grain =
+                        grain.slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize]);
+                    let mut tile = pool.take();
+                    tile.reset_with_grain(
+                        &stream.canvas,
+                        (x0, y0),
+                        tile_grain,
+                        stream.width,
+                        stream.height,
+                    );
+                    for &i in &bins[(j as i32 * tx + k) as usize] {
+                        prepared[i as usize].paint(&mut tile);
+                    }
+                    let tw = tile.width();
                     let t = tile.fields();
-                    for r in 0..(y1 - y0) as usize {
-                        let (d, o) = (r * wu + x0, r * tw);
-                        pig[d * BANDS..(d + tw) * BANDS]
-                            .copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
-                        vol[d..d + tw].copy_from_slice(&t.volume[o..o + tw]);
-                        wet[d..d + tw].copy_from_slice(&t.wetness[o..o + tw]);
-                        hgt[d..d + tw].copy_from_slice(&t.height[o..o + tw]);
-                        cov[d..d + tw].copy_from_slice(&t.coverage[o..o + tw]);
-                        dep[d..d + tw].copy_from_slice(&t.depth[o..o + tw]);
+                    for (r, [p, v, wt, hg, c, d]) in rows.iter_mut().enumerate() {
+                        let o = r * tw;
+                        p.copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
+                        v.copy_from_slice(&t.volume[o..o + tw]);
+                        wt.copy_from_slice(&t.wetness[o..o + tw]);
+                        hg.copy_from_slice(&t.height[o..o + tw]);
+                        c.copy_from_slice(&t.coverage[o..o + tw]);
+                        d.copy_from_slice(&t.depth[o..o + tw]);
                     }
                     pool.give(tile);
-                }
+                });
             });
     }
     // Freed on the pool as well: a prepared stroke is a few small blocks, and freeing
