@@ -1240,7 +1240,7 @@ impl PreparedBristle {
             let reach2 = 2.0 * self.reach * self.reach;
             for y in y0..y1 {
                 let yc = y as f32 + 0.5;
-                self.frame.row_spans(yc, self.span_reach, spans);
+                self.frame.row_spans::<AVX2>(yc, self.span_reach, spans);
                 if spans.is_empty() {
                     continue;
                 }

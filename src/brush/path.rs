@@ -294,12 +294,83 @@ impl PathFrame {
     /// the hull of the chords of its two end disks and of its body (the points whose foot
     /// lies on the segment and whose lateral distance is at most `reach`). The ranges are
     /// exact up to a small margin for rounding, so they may be a hair wide, never short.
+    ///
+    /// With `AVX2` (code compiled for it; see [`crate::simd`]) eight segments are clipped
+    /// at once, branch-free; otherwise one at a time, skipping those whose rows are out
+    /// of reach, which is faster without wide vectors. Both give the same bits.
     #[inline(always)]
-    pub fn row_spans(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
+    pub fn row_spans<const AVX2: bool>(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
         out.clear();
         if !(reach >= 0.0) {
             return;
         }
+        if AVX2 {
+            self.row_spans_octets(yc, reach, out)
+        } else {
+            self.row_spans_each(yc, reach, out)
+        }
+    }
+
+    /// [`PathFrame::row_spans`] one segment at a time.
+    #[inline(always)]
+    fn row_spans_each(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
+        // Every value below is finite or infinite, never NaN: the path's points are
+        // finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises (an axis-parallel
+        // direction takes the `k ≈ 0` branch of `clip`). So plain comparisons stand in
+        // for `f32::min`/`max`, without their NaN handling, for the same values.
+        let min = |a: f32, b: f32| if b < a { b } else { a };
+        let max = |a: f32, b: f32| if b > a { b } else { a };
+        let r2 = reach * reach;
+        for (i, seg) in self.segs.iter().enumerate() {
+            let b = seg.b;
+            if yc < min(seg.a.y, b.y) - reach || yc > max(seg.a.y, b.y) + reach {
+                continue;
+            }
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for end in [seg.a, b] {
+                let dy = yc - end.y;
+                let q = r2 - dy * dy;
+                // Without a branch: `q` is `+0` or more where the row meets the disk.
+                let w = max(q, 0.0).sqrt();
+                let meets = q >= 0.0;
+                lo = if meets { min(lo, end.x - w) } else { lo };
+                hi = if meets { max(hi, end.x + w) } else { hi };
+            }
+            // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
+            let (dx, dy) = (seg.dir.x, seg.dir.y);
+            let ry = yc - seg.a.y;
+            let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
+            let mut empty = false;
+            let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
+                // lo_v <= k·X + c <= hi_v
+                if k.abs() < 1e-12 {
+                    empty |= c < lo_v || c > hi_v;
+                } else {
+                    let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
+                    x0 = max(x0, min(p, q));
+                    x1 = min(x1, max(p, q));
+                }
+            };
+            clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
+            clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
+            let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
+            lo = if body { min(lo, seg.a.x + x0) } else { lo };
+            hi = if body { max(hi, seg.a.x + x1) } else { hi };
+            if lo > hi || lo.is_nan() || hi.is_nan() {
+                continue;
+            }
+            let pad = 1e-3 + 1e-6 * (max(lo.abs(), hi.abs()) + reach);
+            out.push(RowSpan {
+                lo: lo - pad,
+                hi: hi + pad,
+                seg: i,
+            });
+        }
+    }
+
+    /// [`PathFrame::row_spans`] eight segments at a time.
+    #[inline(always)]
+    fn row_spans_octets(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
         let mut base = 0;
         for oc in &self.octets {
             // Each lane runs the same operations as every other, without a branch, so
@@ -917,61 +988,6 @@ mod tests {
         }
     }
 
-    /// [`PathFrame::row_spans`] one segment at a time, with branches: the chords as
-    /// they were computed before the segments were clipped eight at a time.
-    fn row_spans_one_by_one(f: &PathFrame, yc: f32, reach: f32) -> Vec<RowSpan> {
-        let mut out = Vec::new();
-        if !(reach >= 0.0) {
-            return out;
-        }
-        let r2 = reach * reach;
-        for (i, seg) in f.segs.iter().enumerate() {
-            let b = seg.b;
-            if yc < seg.a.y.min(b.y) - reach || yc > seg.a.y.max(b.y) + reach {
-                continue;
-            }
-            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-            for end in [seg.a, b] {
-                let dy = yc - end.y;
-                let q = r2 - dy * dy;
-                if q >= 0.0 {
-                    let w = q.sqrt();
-                    lo = lo.min(end.x - w);
-                    hi = hi.max(end.x + w);
-                }
-            }
-            let (dx, dy) = (seg.dir.x, seg.dir.y);
-            let ry = yc - seg.a.y;
-            let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
-            let mut empty = false;
-            let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
-                if k.abs() < 1e-12 {
-                    empty |= c < lo_v || c > hi_v;
-                } else {
-                    let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
-                    x0 = x0.max(p.min(q));
-                    x1 = x1.min(p.max(q));
-                }
-            };
-            clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
-            clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
-            if !empty && x0 <= x1 && x0.is_finite() && x1.is_finite() {
-                lo = lo.min(seg.a.x + x0);
-                hi = hi.max(seg.a.x + x1);
-            }
-            if lo > hi || lo.is_nan() || hi.is_nan() {
-                continue;
-            }
-            let pad = 1e-3 + 1e-6 * (lo.abs().max(hi.abs()) + reach);
-            out.push(RowSpan {
-                lo: lo - pad,
-                hi: hi + pad,
-                seg: i,
-            });
-        }
-        out
-    }
-
     proptest! {
         /// The row pass gives every pixel the stroke-space position on a nearest segment
         /// that `locate` defines (up to rounding), wherever the row and its pixel range
@@ -983,7 +999,7 @@ mod tests {
         ) {
             let f = frame(&pts);
             let mut spans = Vec::new();
-            f.row_spans(yc, reach, &mut spans);
+            f.row_spans::<false>(yc, reach, &mut spans);
             let mut row = RowNearest::default();
             f.nearest_row::<false>(yc, &spans, start, 40, &mut row);
             let mut rounded = RowNearest::default();
@@ -1036,7 +1052,7 @@ mod tests {
             let mut spans = Vec::new();
             for i in 0..=640 {
                 let yc = far - 90.0 + i as f32 * 0.28125;
-                f.row_spans(yc, reach, &mut spans);
+                f.row_spans::<false>(yc, reach, &mut spans);
                 if spans.iter().any(|s| s.lo <= x1 && s.hi >= x0) {
                     let (lo, hi) = range.expect("a row meets the columns, so a range");
                     prop_assert!(lo <= yc && yc <= hi, "row {yc} outside {lo}..{hi}");
@@ -1044,9 +1060,9 @@ mod tests {
             }
         }
 
-        /// The segments clipped eight at a time give the spans, bit for bit, that they
-        /// give one at a time, on paths of up to three octets, axis-parallel segments
-        /// and a zero or infinite reach included.
+        /// The segments clipped eight at a time (the AVX2 build's path) give the spans,
+        /// bit for bit, that they give one at a time, on paths of up to three octets,
+        /// axis-parallel segments and a zero or infinite reach included.
         #[test]
         fn octets_clip_as_single_segments(
             pts in proptest::collection::vec(
@@ -1058,9 +1074,9 @@ mod tests {
             reach in prop_oneof![Just(0.0f32), Just(f32::INFINITY), 0.0f32..25.0],
         ) {
             let f = frame(&pts);
-            let mut spans = Vec::new();
-            f.row_spans(yc, reach, &mut spans);
-            let want = row_spans_one_by_one(&f, yc, reach);
+            let (mut spans, mut want) = (Vec::new(), Vec::new());
+            f.row_spans::<true>(yc, reach, &mut spans);
+            f.row_spans::<false>(yc, reach, &mut want);
             let bits = |v: &[RowSpan]| {
                 v.iter().map(|s| (s.lo.to_bits(), s.hi.to_bits(), s.seg)).collect::<Vec<_>>()
             };
@@ -1078,7 +1094,7 @@ mod tests {
         ) {
             let f = frame(&[(ax, ay), (bx, by)]);
             let mut spans = Vec::new();
-            f.row_spans(yc, reach, &mut spans);
+            f.row_spans::<false>(yc, reach, &mut spans);
             let (a, b) = (Vec2::new(ax, ay), Vec2::new(bx, by));
             let dist = |x: f32| {
                 let q = Vec2::new(x, yc);

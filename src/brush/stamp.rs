@@ -98,7 +98,8 @@ impl StampShape {
         row: &'a mut StampRow,
     ) -> Option<(i32, &'a [f32])> {
         let yc = y as f32 + 0.5;
-        self.frame.row_spans(yc, self.reach, &mut row.spans);
+        self.frame
+            .row_spans::<false>(yc, self.reach, &mut row.spans);
         if row.spans.is_empty() {
             return None;
         }
