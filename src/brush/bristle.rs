@@ -618,22 +618,14 @@ impl PreparedBristle {
                     _mm256_mul_ps(_mm256_sub_ps(c, a), _mm256_set1_ps(frs[l])),
                 );
             }
-            let (t0, t1) = (
-                _mm256_unpacklo_ps(r[0], r[1]),
-                _mm256_unpackhi_ps(r[0], r[1]),
-            );
-            let (t2, t3) = (
-                _mm256_unpacklo_ps(r[2], r[3]),
-                _mm256_unpackhi_ps(r[2], r[3]),
-            );
-            let (t4, t5) = (
-                _mm256_unpacklo_ps(r[4], r[5]),
-                _mm256_unpackhi_ps(r[4], r[5]),
-            );
-            let (t6, t7) = (
-                _mm256_unpacklo_ps(r[6], r[7]),
-                _mm256_unpackhi_ps(r[6], r[7]),
-            );
+            // Pixels `i` and `i + 1` interleaved: fields 0, 1, 4, 5 and 2, 3, 6, 7.
+            let pair = |i: usize| {
+                (
+                    _mm256_unpacklo_ps(r[i], r[i + 1]),
+                    _mm256_unpackhi_ps(r[i], r[i + 1]),
+                )
+            };
+            let ((t0, t1), (t2, t3), (t4, t5), (t6, t7)) = (pair(0), pair(2), pair(4), pair(6));
             // Fields k and k + 4 of pixels 0-3 (`u`) and 4-7 (`v`).
             let u = [
                 _mm256_shuffle_ps::<0x44>(t0, t2),
