@@ -14,8 +14,9 @@
 //!
 //! - the nearest-segment pass of a row (`brush::path`), whose selects the compiler turns
 //!   into masked stores that the next loads cannot forward from;
-//! - in `brush::bristle`: the hair sums of two pixels at once; the interpolation of the
-//!   path tables, eight pixels at a time with a transpose; and the gather of a row's
+//! - in `brush::bristle`: the hair sums of two pixels at once, and their transpose into
+//!   the block's fields; the interpolation of the path tables, eight pixels at a time
+//!   with a transpose; and the gather of a row's
 //!   candidate pixels into a block, which packs the kept lanes of eight pixels to the
 //!   front with one permutation from a table (no arithmetic at all).
 //!

@@ -498,33 +498,34 @@ impl PreparedBristle {
     fn prologue<const AVX2: bool>(&self, b: &mut Block) {
         let last = self.samples.len() - 1;
         #[cfg(target_arch = "x86_64")]
-        let vector = AVX2 && last > 0;
-        #[cfg(not(target_arch = "x86_64"))]
-        let vector = false;
-        #[cfg(target_arch = "x86_64")]
-        if vector {
+        let tabled = AVX2 && last > 0 && {
             // SAFETY: `AVX2` is true only in the AVX2 build of the paint, which runs only
             // where the CPU has AVX2.
             unsafe { self.tables_avx2(b) };
-        }
-        for n in 0..if vector { 0 } else { b.n } {
-            let smp = if last == 0 {
-                self.samples[0]
-            } else {
-                let f = (b.s[n] * self.inv_ds).max(0.0);
-                // `s` is clamped to the path, so `f` is a small non-negative number.
-                let j = (f as i32 as usize).min(last - 1);
-                let fr = (f - j as f32).clamp(0.0, 1.0);
-                self.samples[j].lerp(&self.samples[j + 1], fr)
-            };
-            b.p[n] = smp.p;
-            b.h[n] = smp.h;
-            b.sp[n] = smp.sp;
-            b.off[n] = smp.off;
-            b.toff[n] = smp.tilt_off;
-            b.tilt[n] = smp.tilt;
-            b.cum[n] = smp.cum;
-            b.pile[n] = smp.pile;
+            true
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let tabled = false;
+        if !tabled {
+            for n in 0..b.n {
+                let smp = if last == 0 {
+                    self.samples[0]
+                } else {
+                    let f = (b.s[n] * self.inv_ds).max(0.0);
+                    // `s` is clamped to the path, so `f` is a small non-negative number.
+                    let j = (f as i32 as usize).min(last - 1);
+                    let fr = (f - j as f32).clamp(0.0, 1.0);
+                    self.samples[j].lerp(&self.samples[j + 1], fr)
+                };
+                b.p[n] = smp.p;
+                b.h[n] = smp.h;
+                b.sp[n] = smp.sp;
+                b.off[n] = smp.off;
+                b.toff[n] = smp.tilt_off;
+                b.tilt[n] = smp.tilt;
+                b.cum[n] = smp.cum;
+                b.pile[n] = smp.pile;
+            }
         }
         let n_max = (self.n_hairs - 1) as f32;
         for n in 0..b.lanes() {
@@ -618,27 +619,9 @@ impl PreparedBristle {
                     _mm256_mul_ps(_mm256_sub_ps(c, a), _mm256_set1_ps(frs[l])),
                 );
             }
-            // Pixels `i` and `i + 1` interleaved: fields 0, 1, 4, 5 and 2, 3, 6, 7.
-            let pair = |i: usize| {
-                (
-                    _mm256_unpacklo_ps(r[i], r[i + 1]),
-                    _mm256_unpackhi_ps(r[i], r[i + 1]),
-                )
-            };
-            let ((t0, t1), (t2, t3), (t4, t5), (t6, t7)) = (pair(0), pair(2), pair(4), pair(6));
             // Fields k and k + 4 of pixels 0-3 (`u`) and 4-7 (`v`).
-            let u = [
-                _mm256_shuffle_ps::<0x44>(t0, t2),
-                _mm256_shuffle_ps::<0xEE>(t0, t2),
-                _mm256_shuffle_ps::<0x44>(t1, t3),
-                _mm256_shuffle_ps::<0xEE>(t1, t3),
-            ];
-            let v = [
-                _mm256_shuffle_ps::<0x44>(t4, t6),
-                _mm256_shuffle_ps::<0xEE>(t4, t6),
-                _mm256_shuffle_ps::<0x44>(t5, t7),
-                _mm256_shuffle_ps::<0xEE>(t5, t7),
-            ];
+            let u = transpose_halves([r[0], r[1], r[2], r[3]]);
+            let v = transpose_halves([r[4], r[5], r[6], r[7]]);
             let fields: [&mut [f32; BLOCK]; 8] = [
                 &mut b.p,
                 &mut b.h,
@@ -749,18 +732,15 @@ impl PreparedBristle {
             unsafe {
                 let row = |l: usize| _mm_loadu_ps(b.sums[n0 + l].as_ptr());
                 let m = |l: usize| _mm256_set_m128(row(l + 4), row(l));
-                let (m0, m1, m2, m3) = (m(0), m(1), m(2), m(3));
-                // `[a, a, v, v]` and `[lw, lw, pw, pw]` of pixels (0, 1) and (2, 3) in
-                // the low half, (4, 5) and (6, 7) in the high half.
-                let (t0, t1) = (_mm256_unpacklo_ps(m0, m1), _mm256_unpackhi_ps(m0, m1));
-                let (t2, t3) = (_mm256_unpacklo_ps(m2, m3), _mm256_unpackhi_ps(m2, m3));
+                // Pixels 0-3 in the low halves, 4-7 in the high halves.
+                let [a, vsum, lw, pw] = transpose_halves([m(0), m(1), m(2), m(3)]);
                 let put = |dst: &mut [f32; BLOCK], v: __m256| {
                     _mm256_storeu_ps(dst.as_mut_ptr().add(n0), v)
                 };
-                put(&mut b.a, _mm256_shuffle_ps::<0x44>(t0, t2));
-                put(&mut b.vsum, _mm256_shuffle_ps::<0xEE>(t0, t2));
-                put(&mut b.lw, _mm256_shuffle_ps::<0x44>(t1, t3));
-                put(&mut b.pw, _mm256_shuffle_ps::<0xEE>(t1, t3));
+                put(&mut b.a, a);
+                put(&mut b.vsum, vsum);
+                put(&mut b.lw, lw);
+                put(&mut b.pw, pw);
             }
         }
     }
@@ -898,18 +878,7 @@ impl PreparedBristle {
             pw8 = _mm256_add_ps(pw8, prof);
         }
         // The 4×4 transpose within each half, then the adds in lane order.
-        let (t0, t1) = (_mm256_unpacklo_ps(a8, v8), _mm256_unpackhi_ps(a8, v8));
-        let (t2, t3) = (_mm256_unpacklo_ps(lw8, pw8), _mm256_unpackhi_ps(lw8, pw8));
-        let (t0, t1, t2, t3) = (
-            _mm256_castps_pd(t0),
-            _mm256_castps_pd(t1),
-            _mm256_castps_pd(t2),
-            _mm256_castps_pd(t3),
-        );
-        let c0 = _mm256_castpd_ps(_mm256_unpacklo_pd(t0, t2));
-        let c1 = _mm256_castpd_ps(_mm256_unpackhi_pd(t0, t2));
-        let c2 = _mm256_castpd_ps(_mm256_unpacklo_pd(t1, t3));
-        let c3 = _mm256_castpd_ps(_mm256_unpackhi_pd(t1, t3));
+        let [c0, c1, c2, c3] = transpose_halves([a8, v8, lw8, pw8]);
         let sum = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(c0, c1), c2), c3);
         // SAFETY: each row of `sums` holds four `f32`s.
         unsafe {
@@ -979,6 +948,29 @@ impl PreparedBristle {
         }
         b.n = 0;
     }
+}
+
+/// The 4×4 transpose within each 128-bit half of four 8-lane vectors: lane `i` of
+/// output `k` in a half is lane `k` of input `i` in that half. Moves bits only.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn transpose_halves(m: [std::arch::x86_64::__m256; 4]) -> [std::arch::x86_64::__m256; 4] {
+    use std::arch::x86_64::*;
+    let (t0, t1) = (
+        _mm256_unpacklo_ps(m[0], m[1]),
+        _mm256_unpackhi_ps(m[0], m[1]),
+    );
+    let (t2, t3) = (
+        _mm256_unpacklo_ps(m[2], m[3]),
+        _mm256_unpackhi_ps(m[2], m[3]),
+    );
+    [
+        _mm256_shuffle_ps::<0x44>(t0, t2),
+        _mm256_shuffle_ps::<0xEE>(t0, t2),
+        _mm256_shuffle_ps::<0x44>(t1, t3),
+        _mm256_shuffle_ps::<0xEE>(t1, t3),
+    ]
 }
 
 /// Pixels of a row [`PreparedBristle::gather_avx2`] takes at once.

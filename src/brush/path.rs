@@ -91,54 +91,86 @@ impl Octet {
         (ay - r, by + r, bx + r >= x0 && ax - r <= x1)
     }
 
-    /// Lane `l`'s chord of the row `y = yc` through its segment's `reach`-capsule:
-    /// `(lo, hi, meets)`, before the rounding pad. A capsule is convex, so its chord is
-    /// one interval: the hull of the chords of its two end disks and of its body (the
-    /// points whose foot lies on the segment and whose lateral distance is at most
-    /// `reach`). Branch-free, so that a loop over the lanes vectorises.
+    /// Lane `l`'s [`capsule_chord`].
     #[inline(always)]
     fn clip(&self, l: usize, yc: f32, reach: f32) -> (f32, f32, bool) {
-        // Every value below is finite or infinite, never NaN, for a real segment: the
-        // path's points are finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises
-        // (an axis-parallel direction takes the `k ≈ 0` side of `clip`). So plain
-        // comparisons stand in for `f32::min`/`max`, without their NaN handling, for the
-        // same values.
-        let min = |a: f32, b: f32| if b < a { b } else { a };
-        let max = |a: f32, b: f32| if b > a { b } else { a };
-        let (ax, ay, bx, by) = (self.ax[l], self.ay[l], self.bx[l], self.by[l]);
-        let in_rows = !(yc < min(ay, by) - reach || yc > max(ay, by) + reach);
-        let r2 = reach * reach;
-        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for (ex, ey) in [(ax, ay), (bx, by)] {
-            let dy = yc - ey;
-            let q = r2 - dy * dy;
-            // `q` is `+0` or more where the row meets the disk.
-            let w = max(q, 0.0).sqrt();
-            let meets = q >= 0.0;
-            lo = if meets { min(lo, ex - w) } else { lo };
-            hi = if meets { max(hi, ex + w) } else { hi };
-        }
-        // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
-        let (dx, dy) = (self.dx[l], self.dy[l]);
-        let ry = yc - ay;
-        let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
-        let mut empty = false;
-        let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
-            // lo_v <= k·X + c <= hi_v
-            let flat = k.abs() < 1e-12;
+        capsule_chord::<true>(
+            Vec2::new(self.ax[l], self.ay[l]),
+            Vec2::new(self.bx[l], self.by[l]),
+            Vec2::new(self.dx[l], self.dy[l]),
+            Vec2::new(self.inv_dx[l], self.inv_dy[l]),
+            self.len[l],
+            yc,
+            reach,
+        )
+    }
+}
+
+/// The chord of the row `y = yc` through the `reach`-capsule of the segment from `a` to
+/// `b` (direction `dir`, its per-component inverse `inv_dir` as [`Segment`] keeps it,
+/// length `len`): `(lo, hi, meets)`, before the rounding pad. A capsule is convex, so its
+/// chord is one interval: the hull of the chords of its two end disks and of its body
+/// (the points whose foot lies on the segment and whose lateral distance is at most
+/// `reach`). With `LANES` it is branch-free, so that a loop over an [`Octet`]'s lanes
+/// vectorises; without, it takes the cheaper branch for an axis-parallel body and
+/// leaves the test that the row is within the segment's reach to the caller, which is
+/// faster one segment at a time. Both give the same values.
+#[inline(always)]
+fn capsule_chord<const LANES: bool>(
+    a: Vec2,
+    b: Vec2,
+    dir: Vec2,
+    inv_dir: Vec2,
+    len: f32,
+    yc: f32,
+    reach: f32,
+) -> (f32, f32, bool) {
+    // Every value below is finite or infinite, never NaN, for a real segment: the path's
+    // points are finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises (an
+    // axis-parallel direction takes the `k ≈ 0` side of `clip`). So plain comparisons
+    // stand in for `f32::min`/`max`, without their NaN handling, for the same values.
+    let min = |a: f32, b: f32| if b < a { b } else { a };
+    let max = |a: f32, b: f32| if b > a { b } else { a };
+    let in_rows = !LANES || !(yc < min(a.y, b.y) - reach || yc > max(a.y, b.y) + reach);
+    let r2 = reach * reach;
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for end in [a, b] {
+        let dy = yc - end.y;
+        let q = r2 - dy * dy;
+        // `q` is `+0` or more where the row meets the disk.
+        let w = max(q, 0.0).sqrt();
+        let meets = q >= 0.0;
+        lo = if meets { min(lo, end.x - w) } else { lo };
+        hi = if meets { max(hi, end.x + w) } else { hi };
+    }
+    // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
+    let (dx, dy) = (dir.x, dir.y);
+    let ry = yc - a.y;
+    let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
+    let mut empty = false;
+    let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
+        // lo_v <= k·X + c <= hi_v
+        let flat = k.abs() < 1e-12;
+        if LANES {
             let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
             empty |= flat & (c < lo_v || c > hi_v);
             x0 = if flat { x0 } else { max(x0, min(p, q)) };
             x1 = if flat { x1 } else { min(x1, max(p, q)) };
-        };
-        clip(dx, self.inv_dx[l], ry * dy, 0.0, self.len[l]);
-        clip(-dy, -self.inv_dy[l], dx * ry, -reach, reach);
-        let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
-        lo = if body { min(lo, ax + x0) } else { lo };
-        hi = if body { max(hi, ax + x1) } else { hi };
-        let meets = in_rows & !(lo > hi || lo.is_nan() || hi.is_nan());
-        (lo, hi, meets)
-    }
+        } else if flat {
+            empty |= c < lo_v || c > hi_v;
+        } else {
+            let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
+            x0 = max(x0, min(p, q));
+            x1 = min(x1, max(p, q));
+        }
+    };
+    clip(dx, inv_dir.x, ry * dy, 0.0, len);
+    clip(-dy, -inv_dir.y, dx * ry, -reach, reach);
+    let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
+    lo = if body { min(lo, a.x + x0) } else { lo };
+    hi = if body { max(hi, a.x + x1) } else { hi };
+    let meets = in_rows & !(lo > hi || lo.is_nan() || hi.is_nan());
+    (lo, hi, meets)
 }
 
 /// A stroke path prepared for `(s, t)` queries.
@@ -314,57 +346,21 @@ impl PathFrame {
     /// [`PathFrame::row_spans`] one segment at a time.
     #[inline(always)]
     fn row_spans_each(&self, yc: f32, reach: f32, out: &mut Vec<RowSpan>) {
-        // Every value below is finite or infinite, never NaN: the path's points are
-        // finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises (an axis-parallel
-        // direction takes the `k ≈ 0` branch of `clip`). So plain comparisons stand in
-        // for `f32::min`/`max`, without their NaN handling, for the same values.
-        let min = |a: f32, b: f32| if b < a { b } else { a };
-        let max = |a: f32, b: f32| if b > a { b } else { a };
-        let r2 = reach * reach;
         for (i, seg) in self.segs.iter().enumerate() {
-            let b = seg.b;
-            if yc < min(seg.a.y, b.y) - reach || yc > max(seg.a.y, b.y) + reach {
-                continue;
-            }
-            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-            for end in [seg.a, b] {
-                let dy = yc - end.y;
-                let q = r2 - dy * dy;
-                // Without a branch: `q` is `+0` or more where the row meets the disk.
-                let w = max(q, 0.0).sqrt();
-                let meets = q >= 0.0;
-                lo = if meets { min(lo, end.x - w) } else { lo };
-                hi = if meets { max(hi, end.x + w) } else { hi };
-            }
-            // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
-            let (dx, dy) = (seg.dir.x, seg.dir.y);
-            let ry = yc - seg.a.y;
-            let (mut x0, mut x1) = (f32::NEG_INFINITY, f32::INFINITY);
-            let mut empty = false;
-            let mut clip = |k: f32, inv_k: f32, c: f32, lo_v: f32, hi_v: f32| {
-                // lo_v <= k·X + c <= hi_v
-                if k.abs() < 1e-12 {
-                    empty |= c < lo_v || c > hi_v;
-                } else {
-                    let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
-                    x0 = max(x0, min(p, q));
-                    x1 = min(x1, max(p, q));
-                }
+            let (ylo, yhi) = if seg.b.y < seg.a.y {
+                (seg.b.y, seg.a.y)
+            } else {
+                (seg.a.y, seg.b.y)
             };
-            clip(dx, seg.inv_dir.x, ry * dy, 0.0, seg.len);
-            clip(-dy, -seg.inv_dir.y, dx * ry, -reach, reach);
-            let body = !empty & (x0 <= x1) & x0.is_finite() & x1.is_finite();
-            lo = if body { min(lo, seg.a.x + x0) } else { lo };
-            hi = if body { max(hi, seg.a.x + x1) } else { hi };
-            if lo > hi || lo.is_nan() || hi.is_nan() {
+            // Rows out of the segment's reach; `capsule_chord::<false>` leaves this to us.
+            if yc < ylo - reach || yc > yhi + reach {
                 continue;
             }
-            let pad = 1e-3 + 1e-6 * (max(lo.abs(), hi.abs()) + reach);
-            out.push(RowSpan {
-                lo: lo - pad,
-                hi: hi + pad,
-                seg: i,
-            });
+            let (lo, hi, meets) =
+                capsule_chord::<false>(seg.a, seg.b, seg.dir, seg.inv_dir, seg.len, yc, reach);
+            if meets {
+                out.push(RowSpan::padded(lo, hi, reach, i));
+            }
         }
     }
 
@@ -384,12 +380,7 @@ impl PathFrame {
             let real = (self.segs.len() - base).min(OCTET);
             for l in 0..real {
                 if keep[l] {
-                    let pad = 1e-3 + 1e-6 * (lo[l].abs().max(hi[l].abs()) + reach);
-                    out.push(RowSpan {
-                        lo: lo[l] - pad,
-                        hi: hi[l] + pad,
-                        seg: base + l,
-                    });
+                    out.push(RowSpan::padded(lo[l], hi[l], reach, base + l));
                 }
             }
             base += OCTET;
@@ -821,6 +812,22 @@ pub struct RowSpan {
     pub hi: f32,
     /// Segment index.
     pub seg: usize,
+}
+
+impl RowSpan {
+    /// The span of segment `seg` from its exact chord `[lo, hi]` at `reach`, widened by
+    /// the rounding margin `1e-3 + 1e-6 · (max(|lo|, |hi|) + reach)`.
+    #[inline(always)]
+    fn padded(lo: f32, hi: f32, reach: f32, seg: usize) -> RowSpan {
+        // `lo` and `hi` of a kept chord are not NaN, so a plain comparison is the max.
+        let (l, h) = (lo.abs(), hi.abs());
+        let pad = 1e-3 + 1e-6 * (if h > l { h } else { l } + reach);
+        RowSpan {
+            lo: lo - pad,
+            hi: hi + pad,
+            seg,
+        }
+    }
 }
 
 /// `along` clamped to `[0, len]` by plain comparisons, which compile to one `max` and one
