@@ -39,6 +39,7 @@ pub mod composite;
 pub mod demo;
 pub mod error;
 pub mod frames;
+pub mod math;
 pub mod mesh;
 pub mod output;
 pub mod painter;

@@ -18,11 +18,11 @@ use std::time::Instant;
 use glam::{Quat, Vec3};
 use rayon::prelude::*;
 
-use crate::brush::path::smoothstep;
 use crate::camera::Camera;
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::color::srgb8_to_linear;
 use crate::error::{Error, Result};
+use crate::math::smoothstep;
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{locate, scatter, Particle};
 use crate::scene::{LightKind, ObjectSpec, Scene};

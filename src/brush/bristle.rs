@@ -46,11 +46,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::path::{
-    ceil_with, floor_with, smoothstep, span_columns, taper, PathFrame, RowNearest, RowSpan,
-};
+use super::path::{ceil_with, floor_with, span_columns, taper, PathFrame, RowNearest, RowSpan};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
+use crate::math::smoothstep;
 use crate::pigment::{Pigment, BANDS};
 use crate::strokes::{Stroke, StrokePoint};
 

@@ -14,6 +14,8 @@
 
 use glam::Vec2;
 
+use crate::math::smoothstep;
+
 use crate::strokes::StrokePoint;
 
 /// One path segment, with precomputed direction and arc length.
@@ -873,13 +875,6 @@ pub fn floor_with<const ROUND: bool>(x: f32) -> f32 {
 #[inline(always)]
 pub fn ceil_with<const ROUND: bool>(x: f32) -> f32 {
     -floor_with::<ROUND>(-x)
-}
-
-/// Hermite smoothstep of `x` between `e0` and `e1`.
-#[inline]
-pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
 }
 
 /// The pressure taper at arc length `s` of a stroke of length `len`: 0 at the tips,
