@@ -59,7 +59,7 @@ impl Simd for Avx2 {
         AF32x8(unsafe { _mm256_set1_ps(v) })
     }
     #[inline(always)]
-    fn from_array(self, a: [f32; 8]) -> AF32x8 {
+    fn lanes(self, a: [f32; 8]) -> AF32x8 {
         // SAFETY: reads the eight `f32`s of `a`.
         AF32x8(unsafe { _mm256_loadu_ps(a.as_ptr()) })
     }
@@ -84,7 +84,7 @@ impl Simd for Avx2 {
         })
     }
     #[inline(always)]
-    fn from_halves(self, lo: [f32; 4], hi: [f32; 4]) -> AF32x8 {
+    fn join(self, lo: [f32; 4], hi: [f32; 4]) -> AF32x8 {
         // SAFETY: reads the four `f32`s of each array.
         AF32x8(unsafe { _mm256_set_m128(_mm_loadu_ps(hi.as_ptr()), _mm_loadu_ps(lo.as_ptr())) })
     }

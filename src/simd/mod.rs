@@ -143,14 +143,14 @@ pub trait Simd: Copy + Send + Sync + 'static {
     /// Every lane `v`.
     fn splat(self, v: f32) -> Self::F;
     /// The lanes of `a`, in order.
-    fn from_array(self, a: [f32; 8]) -> Self::F;
+    fn lanes(self, a: [f32; 8]) -> Self::F;
     /// The first eight values of `src` (panics if it is shorter).
     fn load(self, src: &[f32]) -> Self::F;
     /// The first `min(n, 8)` values of `src`, then zeros; reads only those values
     /// (panics if `src` holds fewer than `min(n, 8)`).
     fn load_first(self, src: &[f32], n: usize) -> Self::F;
     /// `lo` in lanes 0–3 and `hi` in lanes 4–7.
-    fn from_halves(self, lo: [f32; 4], hi: [f32; 4]) -> Self::F;
+    fn join(self, lo: [f32; 4], hi: [f32; 4]) -> Self::F;
     /// All ones in every lane if `b`, else all zeros: a mask.
     fn mask(self, b: bool) -> Self::F;
     /// Every lane `v`.

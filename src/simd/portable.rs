@@ -51,7 +51,7 @@ impl Simd for Portable {
         PF32x8([v; 8])
     }
     #[inline(always)]
-    fn from_array(self, a: [f32; 8]) -> PF32x8 {
+    fn lanes(self, a: [f32; 8]) -> PF32x8 {
         PF32x8(a)
     }
     #[inline(always)]
@@ -66,7 +66,7 @@ impl Simd for Portable {
         PF32x8(v)
     }
     #[inline(always)]
-    fn from_halves(self, lo: [f32; 4], hi: [f32; 4]) -> PF32x8 {
+    fn join(self, lo: [f32; 4], hi: [f32; 4]) -> PF32x8 {
         PF32x8([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]])
     }
     #[inline(always)]

@@ -117,7 +117,7 @@ fn arithmetic_matches_portable() {
     for (a, b) in pairs() {
         agree("add/sub/mul/div/sqrt", |t| {
             with!(t(), |s| {
-                let (x, y) = (s.from_array(a), s.from_array(b));
+                let (x, y) = (s.lanes(a), s.lanes(b));
                 [
                     bits((x + y).to_array()),
                     bits((x - y).to_array()),
@@ -135,7 +135,7 @@ fn comparisons_min_max_match_portable() {
     for (a, b) in pairs() {
         agree("min/max/compare", |t| {
             with!(t(), |s| {
-                let (x, y) = (s.from_array(a), s.from_array(b));
+                let (x, y) = (s.lanes(a), s.lanes(b));
                 (
                     [
                         bits(x.min(y).to_array()),
@@ -158,7 +158,7 @@ fn bitwise_and_select_match_portable() {
     for (a, b) in pairs() {
         agree("and/or/xor/andnot/select", |t| {
             with!(t(), |s| {
-                let (x, y) = (s.from_array(a), s.from_array(b));
+                let (x, y) = (s.lanes(a), s.lanes(b));
                 // `x` itself as a mask: select reads only its sign bits.
                 [
                     raw((x & y).to_array()),
@@ -180,7 +180,7 @@ fn conversions_match_portable() {
     for (a, _) in pairs() {
         agree("trunc/bits/to_f32", |t| {
             with!(t(), |s| {
-                let x = s.from_array(a);
+                let x = s.lanes(a);
                 let i = x.trunc();
                 (
                     i.to_array(),
@@ -193,7 +193,7 @@ fn conversions_match_portable() {
         });
     }
     // Truncation is toward zero, and out of range (or NaN) is `i32::MIN`.
-    let x = Portable.from_array([1.5, -1.5, 2.0e9, 3.0e9, f32::NAN, -0.0, -2.5e9, 0.99]);
+    let x = Portable.lanes([1.5, -1.5, 2.0e9, 3.0e9, f32::NAN, -0.0, -2.5e9, 0.99]);
     assert_eq!(
         x.trunc().to_array(),
         [1, -1, 2_000_000_000, i32::MIN, i32::MIN, 0, i32::MIN, 0]
@@ -206,7 +206,7 @@ fn moves_match_portable() {
         for keep in [0u32, 1, 0x80, 0x55, 0xaa, 0xff, 0x3c, 0x81] {
             agree("permute/pack/halves/transpose", |t| {
                 with!(t(), |s| {
-                    let (x, y) = (s.from_array(a), s.from_array(b));
+                    let (x, y) = (s.lanes(a), s.lanes(b));
                     let perm = s.pack_order(keep);
                     let (lo, hi) = x.halves();
                     // Moves only: no arithmetic, whose NaN payloads Rust leaves open.
@@ -220,7 +220,7 @@ fn moves_match_portable() {
                         raw(x.permute(perm).to_array()),
                         y.to_bits().permute(perm).to_array(),
                         (bits_4(lo), bits_4(hi)),
-                        raw(s.from_halves(hi, lo).to_array()),
+                        raw(s.join(hi, lo).to_array()),
                         t4,
                         t8,
                     )
