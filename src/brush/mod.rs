@@ -17,8 +17,8 @@
 
 pub mod bristle;
 pub mod gallery;
+pub mod geometry;
 pub mod params;
-pub mod path;
 pub mod preset;
 pub mod stamp;
 

@@ -5,11 +5,13 @@
 //! edge softness from `hardness`. It lays a flat, even film: no bristles, no depletion,
 //! no grain, no pickup. It exists to be fast and to show exactly where strokes land.
 
-use super::bristle::{finite_or, point_bounds, sanitized_points};
-use super::path::{span_columns, PathFrame, RowFoot, RowSpan, Taper};
+use super::geometry::{
+    finite_or, point_bounds, sanitized_points, span_columns, PathFrame, RowFoot, RowSpan, Taper,
+};
 use super::{BrushModel, BrushParams, PreparedStroke};
 use crate::canvas::{Canvas, Lay};
 use crate::pigment::{Pigment, BANDS};
+use crate::simd::{Kernel, Simd};
 use crate::strokes::Stroke;
 
 /// The stamp model.
@@ -90,22 +92,22 @@ impl StampShape {
     /// pixel from there, 0 where it does not cover. `None` if it reaches none of them.
     /// Each value depends only on the pixel's own position.
     #[inline(always)]
-    pub fn row_coverage<'a>(
+    pub fn row_coverage<'a, S: Simd>(
         &self,
+        s: S,
         y: i32,
         x0: i32,
         x1: i32,
         row: &'a mut StampRow,
     ) -> Option<(i32, &'a [f32])> {
         let yc = y as f32 + 0.5;
-        self.frame
-            .row_spans::<false>(yc, self.reach, &mut row.spans);
+        self.frame.row_spans(s, yc, self.reach, &mut row.spans);
         if row.spans.is_empty() {
             return None;
         }
-        let (rx0, rx1) = span_columns::<false>(&row.spans, x0, x1)?;
+        let (rx0, rx1) = span_columns(s, &row.spans, x0, x1)?;
         self.frame
-            .nearest_row_foot(yc, &row.spans, rx0, rx1, &mut row.foot);
+            .nearest_row_foot(s, yc, &row.spans, rx0, rx1, &mut row.foot);
         let inv_feather = 1.0 / self.feather;
         let half_feather = 0.5 * self.feather;
         let reach2 = self.reach * self.reach;
@@ -174,7 +176,26 @@ impl PreparedStroke for PreparedStamp {
     }
 
     fn paint(&self, canvas: &mut Canvas) {
-        let sh = &self.shape;
+        crate::simd::dispatch(StampPaint {
+            stamp: self,
+            canvas,
+        })
+    }
+}
+
+/// Paints one prepared stamp into a canvas, through [`crate::simd::dispatch`].
+struct StampPaint<'a> {
+    stamp: &'a PreparedStamp,
+    canvas: &'a mut Canvas,
+}
+
+impl Kernel for StampPaint<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<S: Simd>(self, s: S) {
+        let (stamp, canvas) = (self.stamp, self.canvas);
+        let sh = &stamp.shape;
         let (bx0, by0, bx1, by1) = sh.bounds;
         let (cx0, cy0, cx1, cy1) = canvas.bounds();
         let (x0, y0, x1, y1) = (bx0.max(cx0), by0.max(cy0), bx1.min(cx1), by1.min(cy1));
@@ -184,17 +205,17 @@ impl PreparedStroke for PreparedStamp {
         let (canvas_x0, canvas_y0) = (canvas.x0, canvas.y0);
         let mut px = canvas.fields();
         let lay = Lay {
-            ks: &self.ks,
+            ks: &stamp.ks,
             coverage: 0.0,
             volume: 0.0,
             pickup: 0.0,
             lift: 0.0,
             wetness: sh.wetness,
-            depth: self.depth,
+            depth: stamp.depth,
         };
         let mut row = StampRow::default();
         for y in y0..y1 {
-            let Some((rx0, cov)) = sh.row_coverage(y, x0, x1, &mut row) else {
+            let Some((rx0, cov)) = sh.row_coverage(s, y, x0, x1, &mut row) else {
                 continue;
             };
             let base = (y - canvas_y0) as usize * px.width + (rx0 - canvas_x0) as usize;

@@ -25,7 +25,7 @@
 
 use glam::Vec2;
 
-use crate::brush::bristle::finite_or;
+use crate::brush::geometry::finite_or;
 use crate::brush::BrushParams;
 use crate::strokes::Stroke;
 

@@ -195,6 +195,14 @@ impl F32x8 for AF32x8 {
         AF32x8(unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(self.0, b.0) })
     }
     #[inline(always)]
+    fn le(self, b: AF32x8) -> AF32x8 {
+        AF32x8(unsafe { _mm256_cmp_ps::<_CMP_LE_OQ>(self.0, b.0) })
+    }
+    #[inline(always)]
+    fn ge(self, b: AF32x8) -> AF32x8 {
+        AF32x8(unsafe { _mm256_cmp_ps::<_CMP_GE_OQ>(self.0, b.0) })
+    }
+    #[inline(always)]
     fn not_gt(self, b: AF32x8) -> AF32x8 {
         AF32x8(unsafe { _mm256_cmp_ps::<_CMP_NGT_UQ>(self.0, b.0) })
     }

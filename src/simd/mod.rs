@@ -208,6 +208,10 @@ pub trait F32x8:
     fn lt(self, b: Self) -> Self;
     /// Mask of `a > b` (false when either is NaN).
     fn gt(self, b: Self) -> Self;
+    /// Mask of `a <= b` (false when either is NaN).
+    fn le(self, b: Self) -> Self;
+    /// Mask of `a >= b` (false when either is NaN).
+    fn ge(self, b: Self) -> Self;
     /// Mask of `!(a > b)` (true when either is NaN).
     fn not_gt(self, b: Self) -> Self;
     /// Mask of `!(a >= b)` (true when either is NaN).

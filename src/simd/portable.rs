@@ -174,6 +174,14 @@ impl F32x8 for PF32x8 {
         zip(self, b, |x, y| mask_of(x > y))
     }
     #[inline(always)]
+    fn le(self, b: PF32x8) -> PF32x8 {
+        zip(self, b, |x, y| mask_of(x <= y))
+    }
+    #[inline(always)]
+    fn ge(self, b: PF32x8) -> PF32x8 {
+        zip(self, b, |x, y| mask_of(x >= y))
+    }
+    #[inline(always)]
     fn not_gt(self, b: PF32x8) -> PF32x8 {
         zip(self, b, |x, y| mask_of(!(x > y)))
     }

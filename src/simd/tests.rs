@@ -142,6 +142,8 @@ fn comparisons_min_max_match_portable() {
                         bits(x.max(y).to_array()),
                         bits(x.lt(y).to_array()),
                         bits(x.gt(y).to_array()),
+                        bits(x.le(y).to_array()),
+                        bits(x.ge(y).to_array()),
                         bits(x.not_gt(y).to_array()),
                         bits(x.not_ge(y).to_array()),
                     ],
