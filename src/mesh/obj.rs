@@ -77,45 +77,7 @@ pub fn load_obj(
         tri_material: Vec::new(),
         materials: Vec::new(),
     };
-    let mut all_normals = true;
-    for m in &models {
-        let mm = &m.mesh;
-        let base = mesh.positions.len() as u32;
-        let n = mm.positions.len() / 3;
-        mesh.positions.extend(
-            mm.positions
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2])),
-        );
-        if mm.normals.len() == mm.positions.len() {
-            mesh.normals.extend(
-                mm.normals
-                    .chunks_exact(3)
-                    .map(|c| Vec3::new(c[0], c[1], c[2])),
-            );
-        } else {
-            all_normals = false;
-        }
-        match (&mut mesh.uvs, mm.texcoords.len() == 2 * n) {
-            (Some(uvs), true) => {
-                uvs.extend(mm.texcoords.chunks_exact(2).map(|c| Vec2::new(c[0], c[1])))
-            }
-            _ => mesh.uvs = None,
-        }
-        let mat = mm.material_id.unwrap_or(usize::MAX).min(u32::MAX as usize) as u32;
-        for t in mm.indices.chunks_exact(3) {
-            let tri = [t[0] + base, t[1] + base, t[2] + base];
-            if tri.iter().any(|&i| i as usize >= mesh.positions.len()) {
-                return Err(invalid(format!(
-                    "face index {:?} is out of range (only {} vertices)",
-                    tri,
-                    mesh.positions.len()
-                )));
-            }
-            mesh.triangles.push(tri);
-            mesh.tri_material.push(mat);
-        }
-    }
+    let all_normals = append_models(&mut mesh, &models).map_err(invalid)?;
     if mesh.triangles.is_empty() {
         return Err(invalid("contains no faces".into()));
     }
@@ -147,6 +109,63 @@ pub fn load_obj(
         mesh.uvs = None;
     }
 
+    mesh.materials = load_materials(&mtls, &dir, cache).map_err(invalid)?;
+    Ok(mesh)
+}
+
+/// Appends `models`' vertices and triangles to `mesh`; whether every model had normals.
+/// An error is the problem, without the file name.
+fn append_models(mesh: &mut Mesh, models: &[tobj::Model]) -> Result<bool, String> {
+    let mut all_normals = true;
+    for m in models {
+        let mm = &m.mesh;
+        let base = mesh.positions.len() as u32;
+        let n = mm.positions.len() / 3;
+        mesh.positions.extend(
+            mm.positions
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2])),
+        );
+        if mm.normals.len() == mm.positions.len() {
+            mesh.normals.extend(
+                mm.normals
+                    .chunks_exact(3)
+                    .map(|c| Vec3::new(c[0], c[1], c[2])),
+            );
+        } else {
+            all_normals = false;
+        }
+        match (&mut mesh.uvs, mm.texcoords.len() == 2 * n) {
+            (Some(uvs), true) => {
+                uvs.extend(mm.texcoords.chunks_exact(2).map(|c| Vec2::new(c[0], c[1])))
+            }
+            _ => mesh.uvs = None,
+        }
+        let mat = mm.material_id.unwrap_or(usize::MAX).min(u32::MAX as usize) as u32;
+        for t in mm.indices.chunks_exact(3) {
+            let tri = [t[0] + base, t[1] + base, t[2] + base];
+            if tri.iter().any(|&i| i as usize >= mesh.positions.len()) {
+                return Err(format!(
+                    "face index {:?} is out of range (only {} vertices)",
+                    tri,
+                    mesh.positions.len()
+                ));
+            }
+            mesh.triangles.push(tri);
+            mesh.tri_material.push(mat);
+        }
+    }
+    Ok(all_normals)
+}
+
+/// The materials of `mtls`, with their `map_Kd` textures read from `dir` through
+/// `cache`. An error is the problem, without the file name.
+fn load_materials(
+    mtls: &[tobj::Material],
+    dir: &Path,
+    cache: &mut HashMap<PathBuf, Arc<Texture>>,
+) -> Result<Vec<Material>, String> {
+    let mut out = Vec::with_capacity(mtls.len());
     for m in mtls {
         let texture = match &m.diffuse_texture {
             Some(name) if !name.trim().is_empty() => {
@@ -155,8 +174,7 @@ pub fn load_obj(
                     Some(t.clone())
                 } else {
                     let t = Arc::new(
-                        Texture::load(&tpath)
-                            .map_err(|e| invalid(format!("material `{}`: {e}", m.name)))?,
+                        Texture::load(&tpath).map_err(|e| format!("material `{}`: {e}", m.name))?,
                     );
                     cache.insert(tpath, t.clone());
                     Some(t)
@@ -168,13 +186,13 @@ pub fn load_obj(
             .diffuse
             .unwrap_or([0.8; 3])
             .map(|c| srgb_to_linear(c.clamp(0.0, 1.0)));
-        mesh.materials.push(Material {
+        out.push(Material {
             name: m.name.clone(),
             kd,
             texture,
         });
     }
-    Ok(mesh)
+    Ok(out)
 }
 
 /// Finds the first line that makes an OBJ invalid: an unparsable or non-finite number,

@@ -428,40 +428,7 @@ impl<'a> Parser<'a> {
                 self.random_base = v;
                 self.since_random = 0;
             }
-            "variant" => {
-                let mut names = Vec::new();
-                while names.len() < 3 {
-                    match self.peek() {
-                        Some(t) if t.kind == Kind::Str => {
-                            names.push(t.text.to_string());
-                            self.pos += 1;
-                        }
-                        _ => break,
-                    }
-                }
-                let v = match names.len() {
-                    3 => VariantName {
-                        library: names[0].clone(),
-                        category: names[1].clone(),
-                        variant: names[2].clone(),
-                    },
-                    2 => VariantName {
-                        library: String::new(),
-                        category: names[0].clone(),
-                        variant: names[1].clone(),
-                    },
-                    _ => {
-                        let at = self.peek().filter(|t| t.line == op.line).unwrap_or(op);
-                        return fail(
-                            &at,
-                            "expected two or three quoted strings after `variant` \
-                             (library, category, variant)"
-                                .into(),
-                        );
-                    }
-                };
-                self.state.variant = Some((v, op.line));
-            }
+            "variant" => self.variant(op)?,
             "max_size_slider" => {
                 let (v, t) = self.float(&op)?;
                 if !(v > 0.0 && v <= MAX_BRUSH_SIZE) {
@@ -489,30 +456,7 @@ impl<'a> Parser<'a> {
                 self.rgb(&op)?;
             }
             "new_3" => self.new_3(op)?,
-            "stroke_start" => {
-                if let Some(open) = self.stroke.take() {
-                    let message = format!(
-                        "stroke_start inside the stroke begun at line {}: expected stroke_end first",
-                        open.line
-                    );
-                    if !self.lenient {
-                        return fail(&op, message);
-                    }
-                    self.script.warnings.push(Warning {
-                        line: op.line,
-                        col: op.col,
-                        message,
-                    });
-                    self.script.strokes.push(open);
-                }
-                self.stroke = Some(ScriptStroke {
-                    line: op.line,
-                    state: self.state.clone(),
-                    seed: self.random_base.wrapping_add(self.since_random),
-                    points: Vec::new(),
-                });
-                self.since_random = self.since_random.wrapping_add(1);
-            }
+            "stroke_start" => self.stroke_start(op)?,
             "pnt" => {
                 let p = self.pnt(&op)?;
                 match &mut self.stroke {
@@ -531,6 +475,71 @@ impl<'a> Parser<'a> {
             },
             _ => unreachable!("every KNOWN command has a branch"),
         }
+        Ok(())
+    }
+
+    /// `variant "library" "category" "variant"` (or without the library).
+    fn variant(&mut self, op: Token<'a>) -> R<()> {
+        let mut names = Vec::new();
+        while names.len() < 3 {
+            match self.peek() {
+                Some(t) if t.kind == Kind::Str => {
+                    names.push(t.text.to_string());
+                    self.pos += 1;
+                }
+                _ => break,
+            }
+        }
+        let v = match names.len() {
+            3 => VariantName {
+                library: names[0].clone(),
+                category: names[1].clone(),
+                variant: names[2].clone(),
+            },
+            2 => VariantName {
+                library: String::new(),
+                category: names[0].clone(),
+                variant: names[1].clone(),
+            },
+            _ => {
+                let at = self.peek().filter(|t| t.line == op.line).unwrap_or(op);
+                return fail(
+                    &at,
+                    "expected two or three quoted strings after `variant` \
+                     (library, category, variant)"
+                        .into(),
+                );
+            }
+        };
+        self.state.variant = Some((v, op.line));
+        Ok(())
+    }
+
+    /// `stroke_start`: opens a stroke with the current state (an open one is an error,
+    /// or with `lenient` a warning that closes it).
+    fn stroke_start(&mut self, op: Token<'a>) -> R<()> {
+        if let Some(open) = self.stroke.take() {
+            let message = format!(
+                "stroke_start inside the stroke begun at line {}: expected stroke_end first",
+                open.line
+            );
+            if !self.lenient {
+                return fail(&op, message);
+            }
+            self.script.warnings.push(Warning {
+                line: op.line,
+                col: op.col,
+                message,
+            });
+            self.script.strokes.push(open);
+        }
+        self.stroke = Some(ScriptStroke {
+            line: op.line,
+            state: self.state.clone(),
+            seed: self.random_base.wrapping_add(self.since_random),
+            points: Vec::new(),
+        });
+        self.since_random = self.since_random.wrapping_add(1);
         Ok(())
     }
 
