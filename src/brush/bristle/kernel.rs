@@ -209,11 +209,12 @@ impl PreparedBristle {
             let x = x.lt(zero).select(zero, x);
             let fr = x.gt(one).select(one, x).to_array();
             let js = j.to_array();
-            let r: [S::F; 8] = std::array::from_fn(|l| {
+            let mut r = [s.splat(0.0); 8];
+            for l in 0..8 {
                 let j = js[l] as usize;
                 let (a, c) = (s.load(&self.samples[j].0), s.load(&self.samples[j + 1].0));
-                a + (c - a) * s.splat(fr[l])
-            });
+                r[l] = a + (c - a) * s.splat(fr[l]);
+            }
             let fields: [&mut [f32; BLOCK]; 8] = [
                 &mut b.p,
                 &mut b.h,

@@ -117,19 +117,22 @@ fn capsule_chord<S: Simd>(
     // The body, in X = x - a.x: 0 <= X·dx + ry·dy <= len and |dx·ry - dy·X| <= reach.
     let (dx, dy) = (dir[0], dir[1]);
     let ry = ycv - a[1];
-    let (mut x0, mut x1) = (s.splat(f32::NEG_INFINITY), s.splat(f32::INFINITY));
-    let mut empty = s.mask(false);
-    let sign = s.splat(-0.0);
-    let mut clip = |k: S::F, inv_k: S::F, c: S::F, lo_v: S::F, hi_v: S::F| {
-        // lo_v <= k·X + c <= hi_v
-        let flat = sign.and_not(k).lt(s.splat(1e-12));
-        let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
-        empty = empty | (flat & (c.lt(lo_v) | c.gt(hi_v)));
-        x0 = flat.select(x0, q.min(p).max(x0));
-        x1 = flat.select(x1, q.max(p).min(x1));
+    let mut b = Body {
+        x0: s.splat(f32::NEG_INFINITY),
+        x1: s.splat(f32::INFINITY),
+        empty: s.mask(false),
     };
-    clip(dx, inv_dir[0], ry * dy, zero, len);
-    clip(dy ^ sign, inv_dir[1] ^ sign, dx * ry, reachv ^ sign, reachv);
+    let sign = s.splat(-0.0);
+    b.clip(s, dx, inv_dir[0], ry * dy, zero, len);
+    b.clip(
+        s,
+        dy ^ sign,
+        inv_dir[1] ^ sign,
+        dx * ry,
+        reachv ^ sign,
+        reachv,
+    );
+    let Body { x0, x1, empty } = b;
     let inf = s.splat(f32::INFINITY);
     let finite = sign.and_not(x0).lt(inf) & sign.and_not(x1).lt(inf);
     let body = empty.and_not(x0.le(x1) & finite);
@@ -137,6 +140,27 @@ fn capsule_chord<S: Simd>(
     hi = body.select((a[0] + x1).max(hi), hi);
     let meets = out_rows.and_not(lo.le(hi));
     (lo, hi, meets)
+}
+
+/// The interval `[x0, x1]` of a capsule body's chord as [`capsule_chord`] narrows it,
+/// and whether it is already empty (lanes).
+struct Body<F> {
+    x0: F,
+    x1: F,
+    empty: F,
+}
+
+impl<F: F32x8> Body<F> {
+    /// Narrows the interval to the `X` with `lo_v <= k·X + c <= hi_v` (`inv_k` is
+    /// `1 / k`, or 0 where `k` is flat).
+    #[inline(always)]
+    fn clip<S: Simd<F = F>>(&mut self, s: S, k: F, inv_k: F, c: F, lo_v: F, hi_v: F) {
+        let flat = s.splat(-0.0).and_not(k).lt(s.splat(1e-12));
+        let (p, q) = ((lo_v - c) * inv_k, (hi_v - c) * inv_k);
+        self.empty = self.empty | (flat & (c.lt(lo_v) | c.gt(hi_v)));
+        self.x0 = flat.select(self.x0, q.min(p).max(self.x0));
+        self.x1 = flat.select(self.x1, q.max(p).min(self.x1));
+    }
 }
 
 impl PathFrame {
