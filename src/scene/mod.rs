@@ -10,6 +10,7 @@
 //! every key is generated from the same definitions (see `docs/scene.md`).
 
 mod animation;
+mod check;
 mod object;
 pub mod reference;
 mod spec;

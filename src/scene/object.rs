@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::animation::{Interpolation, Keyed};
-use super::spec::{check_rgb, check_vec};
+use super::check::{check_rgb, check_vec};
 
 /// A clamped Gaussian: samples are `mean + std · N(0, 1)`, clamped to `[min, max]`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::animation::{Interpolation, Keyed};
+use super::check::{check_rgb, check_vec};
 use super::object::ObjectSpec;
 
 /// Largest accepted canvas side, in pixels.
@@ -455,17 +456,5 @@ impl RenderSpec {
                 self.stroke_anchor
             ));
         }
-    }
-}
-
-pub(crate) fn check_rgb(key: &str, c: [f32; 3], errs: &mut Vec<String>) {
-    if c.iter().any(|v| !(0.0..=255.0).contains(v)) {
-        errs.push(format!("{key}: {c:?} must be three numbers in 0–255"));
-    }
-}
-
-pub(crate) fn check_vec(key: &str, v: [f32; 3], errs: &mut Vec<String>) {
-    if v.iter().any(|x| !x.is_finite()) {
-        errs.push(format!("{key}: {v:?} must be finite"));
     }
 }
