@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use impasto::composite::{paint, CompositeOptions, Compositor};
 use impasto::shade::{self, ShadeConfig};
-use impasto::strokes::StrokeStream;
+use impasto::stream::StrokeStream;
 
 #[path = "common/workload.rs"]
 mod workload;

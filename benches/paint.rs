@@ -16,7 +16,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use impasto::brush::model_by_name;
 use impasto::canvas::Canvas;
 use impasto::composite::{paint, paint_reference, CompositeOptions, Compositor};
-use impasto::strokes::StrokeStream;
+use impasto::stream::StrokeStream;
 
 #[path = "common/workload.rs"]
 mod workload;

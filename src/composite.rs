@@ -37,7 +37,7 @@ use crate::brush::{model_by_name, PreparedStroke};
 use crate::canvas::{grain_field, Canvas, GrainConfig};
 use crate::error::{Error, Result};
 use crate::pigment::BANDS;
-use crate::strokes::StrokeStream;
+use crate::stream::StrokeStream;
 
 /// Settings of the tiled compositor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -16,7 +16,8 @@
 //! | particles | [`particles`] | stroke particles created once on the init frame |
 //! | camera | [`camera`] | the animated pinhole camera and projection |
 //! | visibility | [`visibility`] | the depth buffer that culls hidden particles |
-//! | strokes | [`strokes`] | the projected 2D stroke stream, in painting order |
+//! | strokes | [`strokes`] | projected 2D strokes, in painting order |
+//! | stream | [`stream`] | one frame's strokes with their brushes and canvas, for every back end |
 //! | brush | [`brush`] | brush models (`stamp`, `bristle`, …) and TOML presets |
 //! | canvas | [`canvas`] | per-pixel pigment, volume, wetness, height and grain |
 //! | composite | [`composite`] | painting the stroke stream into the canvas |
@@ -50,6 +51,7 @@ pub mod render;
 pub mod scene;
 pub mod shade;
 pub mod simd;
+pub mod stream;
 pub mod strokes;
 pub mod visibility;
 

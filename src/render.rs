@@ -26,7 +26,8 @@ use crate::math::smoothstep;
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{locate, scatter, Particle};
 use crate::scene::{LightKind, ObjectSpec, Scene};
-use crate::strokes::{sort_in_layers, stroke_id, Stroke, StrokePoint, StrokeStream};
+use crate::stream::StrokeStream;
+use crate::strokes::{sort_in_layers, stroke_id, Stroke, StrokePoint};
 use crate::visibility::DepthBuffer;
 
 /// Per-frame counts and timings.

@@ -1,10 +1,11 @@
-//! The projected stroke stream.
+//! Projected brush strokes.
 //!
-//! A [`Stroke`] is what every paint back end consumes: the raster compositor, the
-//! Painter-script writer and the preview all read the same `Vec<Stroke>`, already in
-//! painting order (far to near). A stroke is pure 2D data in canvas pixels, plus the
-//! depth it came from and a stable identity. It knows nothing about meshes or cameras,
-//! and nothing here paints: that is the brush's job.
+//! A [`Stroke`] is what every paint back end consumes, gathered per frame in a
+//! [`StrokeStream`](crate::stream::StrokeStream) in painting order (far to near). A
+//! stroke is pure 2D data in canvas pixels, plus the depth it came from, a stable
+//! identity and the index of its brush in the stream's brush table. It knows nothing
+//! about meshes or cameras, nor about brushes beyond that index, and nothing here
+//! paints: that is the brush's job.
 //!
 //! Coordinates are canvas pixels with the origin at the top-left corner and y pointing
 //! down, pixel centres at half-integers (the pixel `(0, 0)` covers `[0,1)×[0,1)`).
@@ -138,24 +139,4 @@ pub fn sort_in_layers(strokes: &mut [Stroke], bucket: f32) {
     for (dst, &(_, _, i)) in strokes.iter_mut().zip(&order) {
         *dst = taken[i].take().expect("each index once");
     }
-}
-
-/// One frame's strokes with everything a paint back end needs to paint them. This is the
-/// stream the raster compositor and the Painter-script writer both consume.
-#[derive(Clone, Debug)]
-pub struct StrokeStream {
-    /// Frame number.
-    pub frame: i64,
-    /// Canvas width in pixels.
-    pub width: u32,
-    /// Canvas height in pixels.
-    pub height: u32,
-    /// The scene's global seed.
-    pub seed: u64,
-    /// The canvas ground and grain.
-    pub canvas: crate::canvas::CanvasConfig,
-    /// Brush table; [`Stroke::brush`] indexes into it.
-    pub brushes: Vec<crate::brush::BrushPreset>,
-    /// Strokes in painting order (far to near).
-    pub strokes: Vec<Stroke>,
 }

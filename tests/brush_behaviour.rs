@@ -6,7 +6,8 @@ use impasto::brush::{gallery, model_by_name, BrushPreset, PreparedStroke, Preset
 use impasto::canvas::{Canvas, CanvasConfig};
 use impasto::composite::{paint_reference, prepare};
 use impasto::pigment::hue_degrees;
-use impasto::strokes::{Stroke, StrokePoint, StrokeStream};
+use impasto::stream::StrokeStream;
+use impasto::strokes::{Stroke, StrokePoint};
 
 fn preset(name: &str) -> BrushPreset {
     PresetLibrary::builtin().get(name).unwrap().clone()

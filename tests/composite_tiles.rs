@@ -5,7 +5,8 @@ use glam::Vec2;
 use impasto::brush::{BrushPreset, PresetLibrary, MODELS};
 use impasto::canvas::{Canvas, CanvasConfig};
 use impasto::composite::{paint, paint_reference, CompositeOptions};
-use impasto::strokes::{Stroke, StrokePoint, StrokeStream};
+use impasto::stream::StrokeStream;
+use impasto::strokes::{Stroke, StrokePoint};
 use rand::{Rng, SeedableRng};
 
 /// 600 overlapping, curving strokes of mixed widths across a 300×200 canvas, with one

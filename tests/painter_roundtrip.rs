@@ -18,7 +18,8 @@ use impasto::painter::export::script_text;
 use impasto::painter::{
     parse, to_stream, write_script, BrushMap, ExportOptions, ParseOptions, ReplayOptions,
 };
-use impasto::strokes::{Stroke, StrokePoint, StrokeStream};
+use impasto::stream::StrokeStream;
+use impasto::strokes::{Stroke, StrokePoint};
 
 /// A second preset with its own Painter variant, to exercise `variant` changes.
 fn soft_preset() -> BrushPreset {

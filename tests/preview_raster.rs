@@ -6,7 +6,7 @@
 
 use impasto::preview::{Preview, PreviewOptions, StampRaster};
 use impasto::scene::Scene;
-use impasto::strokes::StrokeStream;
+use impasto::stream::StrokeStream;
 
 /// The bench scene (`benches/preview.rs`): the demo at `w × h` with six times the
 /// densities and strokes √6 times smaller.

@@ -60,7 +60,7 @@ fn scale_keeps_the_stroke_set_and_scales_geometry() {
     let half = preview(&scene, 0.5).stream(3, None, None).unwrap().0;
     assert_eq!((half.width, half.height), (240, 135));
     let ids =
-        |s: &impasto::strokes::StrokeStream| s.strokes.iter().map(|s| s.id).collect::<Vec<_>>();
+        |s: &impasto::stream::StrokeStream| s.strokes.iter().map(|s| s.id).collect::<Vec<_>>();
     assert_eq!(ids(&full), ids(&half));
     for (f, h) in full.strokes.iter().zip(&half.strokes) {
         assert!((h.width - f.width * 0.5).abs() <= 1e-4 * f.width.max(1.0));

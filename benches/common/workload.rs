@@ -4,7 +4,7 @@
 
 use impasto::bench::{stream, Workload};
 use impasto::brush::PresetLibrary;
-use impasto::strokes::StrokeStream;
+use impasto::stream::StrokeStream;
 
 /// `n` strokes of `preset` on a `w × h` canvas (seeded, so every run paints the same).
 pub fn workload(preset: &str, n: usize, w: u32, h: u32) -> StrokeStream {

@@ -27,7 +27,8 @@ use crate::brush::{BrushModel, BrushPreset, PresetLibrary};
 use crate::canvas::CanvasConfig;
 use crate::composite::{paint, CompositeOptions};
 use crate::error::{Error, Result};
-use crate::strokes::{Stroke, StrokePoint, StrokeStream};
+use crate::stream::StrokeStream;
+use crate::strokes::{Stroke, StrokePoint};
 
 /// One benchmark configuration.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]

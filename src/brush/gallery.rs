@@ -23,7 +23,8 @@ use super::{BrushParams, BrushPreset, PresetLibrary};
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::composite;
 use crate::error::{Error, Result};
-use crate::strokes::{Stroke, StrokePoint, StrokeStream};
+use crate::stream::StrokeStream;
+use crate::strokes::{Stroke, StrokePoint};
 
 /// Row width in pixels.
 pub const ROW_W: u32 = 768;

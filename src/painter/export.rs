@@ -28,7 +28,7 @@ use glam::Vec2;
 use super::tilt;
 use super::{PainterError, MAX_BRUSH_SIZE, MAX_CANVAS_PIXELS, MAX_CANVAS_SIDE, MAX_COORDINATE};
 use crate::color::linear_to_srgb8;
-use crate::strokes::StrokeStream;
+use crate::stream::StrokeStream;
 
 /// Export settings.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -3,7 +3,7 @@
 //!
 //! Painter records a session as a text script (see `docs/painter.md` and the observed
 //! grammar next to the test recordings). This module is a second consumer of the
-//! [`StrokeStream`](crate::strokes::StrokeStream), beside the raster compositor:
+//! [`StrokeStream`](crate::stream::StrokeStream), beside the raster compositor:
 //!
 //! - [`lexer`] splits a script into tokens; newlines and spaces are alike between tokens,
 //!   CR, LF and CRLF all end a line, and every token keeps its line and column.

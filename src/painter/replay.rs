@@ -34,7 +34,8 @@ use super::PainterError;
 use crate::brush::{BrushPreset, PresetLibrary};
 use crate::canvas::CanvasConfig;
 use crate::color::srgb8_to_linear;
-use crate::strokes::{Stroke, StrokePoint, StrokeStream};
+use crate::stream::StrokeStream;
+use crate::strokes::{Stroke, StrokePoint};
 
 /// Replay settings.
 #[derive(Clone, Debug, PartialEq)]

@@ -37,7 +37,7 @@ use crate::camera::Camera;
 use crate::output::FramePasses;
 use crate::render::{FrameStats, RenderOptions, Renderer};
 use crate::scene::Scene;
-use crate::strokes::StrokeStream;
+use crate::stream::StrokeStream;
 
 /// Settings of a preview.
 #[derive(Clone, Debug, PartialEq)]

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::pigment::{rgb_of_ks, Pigment, BANDS};
-use crate::strokes::StrokeStream;
+use crate::stream::StrokeStream;
 
 use super::PreviewError;
 

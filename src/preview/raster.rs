@@ -42,7 +42,7 @@ use rayon::prelude::*;
 
 use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
-use crate::strokes::StrokeStream;
+use crate::stream::StrokeStream;
 
 use super::ribbon::{Ribbon, RibbonScratch, LANES, ROW_BLOCK};
 use super::PreviewError;

@@ -7,7 +7,7 @@
 //! borderline visibility decisions, the preview builds them at the scene's size and
 //! scales the 2D result. This keeps the set of strokes independent of the scale.
 
-use crate::strokes::StrokeStream;
+use crate::stream::StrokeStream;
 
 /// `width × height` scaled by `scale`, rounded, at least one pixel each way.
 pub fn scaled_size(width: u32, height: u32, scale: f32) -> (u32, u32) {
