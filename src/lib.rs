@@ -27,6 +27,7 @@
 //! [`painter`] is a second consumer of the same stroke stream: it writes and replays
 //! Corel Painter scripts. [`render`] ties the stages together for one frame. [`preview`]
 //! paints the same strokes fast for look development (file watcher, interactive window).
+//! [`gallery`] paints a swatch row per brush preset through the compositor.
 
 pub mod bench;
 pub mod brush;
@@ -40,6 +41,7 @@ pub mod composite;
 pub mod demo;
 pub mod error;
 pub mod frames;
+pub mod gallery;
 pub mod math;
 pub mod mesh;
 pub mod output;

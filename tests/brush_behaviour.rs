@@ -2,9 +2,10 @@
 //! tile independence.
 
 use glam::Vec2;
-use impasto::brush::{gallery, model_by_name, BrushPreset, PreparedStroke, PresetLibrary};
+use impasto::brush::{model_by_name, BrushPreset, PreparedStroke, PresetLibrary};
 use impasto::canvas::{Canvas, CanvasConfig};
 use impasto::composite::{paint_reference, prepare};
+use impasto::gallery;
 use impasto::pigment::hue_degrees;
 use impasto::stream::StrokeStream;
 use impasto::strokes::{Stroke, StrokePoint};

@@ -9,7 +9,8 @@
 //! Regenerate after an intended change with `IMPASTO_BLESS=1 cargo test --release --test
 //! brush_golden`, and look at the images before committing them.
 
-use impasto::brush::{gallery, PresetLibrary};
+use impasto::brush::PresetLibrary;
+use impasto::gallery;
 
 #[test]
 fn gallery_rows_match_goldens() {

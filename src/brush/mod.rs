@@ -16,7 +16,6 @@
 //!    the single-canvas reference.
 
 pub mod bristle;
-pub mod gallery;
 pub mod params;
 pub mod path;
 pub mod preset;

@@ -1,14 +1,15 @@
 //! `impasto brushes list | show NAME | gallery -o FILE | params`: inspect the brush presets.
 //!
-//! Argument parsing and printing only; the presets, their documented TOML form and the
-//! gallery all come from [`crate::brush`].
+//! Argument parsing and printing only; the presets and their documented TOML form come
+//! from [`crate::brush`], the swatch sheet from [`crate::gallery`].
 
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
 use super::{CmdResult, Failure};
-use crate::brush::{gallery, model_by_name, params, PresetLibrary, PARAMS};
+use crate::brush::{model_by_name, params, PresetLibrary, PARAMS};
+use crate::gallery;
 
 /// Brush preset subcommands.
 #[derive(Debug, Subcommand)]

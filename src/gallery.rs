@@ -11,7 +11,11 @@
 //!
 //! Rows follow the library's order (sorted by name). The sheet uses a crude fixed-light
 //! relief ([`relief_preview`]) so that paint thickness shows; real impasto lighting is
-//! [`crate::shade`]'s job. This module builds
+//! [`crate::shade`]'s job.
+//!
+//! The gallery is a consumer of the brushes, like the renderer: it builds stroke streams
+//! and hands them to the compositor, so it sits beside [`crate::composite`] rather than
+//! inside [`crate::brush`], which must not depend on its own consumer. This module builds
 //! strokes and images; it adds no painting of its own.
 
 use std::io::Write;
@@ -19,7 +23,7 @@ use std::path::Path;
 
 use glam::Vec2;
 
-use super::{BrushParams, BrushPreset, PresetLibrary};
+use crate::brush::{BrushParams, BrushPreset, PresetLibrary};
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::composite;
 use crate::error::{Error, Result};
