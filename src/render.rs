@@ -2,9 +2,11 @@
 //!
 //! [`Renderer::new`] reads a scene's init-frame meshes and scatters each object's
 //! particles once. [`Renderer::stroke_stream`] then turns any frame into its stroke stream:
-//! it loads that frame's meshes, moves the particles with them, lights, orients and
-//! projects each particle, culls those outside the view, facing away or hidden, and sorts
-//! the rest far to near. [`Renderer::render`] paints the stream into a canvas.
+//! it loads that frame's meshes, renders their depth buffer, has [`crate::strokes`] light,
+//! orient, project and cull each particle (outside the view, facing away or hidden), and
+//! sorts the rest far to near. [`Renderer::render`] paints the stream into a canvas.
+//! This module sequences those stages and keeps the counts and timings; how a stroke is
+//! built is [`crate::strokes`]'s business.
 //!
 //! A frame's result depends only on the scene, its seed and the frame number: no state is
 //! carried from frame to frame, so frames can be rendered alone, in any order, on any
@@ -15,19 +17,19 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
 
+use crate::brush::BrushPreset;
 use crate::camera::Camera;
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::color::srgb8_to_linear;
 use crate::error::{Error, Result};
-use crate::math::smoothstep;
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
-use crate::particles::{locate, scatter, Particle};
-use crate::scene::{LightKind, ObjectSpec, Scene};
+use crate::particles::{scatter, Particle};
+use crate::scene::{ObjectSpec, Scene};
 use crate::stream::StrokeStream;
-use crate::strokes::{sort_in_layers, stroke_id, Stroke, StrokePoint};
+use crate::strokes::{motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
 use crate::visibility::DepthBuffer;
 
 /// Per-frame counts and timings.
@@ -92,7 +94,7 @@ pub struct Renderer {
     /// The scene.
     pub scene: Scene,
     objects: Vec<ObjectState>,
-    brushes: Vec<crate::brush::BrushPreset>,
+    brushes: Vec<BrushPreset>,
     scene_diagonal: f32,
     /// The compositor, with the canvas memory handed back by [`Renderer::recycle`].
     compositor: std::sync::Mutex<crate::composite::Compositor>,
@@ -102,7 +104,7 @@ impl Renderer {
     /// Loads every object's init-frame mesh and scatters its particles.
     pub fn new(scene: Scene) -> Result<Renderer> {
         let mut cache = HashMap::new();
-        let mut brushes: Vec<crate::brush::BrushPreset> = Vec::new();
+        let mut brushes: Vec<BrushPreset> = Vec::new();
         let mut objects = Vec::new();
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let start = scene.file.frames.start;
@@ -242,17 +244,64 @@ impl Renderer {
         stats.t_visibility = t1.elapsed().as_secs_f64();
 
         let t2 = Instant::now();
-        let lights = self.lights();
+        let mut strokes = self.build_strokes(frame, opts, cam, &meshes, &zbuf, &mut stats)?;
         let file = &self.scene.file;
+        if opts.baseline == Baseline::ShowerDoor && frame != file.frames.start {
+            let first = RenderOptions {
+                baseline: Baseline::None,
+                ..opts.clone()
+            };
+            let (s0, _) = self.stroke_stream(file.frames.start, &first)?;
+            strokes = s0
+                .strokes
+                .into_iter()
+                .filter(|s| {
+                    let mid = s.points[s.points.len() / 2].pos;
+                    zbuf.at_point(mid).is_some_and(f32::is_finite)
+                })
+                .collect();
+        }
+        sort_in_layers(
+            &mut strokes,
+            file.render.order_tolerance * self.scene_diagonal,
+        );
+        stats.painted = strokes.len();
+        stats.t_strokes = t2.elapsed().as_secs_f64();
+
+        let brushes = self.brush_table(opts)?;
+        let stream = StrokeStream {
+            frame,
+            width: cam.width,
+            height: cam.height,
+            seed: file.seed,
+            canvas: self.canvas_config(),
+            brushes,
+            strokes,
+        };
+        Ok((stream, stats))
+    }
+
+    /// Every object's strokes on `frame`, in scene and particle order (not yet sorted),
+    /// counting the particles considered and culled into `stats`.
+    fn build_strokes(
+        &self,
+        frame: i64,
+        opts: &RenderOptions,
+        cam: &Camera,
+        meshes: &[Mesh],
+        zbuf: &DepthBuffer,
+        stats: &mut FrameStats,
+    ) -> Result<Vec<Stroke>> {
+        let file = &self.scene.file;
+        let lighting = Lighting::new(&file.lights, file.render.ambient);
         let mut strokes = Vec::new();
-        for (oi, (o, mesh)) in self.objects.iter().zip(&meshes).enumerate() {
+        for (oi, (o, mesh)) in self.objects.iter().zip(meshes).enumerate() {
             let ctx = StrokeContext {
                 cam,
-                zbuf: &zbuf,
+                zbuf,
                 mesh,
                 spec: &o.spec,
-                lights: &lights,
-                ambient: file.render.ambient,
+                lighting: &lighting,
                 slack: file.render.depth_tolerance * self.scene_diagonal,
                 points: file.render.stroke_points.clamp(2, 64) as usize,
                 anchor: file.render.stroke_anchor,
@@ -286,28 +335,12 @@ impl Renderer {
                 }
             }
         }
-        if opts.baseline == Baseline::ShowerDoor && frame != file.frames.start {
-            let first = RenderOptions {
-                baseline: Baseline::None,
-                ..opts.clone()
-            };
-            let (s0, _) = self.stroke_stream(file.frames.start, &first)?;
-            strokes = s0
-                .strokes
-                .into_iter()
-                .filter(|s| {
-                    let mid = s.points[s.points.len() / 2].pos;
-                    zbuf.at_point(mid).is_some_and(f32::is_finite)
-                })
-                .collect();
-        }
-        sort_in_layers(
-            &mut strokes,
-            file.render.order_tolerance * self.scene_diagonal,
-        );
-        stats.painted = strokes.len();
-        stats.t_strokes = t2.elapsed().as_secs_f64();
+        Ok(strokes)
+    }
 
+    /// The frame's brush table: the objects' presets, each with its model replaced by
+    /// `opts.brush_model` when that is set.
+    fn brush_table(&self, opts: &RenderOptions) -> Result<Vec<BrushPreset>> {
         let mut brushes = self.brushes.clone();
         if let Some(model) = &opts.brush_model {
             if crate::brush::model_by_name(model).is_none() {
@@ -320,16 +353,7 @@ impl Renderer {
                 b.model = model.clone();
             }
         }
-        let stream = StrokeStream {
-            frame,
-            width: cam.width,
-            height: cam.height,
-            seed: file.seed,
-            canvas: self.canvas_config(),
-            brushes,
-            strokes,
-        };
-        Ok((stream, stats))
+        Ok(brushes)
     }
 
     /// The canvas settings from the scene.
@@ -400,86 +424,7 @@ impl Renderer {
                     .or_else(|_| self.mesh_at(i, frame, &mut cache))
             })
             .collect::<Result<_>>()?;
-        let cam = self.camera(frame + 1);
-        let (w, h) = (zbuf.width as usize, zbuf.height as usize);
-        let mut m = ndarray::Array3::<f32>::zeros((h, w, 2));
-        let mut known = ndarray::Array2::<bool>::from_elem((h, w), false);
-        // Surface pixels, rows in parallel: each pixel is its own.
-        if let (Some(ms), Some(ks)) = (m.as_slice_mut(), known.as_slice_mut()) {
-            ms.par_chunks_mut(2 * w.max(1))
-                .zip(ks.par_chunks_mut(w.max(1)))
-                .enumerate()
-                .for_each(|(y, (mrow, krow))| {
-                    for x in 0..w {
-                        let Some(hit) = zbuf.hit(x as u32, y as u32) else {
-                            continue;
-                        };
-                        let mesh = &next[hit.object as usize];
-                        let [a, b, c] = mesh.corners(hit.face as usize);
-                        let p = a * hit.bary[0] + b * hit.bary[1] + c * hit.bary[2];
-                        if let Some(pr) = cam.project(p) {
-                            mrow[2 * x] = pr.pixel.x - (x as f32 + 0.5);
-                            mrow[2 * x + 1] = pr.pixel.y - (y as f32 + 0.5);
-                            krow[x] = true;
-                        }
-                    }
-                });
-        }
-        // Grow into uncovered pixels: a breadth-first search from every surface pixel (in
-        // row-major order, neighbours left, right, up, down), at most 16 pixels out. Each
-        // grown pixel copies the pixel it was reached from; the order is fixed, so the
-        // result is too.
-        const RINGS: u8 = 16;
-        let mut ring = ndarray::Array2::<u8>::zeros((h, w));
-        // A surface pixel whose four neighbours are all known does nothing when its turn
-        // comes, so only the edge of the known region is queued (in the same row-major
-        // order, which leaves the result unchanged).
-        let edge = |y: usize, x: usize| {
-            (x > 0 && !known[[y, x - 1]])
-                || (x + 1 < w && !known[[y, x + 1]])
-                || (y > 0 && !known[[y - 1, x]])
-                || (y + 1 < h && !known[[y + 1, x]])
-        };
-        let mut queue: std::collections::VecDeque<(usize, usize)> = known
-            .indexed_iter()
-            .filter(|&((y, x), k)| *k && edge(y, x))
-            .map(|((y, x), _)| (y, x))
-            .collect();
-        while let Some((y, x)) = queue.pop_front() {
-            if ring[[y, x]] >= RINGS {
-                continue;
-            }
-            let nbrs = [
-                (x.wrapping_sub(1), y),
-                (x + 1, y),
-                (x, y.wrapping_sub(1)),
-                (x, y + 1),
-            ];
-            for (nx, ny) in nbrs {
-                if nx < w && ny < h && !known[[ny, nx]] {
-                    known[[ny, nx]] = true;
-                    ring[[ny, nx]] = ring[[y, x]] + 1;
-                    m[[ny, nx, 0]] = m[[y, x, 0]];
-                    m[[ny, nx, 1]] = m[[y, x, 1]];
-                    queue.push_back((ny, nx));
-                }
-            }
-        }
-        Ok(m)
-    }
-
-    fn lights(&self) -> Vec<Light> {
-        self.scene
-            .file
-            .lights
-            .iter()
-            .map(|l| Light {
-                kind: l.kind,
-                dir: -Vec3::from(l.direction).normalize_or(Vec3::NEG_Y),
-                pos: Vec3::from(l.position),
-                color: srgb8_to_linear(l.color).map(|c| c * l.intensity),
-            })
-            .collect()
+        Ok(motion_field(&zbuf, &next, &self.camera(frame + 1)))
     }
 }
 
@@ -492,175 +437,6 @@ pub fn mesh_path(scene: &Scene, spec: &ObjectSpec, frame: i64) -> PathBuf {
         }
         (None, None) => PathBuf::new(),
     }
-}
-
-struct Light {
-    kind: LightKind,
-    /// Towards the light (directional).
-    dir: Vec3,
-    pos: Vec3,
-    color: [f32; 3],
-}
-
-enum Cull {
-    View,
-    Backface,
-    Hidden,
-}
-
-struct StrokeContext<'a> {
-    cam: &'a Camera,
-    zbuf: &'a DepthBuffer,
-    mesh: &'a Mesh,
-    spec: &'a ObjectSpec,
-    lights: &'a [Light],
-    ambient: f32,
-    slack: f32,
-    points: usize,
-    anchor: f32,
-    /// `render.width_follows_surface`.
-    width_follows_surface: bool,
-    facing_fade: f32,
-    goal: Vec3,
-    object: u32,
-    brush: usize,
-}
-
-/// The thesis's construction: O' = N × (O × N), the goal projected onto the tangent
-/// plane on O's side; a stable tangent when O is (nearly) parallel to N.
-pub fn surface_direction(goal: Vec3, n: Vec3) -> Vec3 {
-    let v = goal.cross(n);
-    if v.length_squared() > 1e-8 * goal.length_squared().max(1e-12) {
-        return n.cross(v).normalize();
-    }
-    let axis = if n.x.abs() < 0.9 { Vec3::X } else { Vec3::Z };
-    (axis - n * axis.dot(n)).normalize()
-}
-
-impl StrokeContext<'_> {
-    fn build(&self, p: &Particle) -> std::result::Result<Stroke, Cull> {
-        let (pos, n, face) = locate(self.mesh, p);
-        let to_eye = (self.cam.eye - pos).normalize_or_zero();
-        if face.dot(to_eye) <= 0.0 || n.dot(to_eye) <= 0.0 {
-            return Err(Cull::Backface);
-        }
-        let anchor = self.cam.project(pos).ok_or(Cull::View)?;
-        // Fade rather than cut (decided before the path is built, which a culled stroke
-        // never needs): towards silhouettes by the facing ratio, and behind other
-        // surfaces over one more depth slack, so strokes do not pop in and out.
-        let facing = n.dot(to_eye);
-        let px_size = anchor.depth / self.cam.focal_px();
-        let slack = self.slack + px_size / facing.max(0.2);
-        let behind = self
-            .zbuf
-            .at_point(anchor.pixel)
-            .map_or(0.0, |z| anchor.depth - z);
-        let hidden_fade = 1.0 - smoothstep(slack, 2.0 * slack, behind);
-        if hidden_fade <= 0.0 {
-            return Err(Cull::Hidden);
-        }
-        let facing_fade = if self.facing_fade > 0.0 {
-            smoothstep(0.0, self.facing_fade, facing)
-        } else {
-            1.0
-        };
-        if facing_fade * hidden_fade < 1.0 / 512.0 {
-            return Err(if facing_fade < hidden_fade {
-                Cull::Backface
-            } else {
-                Cull::Hidden
-            });
-        }
-        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(self.goal, n);
-        // The path bends by `bend` in total within the tangent plane.
-        let k = self.points;
-        let step = p.length / (k - 1) as f32;
-        let mut pts = Vec::with_capacity(k);
-        let mut q = pos - dir * (p.length * self.anchor);
-        for i in 0..k {
-            let pr = self.cam.project(q).ok_or(Cull::View)?;
-            pts.push(StrokePoint {
-                pos: pr.pixel,
-                pressure: p.pressure,
-                tilt: 0.0,
-            });
-            if i + 1 < k {
-                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
-                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
-            }
-        }
-        let flat_width = self.cam.pixels_at(p.width, anchor.depth);
-        let width = if self.width_follows_surface {
-            // The world-space width laid across the surface, perpendicular to the
-            // stroke, projected; at least a fifth of the flat width, so that strokes
-            // seen edge-on keep a trace while they fade.
-            let across = n.cross(dir).normalize_or_zero() * (0.5 * p.width);
-            match (
-                self.cam.project(pos - across),
-                self.cam.project(pos + across),
-            ) {
-                (Some(a), Some(b)) => a.pixel.distance(b.pixel).max(0.2 * flat_width),
-                _ => flat_width,
-            }
-        } else {
-            flat_width
-        };
-        let margin = width;
-        let (w, h) = (self.cam.width as f32, self.cam.height as f32);
-        let outside = pts.iter().all(|s| s.pos.x < -margin)
-            || pts.iter().all(|s| s.pos.y < -margin)
-            || pts.iter().all(|s| s.pos.x > w + margin)
-            || pts.iter().all(|s| s.pos.y > h + margin);
-        if outside || !width.is_finite() {
-            return Err(Cull::View);
-        }
-        Ok(Stroke {
-            id: stroke_id(self.object, p.index),
-            points: pts,
-            width,
-            color: quantize(self.light(p.color, pos, n, to_eye)),
-            opacity: facing_fade * hidden_fade,
-            depth: anchor.depth,
-            brush: self.brush,
-            seed: p.seed,
-        })
-    }
-
-    /// Ambient + Lambert + Blinn–Phong on the particle's base colour.
-    fn light(&self, base: [f32; 3], pos: Vec3, n: Vec3, to_eye: Vec3) -> [f32; 3] {
-        let mut diffuse = [self.ambient; 3];
-        let mut spec = [0.0f32; 3];
-        for l in self.lights {
-            let (to_light, atten) = match l.kind {
-                LightKind::Directional => (l.dir, 1.0),
-                LightKind::Point => {
-                    let d = l.pos - pos;
-                    (d.normalize_or_zero(), 1.0 / d.length_squared().max(1e-6))
-                }
-            };
-            let ndl = n.dot(to_light).max(0.0);
-            let h = (to_light + to_eye).normalize_or_zero();
-            let s = if ndl > 0.0 {
-                n.dot(h).max(0.0).powf(self.spec.shininess)
-            } else {
-                0.0
-            };
-            for c in 0..3 {
-                diffuse[c] += self.spec.diffuse * ndl * l.color[c] * atten;
-                spec[c] += self.spec.specular * s * l.color[c] * atten;
-            }
-        }
-        std::array::from_fn(|c| (base[c] * diffuse[c] + spec[c]).clamp(0.0, 1.0))
-    }
-}
-
-/// Rounds a linear colour to the nearest 8-bit sRGB value, as a Painter script stores it,
-/// so the raster path and the script path see exactly the same colour.
-/// (Through [`crate::color::Srgb8`]: the same values as
-/// `srgb8_to_linear(c.map(|v| linear_to_srgb8(v) as f32))`, without `powf`.)
-pub fn quantize(c: [f32; 3]) -> [f32; 3] {
-    let lut = crate::color::Srgb8::get();
-    c.map(|v| lut.decode(lut.encode(v)))
 }
 
 /// Loads a scene file and prepares it (convenience for the CLI and tools).

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 use impasto::particles::{count_for_triangle, uniform_barycentric};
-use impasto::render::surface_direction;
+use impasto::strokes::surface_direction;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 

@@ -9,6 +9,30 @@
 //!
 //! Coordinates are canvas pixels with the origin at the top-left corner and y pointing
 //! down, pixel centres at half-integers (the pixel `(0, 0)` covers `[0,1)×[0,1)`).
+//!
+//! These types are all a back end sees. Building them needs the 3D side, and lives in
+//! this module's parts, which [`crate::render`] calls once per frame:
+//!
+//! - `build` turns one particle on its frame's mesh into a stroke: it orients and bends
+//!   the path in the surface's tangent plane ([`surface_direction`]), projects it, and
+//!   culls or fades it by view, facing and depth;
+//! - `lighting` colours it: ambient, Lambert and Blinn–Phong per particle, rounded to
+//!   8-bit sRGB ([`quantize`]) so that every back end sees the same colour;
+//! - `motion` gives the screen-space motion of the surface under each pixel to the next
+//!   frame (the EXR motion pass), from the same surface points and projection.
+//!
+//! Ordering ([`sort_in_layers`]) is here too, so that a frame's strokes are in painting
+//! order before any back end sees them.
+
+mod build;
+mod lighting;
+mod motion;
+
+pub use build::surface_direction;
+pub(crate) use build::{Cull, StrokeContext};
+pub use lighting::quantize;
+pub(crate) use lighting::Lighting;
+pub(crate) use motion::motion_field;
 
 use glam::Vec2;
 use rayon::slice::ParallelSliceMut;

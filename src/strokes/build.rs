@@ -1,0 +1,159 @@
+//! From a particle to a stroke: orientation, path, width, culling and fades.
+//!
+//! [`StrokeContext::build`] places one particle on its frame's mesh, lays its path in
+//! the surface's tangent plane along the object's orientation goal, projects it through
+//! the camera and decides whether and how strongly it is painted. Strokes are not cut
+//! off sharply: near silhouettes they fade by how squarely the surface faces the camera,
+//! and behind other surfaces by how far they lie behind the depth buffer, so that strokes
+//! do not pop in and out as the camera or the surface moves. The result depends only on
+//! the particle and the frame's context, never on the other particles, so particles are
+//! built in parallel in any order.
+
+use glam::{Quat, Vec3};
+
+use super::lighting::Lighting;
+use super::{quantize, stroke_id, Stroke, StrokePoint};
+use crate::camera::Camera;
+use crate::math::smoothstep;
+use crate::mesh::Mesh;
+use crate::particles::{locate, Particle};
+use crate::scene::ObjectSpec;
+use crate::visibility::DepthBuffer;
+
+/// Why a particle makes no stroke.
+pub(crate) enum Cull {
+    /// Behind the near plane or outside the canvas (with a margin).
+    View,
+    /// The surface faces away from the camera (or the stroke faded out at a silhouette).
+    Backface,
+    /// Hidden behind other geometry.
+    Hidden,
+}
+
+/// Everything [`StrokeContext::build`] needs about one object on one frame.
+pub(crate) struct StrokeContext<'a> {
+    pub(crate) cam: &'a Camera,
+    pub(crate) zbuf: &'a DepthBuffer,
+    /// The object's mesh on this frame, in scene space.
+    pub(crate) mesh: &'a Mesh,
+    pub(crate) spec: &'a ObjectSpec,
+    pub(crate) lighting: &'a Lighting,
+    /// Depth slack of the hidden test, scene units.
+    pub(crate) slack: f32,
+    /// Points per stroke path.
+    pub(crate) points: usize,
+    /// `render.stroke_anchor`: where along its path the stroke sits on the particle.
+    pub(crate) anchor: f32,
+    /// `render.width_follows_surface`.
+    pub(crate) width_follows_surface: bool,
+    /// `render.facing_fade`.
+    pub(crate) facing_fade: f32,
+    /// The orientation goal in scene space.
+    pub(crate) goal: Vec3,
+    /// The object's index in the scene (the high half of the stroke id).
+    pub(crate) object: u32,
+    /// The object's brush in the frame's brush table.
+    pub(crate) brush: usize,
+}
+
+/// The thesis's construction: O' = N × (O × N), the goal projected onto the tangent
+/// plane on O's side; a stable tangent when O is (nearly) parallel to N.
+pub fn surface_direction(goal: Vec3, n: Vec3) -> Vec3 {
+    let v = goal.cross(n);
+    if v.length_squared() > 1e-8 * goal.length_squared().max(1e-12) {
+        return n.cross(v).normalize();
+    }
+    let axis = if n.x.abs() < 0.9 { Vec3::X } else { Vec3::Z };
+    (axis - n * axis.dot(n)).normalize()
+}
+
+impl StrokeContext<'_> {
+    /// The stroke of particle `p`, or why it has none.
+    pub(crate) fn build(&self, p: &Particle) -> std::result::Result<Stroke, Cull> {
+        let (pos, n, face) = locate(self.mesh, p);
+        let to_eye = (self.cam.eye - pos).normalize_or_zero();
+        if face.dot(to_eye) <= 0.0 || n.dot(to_eye) <= 0.0 {
+            return Err(Cull::Backface);
+        }
+        let anchor = self.cam.project(pos).ok_or(Cull::View)?;
+        // Fade rather than cut (decided before the path is built, which a culled stroke
+        // never needs): towards silhouettes by the facing ratio, and behind other
+        // surfaces over one more depth slack, so strokes do not pop in and out.
+        let facing = n.dot(to_eye);
+        let px_size = anchor.depth / self.cam.focal_px();
+        let slack = self.slack + px_size / facing.max(0.2);
+        let behind = self
+            .zbuf
+            .at_point(anchor.pixel)
+            .map_or(0.0, |z| anchor.depth - z);
+        let hidden_fade = 1.0 - smoothstep(slack, 2.0 * slack, behind);
+        if hidden_fade <= 0.0 {
+            return Err(Cull::Hidden);
+        }
+        let facing_fade = if self.facing_fade > 0.0 {
+            smoothstep(0.0, self.facing_fade, facing)
+        } else {
+            1.0
+        };
+        if facing_fade * hidden_fade < 1.0 / 512.0 {
+            return Err(if facing_fade < hidden_fade {
+                Cull::Backface
+            } else {
+                Cull::Hidden
+            });
+        }
+        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(self.goal, n);
+        // The path bends by `bend` in total within the tangent plane.
+        let k = self.points;
+        let step = p.length / (k - 1) as f32;
+        let mut pts = Vec::with_capacity(k);
+        let mut q = pos - dir * (p.length * self.anchor);
+        for i in 0..k {
+            let pr = self.cam.project(q).ok_or(Cull::View)?;
+            pts.push(StrokePoint {
+                pos: pr.pixel,
+                pressure: p.pressure,
+                tilt: 0.0,
+            });
+            if i + 1 < k {
+                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
+                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
+            }
+        }
+        let flat_width = self.cam.pixels_at(p.width, anchor.depth);
+        let width = if self.width_follows_surface {
+            // The world-space width laid across the surface, perpendicular to the
+            // stroke, projected; at least a fifth of the flat width, so that strokes
+            // seen edge-on keep a trace while they fade.
+            let across = n.cross(dir).normalize_or_zero() * (0.5 * p.width);
+            match (
+                self.cam.project(pos - across),
+                self.cam.project(pos + across),
+            ) {
+                (Some(a), Some(b)) => a.pixel.distance(b.pixel).max(0.2 * flat_width),
+                _ => flat_width,
+            }
+        } else {
+            flat_width
+        };
+        let margin = width;
+        let (w, h) = (self.cam.width as f32, self.cam.height as f32);
+        let outside = pts.iter().all(|s| s.pos.x < -margin)
+            || pts.iter().all(|s| s.pos.y < -margin)
+            || pts.iter().all(|s| s.pos.x > w + margin)
+            || pts.iter().all(|s| s.pos.y > h + margin);
+        if outside || !width.is_finite() {
+            return Err(Cull::View);
+        }
+        Ok(Stroke {
+            id: stroke_id(self.object, p.index),
+            points: pts,
+            width,
+            color: quantize(self.lighting.shade(self.spec, p.color, pos, n, to_eye)),
+            opacity: facing_fade * hidden_fade,
+            depth: anchor.depth,
+            brush: self.brush,
+            seed: p.seed,
+        })
+    }
+}
