@@ -217,11 +217,6 @@ fn paint_into(
     grain: &Array2<f32>,
     spare: Option<Canvas>,
 ) -> Result<Canvas> {
-    // Tiles of finished bands are reused by later bands of this frame. The pool is the
-    // frame's: kept across frames, its tiles would hold memory that the shading and the
-    // encoders reuse otherwise, and a batch render's peak memory would creep up as the
-    // work stealing happened to keep more tiles alive at once.
-    let pool = TilePool::default();
     if !(1..=4096).contains(&opts.tile_size) {
         return Err(Error::Invalid(format!(
             "tile size {} is outside 1–4096 pixels",
@@ -229,31 +224,50 @@ fn paint_into(
         )));
     }
     let prepared = prepare(stream)?;
-    let (w, h) = (stream.width as i32, stream.height as i32);
-    let ts = opts.tile_size as i32;
-    let tx = (w + ts - 1) / ts;
     let bins = bin_strokes(
         prepared.iter().map(|p| p.bounds()),
         stream.width,
         stream.height,
         opts.tile_size,
     );
-    // The grain is computed once for the frame and cut into tiles. The frame is split
-    // into bands one tile high; each band paints its tiles in parallel, and each tile is
-    // copied into its own piece of the band's rows as soon as it is painted, so no lock
-    // is needed and about one tile per thread is alive besides the frame.
-    let (wu, hu) = (w as usize, h as usize);
-    let mut frame = match spare {
-        // Every value is overwritten below: the tiles write every pixel of every field
-        // but the grain, which is copied in.
+    let mut frame = frame_canvas(stream, grain, spare);
+    // Tiles of finished bands are reused by later bands of this frame. The pool is the
+    // frame's: kept across frames, its tiles would hold memory that the shading and the
+    // encoders reuse otherwise, and a batch render's peak memory would creep up as the
+    // work stealing happened to keep more tiles alive at once.
+    let pool = TilePool::default();
+    let ts = opts.tile_size as i32;
+    Tiling {
+        stream,
+        grain,
+        prepared: &prepared,
+        bins: &bins,
+        pool: &pool,
+        ts,
+        tx: (stream.width as i32 + ts - 1) / ts,
+    }
+    .paint_frame(&mut frame);
+    // Dropped on the pool as well: a prepared stroke is a few small blocks, and freeing
+    // a frame's worth of them on one thread would leave the others idle.
+    prepared.into_par_iter().with_min_len(256).for_each(drop);
+    Ok(frame)
+}
+
+/// The canvas `stream`'s frame is painted into, its grain set to `grain`. `spare`'s
+/// memory is reused when there is one: its values need not be cleared, because the tiles
+/// write every pixel of every field but the grain, which is copied in here. Without one,
+/// a new frame starts as (lazily mapped) zeros.
+fn frame_canvas(stream: &StrokeStream, grain: &Array2<f32>, spare: Option<Canvas>) -> Canvas {
+    let (wu, hu) = (stream.width as usize, stream.height as usize);
+    match spare {
         Some(mut c) => {
             c.x0 = 0;
             c.y0 = 0;
             c.full_width = stream.width;
             c.full_height = stream.height;
             if c.grain.dim() == grain.dim() {
-                // Row by row on the pool: a serial copy of 8 MB per 1080p frame held up
-                // every thread.
+                // Row by row on the pool, so that copying a whole frame's grain does not
+                // keep one thread busy while the others wait.
                 match (c.grain.as_slice_mut(), grain.as_slice()) {
                     (Some(dst), Some(src)) => dst
                         .par_chunks_mut(wu.max(1))
@@ -266,7 +280,6 @@ fn paint_into(
             }
             c
         }
-        // A new frame starts as (lazily mapped) zeros.
         None => Canvas {
             x0: 0,
             y0: 0,
@@ -280,86 +293,115 @@ fn paint_into(
             coverage: Array2::zeros((hu, wu)),
             depth: Array2::zeros((hu, wu)),
         },
-    };
-    if wu > 0 && hu > 0 {
+    }
+}
+
+/// The six paint fields of a canvas or of a piece of one (all but the grain) as flat
+/// slices: pigment (`BANDS` values a pixel), volume, wetness, height, coverage, depth.
+type PaintFields<'a> = [&'a mut [f32]; 6];
+
+/// Cuts `fields` into consecutive pieces of `n` pixels each (the last may be shorter),
+/// the six fields in step.
+fn cut(fields: PaintFields<'_>, n: usize) -> impl Iterator<Item = PaintFields<'_>> {
+    let [p, v, wt, hg, c, d] = fields;
+    p.chunks_mut(n * BANDS)
+        .zip(v.chunks_mut(n))
+        .zip(wt.chunks_mut(n))
+        .zip(hg.chunks_mut(n))
+        .zip(c.chunks_mut(n))
+        .zip(d.chunks_mut(n))
+        .map(|(((((p, v), wt), hg), c), d)| [p, v, wt, hg, c, d])
+}
+
+/// What every tile of one frame is painted from.
+struct Tiling<'a> {
+    stream: &'a StrokeStream,
+    /// The whole frame's grain, which tiles cut their own from.
+    grain: &'a Array2<f32>,
+    prepared: &'a [Box<dyn PreparedStroke>],
+    /// Per tile (row-major), the indices of its strokes in painting order.
+    bins: &'a [Vec<u32>],
+    pool: &'a TilePool,
+    /// Tile side, pixels.
+    ts: i32,
+    /// Tiles per row.
+    tx: i32,
+}
+
+impl Tiling<'_> {
+    /// Paints every tile into `frame`. The frame is split into bands one tile high, which
+    /// own disjoint rows of the frame canvas; bands run in parallel, and so do the tiles
+    /// of a band, so no lock is needed and about one tile per thread is alive besides the
+    /// frame.
+    fn paint_frame(&self, frame: &mut Canvas) {
+        let (wu, hu) = (self.stream.width as usize, self.stream.height as usize);
+        if wu == 0 || hu == 0 {
+            return;
+        }
         let f = frame.fields();
-        let band = ts as usize * wu;
-        let bands = f
-            .pigment
-            .chunks_mut(band * BANDS)
-            .zip(f.volume.chunks_mut(band))
-            .zip(f.wetness.chunks_mut(band))
-            .zip(f.height.chunks_mut(band))
-            .zip(f.coverage.chunks_mut(band))
-            .zip(f.depth.chunks_mut(band))
+        let fields = [
+            f.pigment, f.volume, f.wetness, f.height, f.coverage, f.depth,
+        ];
+        let bands = cut(fields, self.ts as usize * wu)
             .enumerate()
             .collect::<Vec<_>>();
         bands
             .into_par_iter()
-            .for_each(|(j, (((((pig, vol), wet), hgt), cov), dep))| {
-                let y0 = j as i32 * ts;
-                let y1 = (y0 + ts).min(h);
-                // Each tile's rows of the band, cut out before the tiles run, so that a
-                // tile copies itself into the frame as soon as it is painted, while its
-                // fields are still in cache, and its canvas goes straight back to the
-                // pool: per tile, per row, the six fields' pieces.
-                let mut rows: Vec<Vec<[&mut [f32]; 6]>> = (0..tx)
-                    .map(|_| Vec::with_capacity((y1 - y0) as usize))
-                    .collect();
-                let tsu = ts as usize;
-                for (((((p, v), wt), hg), c), d) in pig
-                    .chunks_mut(wu * BANDS)
-                    .zip(vol.chunks_mut(wu))
-                    .zip(wet.chunks_mut(wu))
-                    .zip(hgt.chunks_mut(wu))
-                    .zip(cov.chunks_mut(wu))
-                    .zip(dep.chunks_mut(wu))
-                {
-                    let pieces = p
-                        .chunks_mut(tsu * BANDS)
-                        .zip(v.chunks_mut(tsu))
-                        .zip(wt.chunks_mut(tsu))
-                        .zip(hg.chunks_mut(tsu))
-                        .zip(c.chunks_mut(tsu))
-                        .zip(d.chunks_mut(tsu));
-                    for (k, (((((p, v), wt), hg), c), d)) in pieces.enumerate() {
-                        rows[k].push([p, v, wt, hg, c, d]);
-                    }
-                }
-                rows.into_par_iter().enumerate().for_each(|(k, mut rows)| {
-                    let k = k as i32;
-                    let x0 = k * ts;
-                    let x1 = (x0 + ts).min(w);
-                    let tile_grain =
-                        grain.slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize]);
-                    let mut tile = pool.take();
-                    tile.reset_with_grain(
-                        &stream.canvas,
-                        (x0, y0),
-                        tile_grain,
-                        stream.width,
-                        stream.height,
-                    );
-                    for &i in &bins[(j as i32 * tx + k) as usize] {
-                        prepared[i as usize].paint(&mut tile);
-                    }
-                    let tw = tile.width();
-                    let t = tile.fields();
-                    for (r, [p, v, wt, hg, c, d]) in rows.iter_mut().enumerate() {
-                        let o = r * tw;
-                        p.copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
-                        v.copy_from_slice(&t.volume[o..o + tw]);
-                        wt.copy_from_slice(&t.wetness[o..o + tw]);
-                        hg.copy_from_slice(&t.height[o..o + tw]);
-                        c.copy_from_slice(&t.coverage[o..o + tw]);
-                        d.copy_from_slice(&t.depth[o..o + tw]);
-                    }
-                    pool.give(tile);
-                });
-            });
+            .for_each(|(j, band)| self.paint_band(j as i32, band));
     }
-    // Freed on the pool as well: a prepared stroke is a few small blocks, and freeing
-    // those of 20,000 strokes took 13 ms on one thread while the other waited.
-    prepared.into_par_iter().with_min_len(256).for_each(drop);
-    Ok(frame)
+
+    /// Paints band `j` (the rows from `j · ts`), whose fields are `band`.
+    fn paint_band(&self, j: i32, band: PaintFields<'_>) {
+        let y0 = j * self.ts;
+        let y1 = (y0 + self.ts).min(self.stream.height as i32);
+        // Each tile's rows of the band, cut out before the tiles run, so that a tile
+        // copies itself into the frame as soon as it is painted, while its fields are
+        // still in cache, and its canvas goes straight back to the pool: per tile, per
+        // row, the six fields' pieces.
+        let mut rows: Vec<Vec<PaintFields<'_>>> = (0..self.tx)
+            .map(|_| Vec::with_capacity((y1 - y0) as usize))
+            .collect();
+        for row in cut(band, self.stream.width as usize) {
+            for (k, piece) in cut(row, self.ts as usize).enumerate() {
+                rows[k].push(piece);
+            }
+        }
+        rows.into_par_iter()
+            .enumerate()
+            .for_each(|(k, mut rows)| self.paint_tile(j, k as i32, &mut rows));
+    }
+
+    /// Paints tile `k` of band `j` on a canvas from the pool and copies it into `rows`,
+    /// its pieces of the frame's rows, top to bottom.
+    fn paint_tile(&self, j: i32, k: i32, rows: &mut [PaintFields<'_>]) {
+        let (w, h) = (self.stream.width as i32, self.stream.height as i32);
+        let (y0, x0) = (j * self.ts, k * self.ts);
+        let (y1, x1) = ((y0 + self.ts).min(h), (x0 + self.ts).min(w));
+        let tile_grain = self
+            .grain
+            .slice(s![y0 as usize..y1 as usize, x0 as usize..x1 as usize]);
+        let mut tile = self.pool.take();
+        tile.reset_with_grain(
+            &self.stream.canvas,
+            (x0, y0),
+            tile_grain,
+            self.stream.width,
+            self.stream.height,
+        );
+        for &i in &self.bins[(j * self.tx + k) as usize] {
+            self.prepared[i as usize].paint(&mut tile);
+        }
+        let tw = tile.width();
+        let t = tile.fields();
+        for (r, [p, v, wt, hg, c, d]) in rows.iter_mut().enumerate() {
+            let o = r * tw;
+            p.copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
+            v.copy_from_slice(&t.volume[o..o + tw]);
+            wt.copy_from_slice(&t.wetness[o..o + tw]);
+            hg.copy_from_slice(&t.height[o..o + tw]);
+            c.copy_from_slice(&t.coverage[o..o + tw]);
+            d.copy_from_slice(&t.depth[o..o + tw]);
+        }
+        self.pool.give(tile);
+    }
 }
