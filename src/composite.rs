@@ -20,9 +20,9 @@
 //! its rows into the pieces of its tiles: a tile is painted and at once copied into its
 //! pieces, so tiles and bands run in parallel without a lock or a serial assembly pass.
 //! Memory is the frame canvas, the grain, about one tile per thread, the prepared
-//! strokes, and the bins, whose size is the number of (stroke, tile) overlaps. A finished tile's canvas goes
-//! back to a pool for the next tile to reset and reuse, so tiles do not map and zero
-//! fresh pages (see `TilePool`).
+//! strokes, and the bins, whose size is the number of (stroke, tile) overlaps. A
+//! finished tile's canvas goes back to a pool for the next tile to reset and reuse, so
+//! tiles do not map and zero fresh pages (see `TilePool`).
 //!
 //! A [`Compositor`] does the same and keeps state between frames: the grain, recomputed
 //! only when its settings or the frame size change, and the memory of a finished canvas
@@ -152,10 +152,9 @@ pub struct Compositor {
 
 /// Tile canvases whose painting is done, kept for the next tiles. A tile is 56 bytes a
 /// pixel (229 KB at 64×64; its pigment array alone, 128 KiB, reaches glibc's default
-/// threshold for mapping fresh pages), and allocating each tile anew cost page faults
-/// and zeroing in the kernel, more than clearing a kept one: an empty 1080p frame took
-/// about 0.064 s CPU that way and 0.034 s with the pool. The pool holds at most the
-/// tiles that were alive at once (about one per thread) and lives for one frame.
+/// threshold for mapping fresh pages), so a tile allocated anew would cost page faults
+/// and zeroing in the kernel, more than resetting a kept one does. The pool holds at
+/// most the tiles that are alive at once (about one per thread) and lives for one frame.
 #[derive(Debug, Default)]
 struct TilePool {
     spare: std::sync::Mutex<Vec<Canvas>>,

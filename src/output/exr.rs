@@ -160,11 +160,11 @@ pub fn encode_exr<W: Write + Seek>(
 /// Every block of the (single, scan-line) layer, laid out and compressed in parallel,
 /// as `(index in increasing y, chunk)` in file order.
 ///
-/// The `exr` crate's own writer gathers each block's bytes sample by sample through
-/// generic per-channel writers on one thread, which dominated the encode time; here each
-/// block copies its rows straight out of the channel arrays (OpenEXR block layout: for
-/// each line, for each channel in sorted order, the line's samples, native endian; the
-/// crate converts to little endian while compressing).
+/// This bypasses the `exr` crate's own writer, which gathers each block's bytes sample
+/// by sample through generic per-channel writers on one thread: here each block copies
+/// its rows straight out of the channel arrays (OpenEXR block layout: for each line, for
+/// each channel in sorted order, the line's samples, native endian; the crate converts
+/// to little endian while compressing).
 fn compress_blocks(
     channels: &[AnyChannel<FlatSamples>],
     width: usize,

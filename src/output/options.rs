@@ -88,10 +88,10 @@ pub enum ExrColor {
 
 /// Lossless EXR compression.
 ///
-/// Measured on a 1080p frame with every pass (`cargo bench --bench shade`, group
-/// `encode`): RLE writes about 30 MB in roughly a sixth of the time ZIP needs for about
-/// 23 MB (the `exr` crate's zlib runs at a fixed, fairly slow level), so RLE is the
-/// default; choose ZIP when disk space matters more than write time.
+/// RLE is the default: it writes a frame several times faster than ZIP, whose zlib the
+/// `exr` crate runs at a fixed, fairly slow level, for files about a third larger.
+/// Choose ZIP when disk space matters more than write time (`cargo bench --bench shade`,
+/// group `encode`, compares them).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ExrCompression {
