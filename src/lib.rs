@@ -16,7 +16,8 @@
 //! | particles | [`particles`] | stroke particles created once on the init frame |
 //! | camera | [`camera`] | the animated pinhole camera and projection |
 //! | visibility | [`visibility`] | the depth buffer that culls hidden particles |
-//! | strokes | [`strokes`] | the projected 2D stroke stream, in painting order |
+//! | strokes | [`strokes`] | projected 2D strokes, in painting order |
+//! | stream | [`stream`] | one frame's strokes with their brushes and canvas, for every back end |
 //! | brush | [`brush`] | brush models (`stamp`, `bristle`, …) and TOML presets |
 //! | canvas | [`canvas`] | per-pixel pigment, volume, wetness, height and grain |
 //! | composite | [`composite`] | painting the stroke stream into the canvas |
@@ -26,6 +27,7 @@
 //! [`painter`] is a second consumer of the same stroke stream: it writes and replays
 //! Corel Painter scripts. [`render`] ties the stages together for one frame. [`preview`]
 //! paints the same strokes fast for look development (file watcher, interactive window).
+//! [`gallery`] paints a swatch row per brush preset through the compositor.
 
 pub mod bench;
 pub mod brush;
@@ -39,6 +41,7 @@ pub mod composite;
 pub mod demo;
 pub mod error;
 pub mod frames;
+pub mod gallery;
 pub mod math;
 pub mod mesh;
 pub mod output;
@@ -50,6 +53,7 @@ pub mod render;
 pub mod scene;
 pub mod shade;
 pub mod simd;
+pub mod stream;
 pub mod strokes;
 pub mod visibility;
 
