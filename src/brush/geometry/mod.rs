@@ -3,8 +3,8 @@
 //!
 //! One engine serves every consumer of a stroke's shape: the bristle model, the stamp
 //! and the preview ribbon. [`PathFrame`] is the stroke's path with arc length and
-//! pressure along it (`path`); the row passes clip each pixel row to the segments'
-//! capsules and find each pixel's nearest segment, eight lanes at a time on the
+//! pressure along it (`path`, built from the `segments` records); the row passes clip each pixel row to
+//! the segments' capsules and find each pixel's nearest segment, eight lanes at a time on the
 //! [`crate::simd`] seam (`rows`); [`taper`] shapes the ends; `bounds` sanitises the
 //! points and boxes the footprint.
 //!
@@ -14,6 +14,7 @@
 mod bounds;
 mod path;
 mod rows;
+mod segments;
 mod taper;
 #[cfg(test)]
 mod tests;

@@ -10,33 +10,8 @@
 
 use glam::Vec2;
 
-use super::rows::{Octet, OCTET};
+use super::segments::{inv_or_zero, Octet, Segment, OCTET};
 use crate::strokes::StrokePoint;
-
-/// One path segment, with precomputed direction and arc length.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Segment {
-    pub(super) a: Vec2,
-    pub(super) dir: Vec2,
-    pub(super) len: f32,
-    pub(super) s0: f32,
-    pub(super) p0: f32,
-    pub(super) p1: f32,
-    pub(super) tilt0: f32,
-    pub(super) tilt1: f32,
-    /// `1 / len`, or 0 for a zero-length segment.
-    pub(super) inv_len: f32,
-    /// The end point `a + dir · len`.
-    pub(super) b: Vec2,
-    /// `1 / dir.x` and `1 / dir.y`, or 0 where that component is (nearly) 0.
-    pub(super) inv_dir: Vec2,
-}
-
-/// `1 / v` per component, 0 where `|v| < 1e-12` (so callers test the component, not this).
-fn inv_or_zero(v: Vec2) -> Vec2 {
-    let f = |c: f32| if c.abs() < 1e-12 { 0.0 } else { 1.0 / c };
-    Vec2::new(f(v.x), f(v.y))
-}
 
 /// A stroke path prepared for `(s, t)` queries.
 #[derive(Clone, Debug)]
