@@ -1,10 +1,10 @@
 //! One golden image per preset: the preset's gallery row, unshaded sRGB.
 //!
-//! Tolerance: a row passes if at least 99.5 % of its channel values are within 2 codes
-//! of the golden and none is more than 48 codes off. Bit-exact output is expected on one
-//! machine (the tests for determinism check that); the slack absorbs floating-point
-//! differences between compilers and CPUs (fused multiply-add, libm) that can flip a
-//! few pixels across a grain or load threshold.
+//! Tolerance: none. Every channel value must equal the golden's. The paint path uses
+//! exactly rounded IEEE operations only (no fused multiply-add; the SIMD tokens give the
+//! portable bits), so output is the same on every machine; `tests/canvas_hashes.rs`
+//! pins the canvases behind these rows in both builds. A mismatch reports how many
+//! values differ and by how much at most.
 //!
 //! Regenerate after an intended change with `IMPASTO_BLESS=1 cargo test --release --test
 //! brush_golden`, and look at the images before committing them.
@@ -49,11 +49,11 @@ fn gallery_rows_match_goldens() {
             .zip(golden.as_raw())
             .map(|(a, b)| a.abs_diff(*b))
             .collect();
-        let off = diffs.iter().filter(|&&d| d > 2).count();
+        let off = diffs.iter().filter(|&&d| d > 0).count();
         let max = diffs.iter().copied().max().unwrap_or(0);
-        if off as f64 > 0.005 * diffs.len() as f64 || max > 48 {
+        if off > 0 {
             failures.push(format!(
-                "{}: {off} of {} values off by more than 2, max {max}",
+                "{}: {off} of {} values differ, by at most {max}",
                 p.name,
                 diffs.len()
             ));
