@@ -29,6 +29,7 @@
 //! paints the same strokes fast for look development (file watcher, interactive window).
 //! [`gallery`] paints a swatch row per brush preset through the compositor.
 
+pub mod anatomy;
 pub mod bench;
 pub mod brush;
 pub mod camera;

@@ -1,4 +1,5 @@
-//! `impasto brushes list | show NAME | gallery -o FILE | params`: inspect the brush presets.
+//! `impasto brushes list | show NAME | gallery -o FILE | params | anatomy`: inspect the
+//! brush presets.
 //!
 //! Argument parsing and printing only; the presets and their documented TOML form come
 //! from [`crate::brush`], the swatch sheet from [`crate::gallery`].
@@ -22,6 +23,21 @@ pub enum BrushesCommand {
     Gallery(GalleryArgs),
     /// Print the brush parameter table (Markdown), as in `docs/brushes.md`.
     Params,
+    /// Measure single replayed strokes (core colour, opacity, shape, streaks, edges,
+    /// pickup) and real recordings (points painted) in CIELAB / CIEDE2000.
+    Anatomy(AnatomyArgs),
+}
+
+/// Arguments of `brushes anatomy`.
+#[derive(Debug, Args)]
+pub struct AnatomyArgs {
+    /// Print the figures as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// A folder of real Painter recordings (`*.txt`) to replay and count painted points
+    /// of, e.g. `../shared/data/painter-scripts`.
+    #[arg(long)]
+    pub recordings: Option<PathBuf>,
 }
 
 /// Where presets come from.
@@ -92,6 +108,16 @@ pub fn run(cmd: BrushesCommand) -> CmdResult {
             println!("# model `{}`: {model}", p.model);
             println!("# {} parameters; see `docs/brushes.md`.", PARAMS.len());
             print!("{}", p.to_documented_toml());
+            Ok(())
+        }
+        BrushesCommand::Anatomy(a) => {
+            let r = crate::anatomy::run(a.recordings.as_deref()).map_err(Failure::input)?;
+            if a.json {
+                let text = serde_json::to_string_pretty(&r).map_err(Failure::runtime)?;
+                println!("{text}");
+            } else {
+                print!("{}", crate::anatomy::table(&r));
+            }
             Ok(())
         }
         BrushesCommand::Params => {
