@@ -26,6 +26,8 @@
 
 use std::sync::OnceLock;
 
+use crate::simd::{self, F32x8, Kernel, Simd};
+
 /// Number of spectral bands.
 pub const BANDS: usize = 8;
 
@@ -175,66 +177,75 @@ pub fn rgb_of_ks(ks: &[f32; BANDS]) -> [f32; 3] {
 /// [`rgb_of_ks`] of every pixel of a row: `ks` holds `BANDS` values per pixel, `rgb`
 /// receives 3 per pixel (both as long as the row). The same bits as calling
 /// [`rgb_of_ks`] pixel by pixel: each pixel's bands are summed in the same order; only
-/// the work is laid out eight pixels at a time, so that it vectorises across pixels
-/// (and runs with AVX2 where the CPU has it, see [`crate::simd`]).
+/// the work is laid out eight pixels at a time, one pixel per lane (a [`crate::simd`]
+/// kernel).
 pub fn rgb_of_ks_row(ks: &[f32], rgb: &mut [f32]) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::simd::use_avx2() {
-        // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement.
-        unsafe { rgb_of_ks_row_avx2(ks, rgb) };
-        return;
+    simd::dispatch(KsRow { ks, rgb })
+}
+
+/// The kernel of [`rgb_of_ks_row`].
+struct KsRow<'a> {
+    ks: &'a [f32],
+    rgb: &'a mut [f32],
+}
+
+impl Kernel for KsRow<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<S: Simd>(self, s: S) {
+        let sp = spectral();
+        let n = (self.ks.len() / BANDS).min(self.rgb.len() / 3);
+        let (ks, rgb) = (&self.ks[..n * BANDS], &mut self.rgb[..n * 3]);
+        let mut pixels = ks.chunks_exact(8 * BANDS);
+        let mut out = rgb.chunks_exact_mut(8 * 3);
+        for (px, o) in (&mut pixels).zip(&mut out) {
+            let mut v = [s.splat(0.0); 8];
+            for (l, v) in v.iter_mut().enumerate() {
+                *v = s.load(&px[l * BANDS..]);
+            }
+            o.copy_from_slice(&rgb_of_eight(s, sp, v));
+        }
+        // The last pixels through the same lanes, the missing ones zero.
+        let (px, o) = (pixels.remainder(), out.into_remainder());
+        if !px.is_empty() {
+            let mut v = [s.splat(0.0); 8];
+            for (l, v) in v.iter_mut().take(px.len() / BANDS).enumerate() {
+                *v = s.load(&px[l * BANDS..]);
+            }
+            o.copy_from_slice(&rgb_of_eight(s, sp, v)[..o.len()]);
+        }
     }
-    rgb_of_ks_row_body(ks, rgb)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn rgb_of_ks_row_avx2(ks: &[f32], rgb: &mut [f32]) {
-    rgb_of_ks_row_body(ks, rgb)
-}
-
+/// Linear RGB of eight pixels, one per input vector (its `BANDS` `K/S` values), as
+/// [`rgb_of_ks`] computes it: reflectance per band, the projection summed in band order
+/// from `-0.0` (as `Iterator::sum` folds), the clamp. Pixel-major out, three per pixel.
 #[inline(always)]
-fn rgb_of_ks_row_body(ks: &[f32], rgb: &mut [f32]) {
-    const L: usize = 8;
-    let sp = spectral();
-    let n = (ks.len() / BANDS).min(rgb.len() / 3);
-    let full = n / L * L;
-    for c in (0..full).step_by(L) {
-        // Reflectance, band-major across the chunk's pixels.
-        let mut r = [[0.0f32; L]; BANDS];
-        for (l, px) in ks[c * BANDS..(c + L) * BANDS]
-            .chunks_exact(BANDS)
-            .enumerate()
-        {
-            for (i, &k) in px.iter().enumerate() {
-                r[i][l] = k;
-            }
+fn rgb_of_eight<S: Simd>(s: S, sp: &Spectral, px: [S::F; 8]) -> [f32; 24] {
+    const _: () = assert!(BANDS == 8);
+    let (zero, one) = (s.splat(0.0), s.splat(1.0));
+    // Band-major: lane `l` of `r[i]` is band `i` of pixel `l`.
+    let mut r = F32x8::transpose(px);
+    for k in &mut r {
+        // `reflectance_of_ks`: `k.max(0.0)` is `k > 0 ? k : 0` (a NaN gives 0; a -0 gives
+        // +0, which gives the same reflectance).
+        let x = k.max(zero);
+        *k = one + x - (x * x + s.splat(2.0) * x).sqrt();
+    }
+    let mut out = [0.0; 24];
+    for (c, proj) in sp.proj.iter().enumerate() {
+        let mut v = s.splat(-0.0);
+        for (&p, band) in proj.iter().zip(&r) {
+            v = v + s.splat(p) * *band;
         }
-        for band in r.iter_mut() {
-            for v in band.iter_mut() {
-                *v = reflectance_of_ks(*v);
-            }
-        }
-        let out = &mut rgb[c * 3..(c + L) * 3];
-        for (ch, proj) in sp.proj.iter().enumerate() {
-            // `Iterator::sum` of f32 folds from -0.0 in band order; so does this.
-            let mut v = [-0.0f32; L];
-            for (i, band) in r.iter().enumerate() {
-                for l in 0..L {
-                    v[l] += proj[i] * band[l];
-                }
-            }
-            for l in 0..L {
-                out[l * 3 + ch] = ((v[l] - R_MIN) / (1.0 - R_MIN)).clamp(0.0, 1.0);
-            }
+        // `clamp(0.0, 1.0)`, which keeps a NaN: `1 < x ? 1 : (0 > x ? 0 : x)`.
+        let x = (v - s.splat(R_MIN)) / s.splat(1.0 - R_MIN);
+        for (l, x) in one.min(zero.max(x)).to_array().into_iter().enumerate() {
+            out[3 * l + c] = x;
         }
     }
-    for p in full..n {
-        let px: &[f32; BANDS] = ks[p * BANDS..(p + 1) * BANDS]
-            .try_into()
-            .expect("BANDS values per pixel");
-        rgb[p * 3..p * 3 + 3].copy_from_slice(&rgb_of_ks(px));
-    }
+    out
 }
 
 /// Hue in degrees `[0, 360)` of a linear RGB colour (HSV hue; 0 for greys).
@@ -259,13 +270,15 @@ pub fn hue_degrees(rgb: [f32; 3]) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simd::Portable;
 
     fn close(a: [f32; 3], b: [f32; 3], tol: f32) -> bool {
         a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
     }
 
-    /// The row conversion gives exactly `rgb_of_ks` per pixel, in both builds, for rows
-    /// of every length around the chunk size and for extreme `K/S` values.
+    /// The row conversion gives exactly `rgb_of_ks` per pixel, with the portable token
+    /// and the process's, for rows of every length around the chunk size and for
+    /// extreme `K/S` values.
     #[test]
     fn row_conversion_matches_per_pixel_bits() {
         let mut state = 0x9e37_79b9_u32;
@@ -277,10 +290,14 @@ mod tests {
         };
         for n in [0usize, 1, 7, 8, 9, 16, 23, 64] {
             let ks: Vec<f32> = (0..n * BANDS)
-                .map(|i| match i % 11 {
+                .map(|i| match i % 13 {
                     0 => 0.0,
                     1 => 1e6,
                     2 => -1.0,
+                    3 => -0.0,
+                    4 => f32::NAN,
+                    5 => f32::INFINITY,
+                    6 => 1e-40,
                     _ => (next() % 100_000) as f32 * 1e-3,
                 })
                 .collect();
@@ -288,17 +305,27 @@ mod tests {
                 .chunks_exact(BANDS)
                 .flat_map(|p| rgb_of_ks(p.try_into().unwrap()))
                 .collect();
-            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            // Every NaN as one: Rust leaves the payload of an arithmetic NaN open.
+            let bits = |v: &[f32]| {
+                v.iter()
+                    .map(|x| if x.is_nan() { u32::MAX } else { x.to_bits() })
+                    .collect::<Vec<_>>()
+            };
             let mut got = vec![f32::NAN; n * 3];
-            rgb_of_ks_row_body(&ks, &mut got);
-            assert_eq!(bits(&got), bits(&want), "portable, {n} pixels");
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                let mut got = vec![f32::NAN; n * 3];
-                // SAFETY: AVX2 was just detected.
-                unsafe { rgb_of_ks_row_avx2(&ks, &mut got) };
-                assert_eq!(bits(&got), bits(&want), "AVX2, {n} pixels");
+            KsRow {
+                ks: &ks,
+                rgb: &mut got,
             }
+            .run(Portable);
+            assert_eq!(bits(&got), bits(&want), "portable, {n} pixels");
+            let mut got = vec![f32::NAN; n * 3];
+            rgb_of_ks_row(&ks, &mut got);
+            assert_eq!(
+                bits(&got),
+                bits(&want),
+                "{}, {n} pixels",
+                simd::isa().name()
+            );
         }
     }
 
