@@ -5,6 +5,9 @@
 //! A particle is painted only if its depth is within a tolerance of the buffer at its
 //! pixel, so strokes on hidden surfaces are culled. Rows are rasterised in parallel
 //! bands; each pixel keeps a minimum, so the result does not depend on the thread count.
+//! A band is one [`crate::simd`] kernel: the depth-only raster (what stroke building
+//! asks for) tests eight pixels of a row at a time in its lanes, the same bits as the
+//! pixel-by-pixel test of the full raster.
 //!
 //! This module answers "is this point visible?"; it does not decide how strokes look.
 
@@ -13,6 +16,7 @@ use rayon::prelude::*;
 
 use crate::camera::Camera;
 use crate::mesh::Mesh;
+use crate::simd::{self, F32x8, I32x8, Kernel, Simd};
 
 /// The surface point seen at a pixel: which object and face, and where on the face.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -232,71 +236,113 @@ struct Band<'a> {
     y1: usize,
 }
 
-/// Rasterises `band` into `rows` (and `hits`, unless empty), in the widest build the
-/// CPU has.
+/// Rasterises `band` into `rows` (and `hits`, unless empty), with the process's
+/// [`crate::simd`] lanes.
 fn raster_band(band: Band, rows: &mut [f32], hits: &mut [SurfaceHit]) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::simd::use_avx2() {
-        // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement.
-        unsafe { raster_band_avx2(band, rows, hits) };
-        return;
+    simd::dispatch(RasterBand { band, rows, hits })
+}
+
+/// The kernel of [`raster_band`].
+struct RasterBand<'a> {
+    band: Band<'a>,
+    rows: &'a mut [f32],
+    hits: &'a mut [SurfaceHit],
+}
+
+impl Kernel for RasterBand<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<S: Simd>(self, s: S) {
+        let Band {
+            tris,
+            bin,
+            w,
+            y0,
+            y1,
+        } = self.band;
+        for &i in bin {
+            raster_tri(s, &tris[i as usize], w, y0, y1, self.rows, self.hits);
+        }
     }
-    raster_band_body(band, rows, hits)
 }
 
-/// [`raster_band`] compiled for AVX2 (see [`crate::simd`]): the same bits, wider lanes.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn raster_band_avx2(band: Band, rows: &mut [f32], hits: &mut [SurfaceHit]) {
-    raster_band_body(band, rows, hits)
-}
-
+/// The depth-only inner loop of [`raster_tri`] over columns `xa..xb` of row `y`, eight
+/// pixels to a vector: per pixel exactly the scalar test and update of the full raster
+/// (its weights, inside all three, `1/z` positive, nearer than what the row holds). The
+/// last pixels run in a vector of their own, the missing lanes unused.
 #[inline(always)]
-fn raster_band_body(band: Band, rows: &mut [f32], hits: &mut [SurfaceHit]) {
-    for &i in band.bin {
-        raster_tri(&band.tris[i as usize], band.w, band.y0, band.y1, rows, hits);
-    }
-}
-
-/// The depth-only inner loop of [`raster_tri`] over columns `xa..xb` of row `y`: per
-/// pixel exactly the scalar test and update (inside all three weights, `1/z` positive,
-/// nearer than what the row holds), in fixed chunks on local arrays so that it
-/// vectorises; the tail runs the same expressions one by one.
-#[inline(always)]
-fn depth_row(
-    weights: &impl Fn(usize, usize) -> [f32; 3],
-    [za, zb, zc]: [f32; 3],
+fn depth_row<S: Simd>(
+    s: S,
+    tri: &ScreenTri,
+    inv: f32,
     y: usize,
     xa: usize,
     xb: usize,
     row: &mut [f32],
 ) {
-    const L: usize = 8;
     if xa >= xb {
         return;
     }
-    let lane = |x: usize, old: f32| {
-        let [w0, w1, w2] = weights(x, y);
-        let inside = !(w0 < 0.0 || w1 < 0.0 || w2 < 0.0);
-        let inv_z = w0 * za + w1 * zb + w2 * zc;
-        let z = 1.0 / inv_z;
-        if inside & (inv_z > 0.0) & (z < old) {
-            z
-        } else {
-            old
-        }
+    let t = TriLanes {
+        s,
+        px: tri.px,
+        inv_z: [
+            s.splat(tri.inv_z[0]),
+            s.splat(tri.inv_z[1]),
+            s.splat(tri.inv_z[2]),
+        ],
+        inv: s.splat(inv),
+        py: s.splat(y as f32 + 0.5),
     };
-    let mut x = xa;
-    while x + L <= xb {
-        let mut d: [f32; L] = row[x..x + L].try_into().expect("chunk");
-        for (l, v) in d.iter_mut().enumerate() {
-            *v = lane(x + l, *v);
-        }
-        row[x..x + L].copy_from_slice(&d);
-        x += L;
+    let row = &mut row[xa..xb];
+    let mut x = 0;
+    while x + 8 <= row.len() {
+        t.depth(xa + x, s.load(&row[x..])).store(&mut row[x..]);
+        x += 8;
     }
-    for (k, v) in row[x..xb].iter_mut().enumerate() {
-        *v = lane(x + k, *v);
+    if x < row.len() {
+        let m = row.len() - x;
+        let v = t.depth(xa + x, s.load_first(&row[x..], m)).to_array();
+        row[x..].copy_from_slice(&v[..m]);
+    }
+}
+
+/// One row of a triangle in lanes, for [`depth_row`].
+struct TriLanes<S: Simd> {
+    s: S,
+    px: [Vec2; 3],
+    inv_z: [S::F; 3],
+    /// `1 / area`.
+    inv: S::F,
+    /// The row's pixel centre.
+    py: S::F,
+}
+
+impl<S: Simd> TriLanes<S> {
+    /// `(u − p).perp_dot(v − p)` (glam's `x·y' − y·x'`) at the pixel centres `p` of
+    /// columns `px`.
+    #[inline(always)]
+    fn perp(&self, u: Vec2, v: Vec2, px: S::F) -> S::F {
+        let (s, py) = (self.s, self.py);
+        (s.splat(u.x) - px) * (s.splat(v.y) - py) - (s.splat(u.y) - py) * (s.splat(v.x) - px)
+    }
+
+    /// The depths of columns `x, x+1, …, x+7` after this triangle, `old` before it.
+    #[inline(always)]
+    fn depth(&self, x: usize, old: S::F) -> S::F {
+        let s = self.s;
+        let (zero, one) = (s.splat(0.0), s.splat(1.0));
+        let [a, b, c] = self.px;
+        let [za, zb, zc] = self.inv_z;
+        let px = (s.splat_i(x as i32) + s.iota()).to_f32() + s.splat(0.5);
+        let w0 = self.perp(b, c, px) * self.inv;
+        let w1 = self.perp(c, a, px) * self.inv;
+        let w2 = one - w0 - w1;
+        let outside = w0.lt(zero) | w1.lt(zero) | w2.lt(zero);
+        let inv_z = w0 * za + w1 * zb + w2 * zc;
+        let z = one / inv_z;
+        outside.and_not(inv_z.gt(zero) & z.lt(old)).select(z, old)
     }
 }
 
@@ -340,7 +386,8 @@ fn row_columns(xs: usize, xe: usize, wa: [f32; 3], wb: [f32; 3]) -> Option<(usiz
 /// Rasterises one screen triangle into rows `y0..y1` (`rows` and `hits` hold exactly
 /// those rows), sampling pixel centres and keeping the nearest surface.
 #[inline(always)]
-fn raster_tri(
+fn raster_tri<S: Simd>(
+    s: S,
     tri: &ScreenTri,
     w: usize,
     y0: usize,
@@ -382,7 +429,7 @@ fn raster_tri(
             (xs, xe)
         };
         if hits.is_empty() {
-            depth_row(&weights, [za, zb, zc], y, xa, xb, &mut rows[base..base + w]);
+            depth_row(s, tri, inv, y, xa, xb, &mut rows[base..base + w]);
             continue;
         }
         for x in xa..xb {
@@ -415,12 +462,13 @@ fn raster_tri(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simd::Portable;
     use proptest::prelude::*;
 
     proptest! {
-        /// The depth-only raster (row narrowing, vectorised rows, the AVX2 build) writes
-        /// exactly the depths of the full scalar raster, for triangles anywhere: on the
-        /// canvas, partly or wholly off it, huge, thin.
+        /// The depth-only raster (row narrowing, rows in lanes, with the process's token
+        /// and the portable one) writes exactly the depths of the full scalar raster, for
+        /// triangles anywhere: on the canvas, partly or wholly off it, huge, thin.
         #[test]
         fn depth_only_raster_matches_the_full_one(
             tris in proptest::collection::vec(
@@ -445,15 +493,13 @@ mod tests {
             let mut full = vec![f32::INFINITY; w * h];
             let mut hits = vec![bare; w * h];
             for t in &tris {
-                raster_tri(t, w, 0, h, &mut full, &mut hits);
+                raster_tri(Portable, t, w, 0, h, &mut full, &mut hits);
             }
             let mut depth = vec![f32::INFINITY; w * h];
             let band = Band { tris: &tris, bin: &bin, w, y0: 0, y1: h };
             raster_band(band, &mut depth, &mut []);
             let mut portable = vec![f32::INFINITY; w * h];
-            for t in &tris {
-                raster_tri(t, w, 0, h, &mut portable, &mut []);
-            }
+            RasterBand { band, rows: &mut portable, hits: &mut [] }.run(Portable);
             let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             prop_assert_eq!(bits(&depth), bits(&full));
             prop_assert_eq!(bits(&portable), bits(&full));
