@@ -6,6 +6,8 @@
 
 use std::sync::OnceLock;
 
+use crate::simd::{self, F32x8, I32x8, Kernel, Simd};
+
 /// sRGB encoding of one linear-light value (IEC 61966-2-1), clamped to `[0, 1]`.
 pub fn linear_to_srgb(v: f32) -> f32 {
     let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
@@ -58,8 +60,8 @@ pub struct Srgb8 {
     /// `lower[k]`: the smallest value whose code is at least `k` (`lower[0]` is 0).
     lower: [f32; 256],
     /// The code of `i / COARSE`, a lower bound for every value in `[i, i+1) / COARSE`
-    /// (as words, so that lanes can gather them).
-    coarse: Box<[u32; COARSE + 1]>,
+    /// (as an exact `f32`, so that lanes can gather it).
+    coarse: Box<[f32; COARSE + 1]>,
     /// `decode[c]`: [`srgb_to_linear`] of code `c / 255`.
     decode: [f32; 256],
 }
@@ -87,7 +89,7 @@ impl Srgb8 {
             *t = f32::from_bits(lo);
         }
         let coarse = Box::new(std::array::from_fn(|i| {
-            linear_to_srgb8(i as f32 / COARSE as f32) as u32
+            linear_to_srgb8(i as f32 / COARSE as f32) as f32
         }));
         let decode = std::array::from_fn(|c| srgb_to_linear(c as f32 / 255.0));
         Srgb8 {
@@ -111,7 +113,7 @@ impl Srgb8 {
         // `v · COARSE` is exact (a power of two), so `k` is the code at the start of
         // `v`'s cell. A cell is narrower than one code step everywhere (the curve is
         // steepest at its knee, about 0.8 codes per cell), so the code is `k` or `k + 1`.
-        let k = self.coarse[((v * COARSE as f32) as usize).min(COARSE)];
+        let k = self.coarse[((v * COARSE as f32) as usize).min(COARSE)] as u32;
         let next = self.lower[(k as usize + 1).min(255)];
         k + (k < 255 && v >= next) as u32
     }
@@ -129,68 +131,90 @@ impl Srgb8 {
     }
 
     /// [`Srgb8::pack`] of each pixel of a planar row (`r`, `g`, `b` and `out` of one
-    /// length).
-    #[inline(always)]
+    /// length; extra values in the longer ones are left alone).
     pub fn pack_row(&self, r: &[f32], g: &[f32], b: &[f32], out: &mut [u32]) {
-        for (px, ((&x, &y), &z)) in out.iter_mut().zip(r.iter().zip(g).zip(b)) {
-            *px = self.pack(x, y, z);
+        simd::dispatch(PackRow {
+            lut: self,
+            r,
+            g,
+            b,
+            out,
+        })
+    }
+
+    /// [`Srgb8::pack_row`] with lanes of `s`, eight pixels at a time, the tables gathered
+    /// per lane: the operations of [`Srgb8::encode`], so the same words. For kernels that
+    /// encode as they go (inline, so it is compiled for their instruction set).
+    #[inline(always)]
+    pub fn pack_row_with<S: Simd>(&self, s: S, r: &[f32], g: &[f32], b: &[f32], out: &mut [u32]) {
+        let n = out.len().min(r.len()).min(g.len()).min(b.len());
+        let (r, g, b, out) = (&r[..n], &g[..n], &b[..n], &mut out[..n]);
+        let mut c = 0;
+        while c + 8 <= n {
+            let w = self.words(s, s.load(&r[c..]), s.load(&g[c..]), s.load(&b[c..]));
+            w.store_u32(&mut out[c..]);
+            c += 8;
+        }
+        if c < n {
+            let m = n - c;
+            let w = self.words(
+                s,
+                s.load_first(&r[c..], m),
+                s.load_first(&g[c..], m),
+                s.load_first(&b[c..], m),
+            );
+            let mut words = [0u32; 8];
+            w.store_u32(&mut words);
+            out[c..].copy_from_slice(&words[..m]);
         }
     }
 
-    /// [`Srgb8::pack_row`] sixteen pixels at a time in AVX-512 registers, the tables
-    /// gathered per lane: the same operations, so the same words.
-    ///
-    /// # Safety
-    ///
-    /// The CPU must have AVX-512F.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    #[inline]
-    pub unsafe fn pack_row_avx512(&self, r: &[f32], g: &[f32], b: &[f32], out: &mut [u32]) {
-        use std::arch::x86_64::*;
-        let n = out.len().min(r.len()).min(g.len()).min(b.len());
-        let zero = _mm512_setzero_ps();
-        let code = |v: __m512| {
-            let pos = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(v, zero);
-            let v = _mm512_maskz_min_ps(pos, v, _mm512_set1_ps(1.0));
-            let i = _mm512_min_epi32(
-                _mm512_cvttps_epi32(_mm512_mul_ps(v, _mm512_set1_ps(COARSE as f32))),
-                _mm512_set1_epi32(COARSE as i32),
-            );
-            // SAFETY: every index is in 0..=COARSE, within the table.
-            let k = unsafe { _mm512_i32gather_epi32::<4>(i, self.coarse.as_ptr().cast()) };
-            let up = _mm512_min_epi32(
-                _mm512_add_epi32(k, _mm512_set1_epi32(1)),
-                _mm512_set1_epi32(255),
-            );
-            // SAFETY: every index is in 0..=255, within the table.
-            let next = unsafe { _mm512_i32gather_ps::<4>(up, self.lower.as_ptr()) };
-            let step = _mm512_cmp_epi32_mask::<_MM_CMPINT_LT>(k, _mm512_set1_epi32(255))
-                & _mm512_cmp_ps_mask::<_CMP_GE_OQ>(v, next);
-            _mm512_mask_add_epi32(k, step, k, _mm512_set1_epi32(1))
-        };
-        let mut c = 0;
-        while c + 16 <= n {
-            // SAFETY: `c + 16 <= n`, within every slice.
-            unsafe {
-                let x = code(_mm512_loadu_ps(r.as_ptr().add(c)));
-                let y = code(_mm512_loadu_ps(g.as_ptr().add(c)));
-                let z = code(_mm512_loadu_ps(b.as_ptr().add(c)));
-                let w = _mm512_or_si512(
-                    _mm512_or_si512(_mm512_slli_epi32::<16>(x), _mm512_slli_epi32::<8>(y)),
-                    z,
-                );
-                _mm512_storeu_si512(out.as_mut_ptr().add(c).cast(), w);
-            }
-            c += 16;
-        }
-        self.pack_row(&r[c..n], &g[c..n], &b[c..n], &mut out[c..n]);
+    /// [`Srgb8::pack`] of each lane.
+    #[inline(always)]
+    fn words<S: Simd>(&self, s: S, r: S::F, g: S::F, b: S::F) -> S::I {
+        // The codes are integers below 256 in `f32`, so `r·2¹⁶ + g·2⁸ + b` is exact.
+        let w = self.codes(s, r) * s.splat(65536.0) + self.codes(s, g) * s.splat(256.0);
+        (w + self.codes(s, b)).trunc()
+    }
+
+    /// [`Srgb8::code`] of each lane, as an `f32`.
+    #[inline(always)]
+    fn codes<S: Simd>(&self, s: S, v: S::F) -> S::F {
+        let (zero, one) = (s.splat(0.0), s.splat(1.0));
+        // `v > 0 ? min(v, 1) : 0`; the minimum only ever sees a positive `v`.
+        let v = v.gt(zero).select(v.min(one), zero);
+        // `v · COARSE` lies in `[0, COARSE]`, an index of `coarse`.
+        let k = s.gather(&self.coarse[..], (v * s.splat(COARSE as f32)).trunc());
+        // `lower[min(k + 1, 255)]`: the gather clamps to the table's last entry.
+        let next = s.gather(&self.lower, k.trunc() + s.splat_i(1));
+        // `k < 255 && v >= next`; neither is NaN, so `v >= next` is `!(next > v)`.
+        let step = k.lt(s.splat(255.0)) & next.not_gt(v);
+        k + (step & one)
+    }
+}
+
+/// The kernel of [`Srgb8::pack_row`].
+struct PackRow<'a> {
+    lut: &'a Srgb8,
+    r: &'a [f32],
+    g: &'a [f32],
+    b: &'a [f32],
+    out: &'a mut [u32],
+}
+
+impl Kernel for PackRow<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<S: Simd>(self, s: S) {
+        self.lut.pack_row_with(s, self.r, self.g, self.b, self.out)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simd::Portable;
 
     #[test]
     fn known_values() {
@@ -259,8 +283,10 @@ mod tests {
             1.0,
             1.5,
             f32::NAN,
+            -f32::NAN,
             f32::INFINITY,
             f32::NEG_INFINITY,
+            f32::from_bits(1.0f32.to_bits() + 1),
         ]);
         // Three channels from rotated copies; a length that leaves a tail.
         let n = vals.len() - 5;
@@ -271,14 +297,17 @@ mod tests {
             assert_eq!(want[i], x << 16 | y << 8 | z, "{i}");
         }
         let mut got = vec![0; n];
-        lut.pack_row(r, g, b, &mut got);
+        lut.pack_row_with(Portable, r, g, b, &mut got);
         assert!(got == want, "portable row");
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            got.fill(0);
-            // SAFETY: the CPU has AVX-512F.
-            unsafe { lut.pack_row_avx512(r, g, b, &mut got) };
-            assert!(got == want, "AVX-512 row");
+        got.fill(0);
+        lut.pack_row(r, g, b, &mut got);
+        assert!(got == want, "{} row", simd::isa().name());
+        // Every tail length, and rows whose slices differ in length.
+        for m in 0..=17 {
+            let mut got = vec![7; m + 1];
+            lut.pack_row(&r[..m], &g[..m + 3], &b[..m + 1], &mut got);
+            assert_eq!(&got[..m], &want[..m], "{m} pixels");
+            assert_eq!(got[m], 7, "{m} pixels: written past the row");
         }
     }
 }

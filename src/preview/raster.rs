@@ -32,10 +32,11 @@
 //! on the pixel's position, so the picture and its window pixels are bit-identical for
 //! any tile size and thread count (tested).
 //!
-//! The lane chunks are 16 pixels: one AVX-512 register. Where the CPU has AVX-512F the
-//! chunk kernels are hand-written intrinsics (stable since Rust 1.89, the crate's
-//! `rust-version`); elsewhere the same arithmetic runs as portable lane
-//! loops, compiled for AVX2 where available. Both give the same bits (tested).
+//! A lane chunk is [`LANES`] = 16 pixels, two eight-lane vectors. The whole tile loop
+//! (clear, paint every stroke of the bin, read out) is one [`crate::simd`] kernel,
+//! written once over the seam's lanes and run with the process's token: AVX2 where the
+//! CPU has it (an AVX-512 CPU runs it with AVX2 lanes too), else the portable lanes. The
+//! tokens give the same bits (tested, and pinned by `tests/canvas_hashes.rs`).
 
 use ndarray::{Array2, Array3};
 use rayon::prelude::*;
@@ -44,9 +45,10 @@ use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::strokes::StrokeStream;
 
-use super::ribbon::{Ribbon, RibbonScratch, LANES, ROW_BLOCK};
+use super::ribbon::{Ribbon, RibbonScratch, HALVES, LANES, ROW_BLOCK};
 use super::PreviewError;
 use crate::color::Srgb8;
+use crate::simd::{self, F32x8, I32x8, Kernel, Portable, Simd};
 
 /// The volume term that keeps the film share finite on a dry or bare pixel; must equal
 /// the canvas's own mixing film (`canvas::MIX_FILM`) for the share to match production.
@@ -111,33 +113,25 @@ impl Tile {
     }
 
     /// Converts the painted tile into [`Tile::words`]: each row's colour across its
-    /// columns (bare ground exactly the ground colour), then encoded.
+    /// columns (bare ground exactly the ground colour), then encoded with lanes of `s`.
     #[inline(always)]
-    fn read_out<const SIMD: bool>(&mut self, ground: &Ground) {
+    fn read_out<S: Simd>(&mut self, s: S, ground: &Ground) {
         let lut = Srgb8::get();
-        let (w, s) = (self.w, self.stride);
+        let (w, st) = (self.w, self.stride);
         self.words.resize(w * self.h, 0);
         for v in &mut self.rgb {
             v.resize(w, 0.0);
         }
         for r in 0..self.h {
-            let i = r * FIELDS * s;
-            let ks: [&[f32]; 3] = std::array::from_fn(|f| &self.px[i + f * s..][..w]);
+            let i = r * FIELDS * st;
+            let ks: [&[f32]; 3] = std::array::from_fn(|f| &self.px[i + f * st..][..w]);
             let [lr, lg, lb] = &mut self.rgb;
             for c in 0..w {
                 let k = [ks[0][c], ks[1][c], ks[2][c]];
                 let [x, y, z] = ground.colour(k);
                 (lr[c], lg[c], lb[c]) = (x, y, z);
             }
-            let row = &mut self.words[r * w..][..w];
-            #[cfg(target_arch = "x86_64")]
-            if SIMD {
-                // SAFETY: `SIMD` is only set by `paint_bin_avx512`, which runs only where
-                // the CPU has AVX-512F.
-                unsafe { lut.pack_row_avx512(lr, lg, lb, row) };
-                continue;
-            }
-            lut.pack_row(lr, lg, lb, row);
+            lut.pack_row_with(s, lr, lg, lb, &mut self.words[r * w..][..w]);
         }
     }
 
@@ -149,11 +143,9 @@ impl Tile {
         [self.px[i], self.px[i + s], self.px[i + 2 * s]]
     }
 
-    /// Paints one stroke; with `SIMD` through the AVX-512 kernels (only from a function
-    /// compiled for AVX-512), else through the portable lane loops. Both give the same
-    /// bits.
+    /// Paints one stroke, with lanes of `s`.
     #[inline(always)]
-    fn paint<const SIMD: bool>(&mut self, s: &FastStroke) {
+    fn paint<S: Simd>(&mut self, simd: S, s: &FastStroke) {
         let sh = &s.shape;
         let (bx0, by0, bx1, by1) = sh.bounds;
         let (tx1, ty1) = (self.x0 + self.w as i32, self.y0 + self.h as i32);
@@ -197,14 +189,7 @@ impl Tile {
                 g: (&mut g[c..c + LANES]).try_into().expect("chunk"),
                 b: (&mut b[c..c + LANES]).try_into().expect("chunk"),
             };
-            #[cfg(target_arch = "x86_64")]
-            if SIMD {
-                // SAFETY: `SIMD` is only set by `paint_bin_avx512`, which runs only
-                // where the CPU has AVX-512F.
-                unsafe { lay_avx512(sh.chunk_avx512(x, y), &film, px) };
-                continue;
-            }
-            lay(&sh.chunk(x, y), &film, px);
+            lay(simd, sh.chunk_with(simd, x, y), &film, px);
         }
         self.chunks = chunks;
     }
@@ -249,124 +234,58 @@ struct Px<'a> {
 /// Lays `film` with coverage `cov` on one chunk: as `CanvasFields::lay` with the stamp's
 /// lay (no pickup, no lift). A lane with coverage 0 is left exactly as it was.
 #[inline(always)]
-#[allow(clippy::needless_range_loop)] // six arrays in step, as lanes
-fn lay(cov: &[f32; LANES], film: &Film, px: Px) {
-    if cov.iter().fold(0u32, |m, c| m | c.to_bits()) == 0 {
+fn lay<S: Simd>(s: S, cov: [S::F; HALVES], film: &Film, px: Px) {
+    // Nothing to do when every lane is +0 (all bits clear): a lane is nonzero where its
+    // sign bit is set or its bits are a positive integer.
+    let mut bits = 0;
+    for c in cov {
+        bits |= c.movemask() | c.to_bits().gt(s.splat_i(0)).movemask();
+    }
+    if bits == 0 {
         return;
     }
-    let [lr, lg, lb] = film.ks;
-    let lw = film.wetness;
-    for l in 0..LANES {
-        let a = cov[l].min(1.0);
-        let v = (a * film.thickness).min(1e6);
-        let (v0, w0) = (px.vol[l], px.wet[l]);
-        px.wet[l] = w0 + (lw - w0) * a;
-        let share = a * (v + MIX_FILM) / (v + v0 * w0 + MIX_FILM);
-        px.vol[l] = v0 + v;
-        px.r[l] += (lr - px.r[l]) * share;
-        px.g[l] += (lg - px.g[l]) * share;
-        px.b[l] += (lb - px.b[l]) * share;
-    }
-}
-
-/// [`lay`] in AVX-512 registers, operation for operation the same arithmetic.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline]
-fn lay_avx512(cov: std::arch::x86_64::__m512, film: &Film, px: Px) {
-    use std::arch::x86_64::*;
-    let zero = _mm512_setzero_ps();
-    if _mm512_cmp_ps_mask::<_CMP_NEQ_UQ>(cov, zero) == 0 {
-        return;
-    }
-    // SAFETY (all loads and stores): each pointer is to an array of `LANES` = 16 floats.
-    let load = |p: &[f32; LANES]| unsafe { _mm512_loadu_ps(p.as_ptr()) };
-    let a = _mm512_min_ps(cov, _mm512_set1_ps(1.0));
-    let v = _mm512_min_ps(
-        _mm512_mul_ps(a, _mm512_set1_ps(film.thickness)),
-        _mm512_set1_ps(1e6),
-    );
-    let (v0, w0) = (load(px.vol), load(px.wet));
-    let wet = _mm512_add_ps(
-        w0,
-        _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(film.wetness), w0), a),
-    );
-    let f = _mm512_set1_ps(MIX_FILM);
-    let share = _mm512_div_ps(
-        _mm512_mul_ps(a, _mm512_add_ps(v, f)),
-        _mm512_add_ps(_mm512_add_ps(v, _mm512_mul_ps(v0, w0)), f),
-    );
-    let mix = |p: &mut [f32; LANES], k: f32| {
-        let old = load(p);
-        let new = _mm512_add_ps(
-            old,
-            _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(k), old), share),
-        );
-        unsafe { _mm512_storeu_ps(p.as_mut_ptr(), new) };
-    };
-    unsafe {
-        _mm512_storeu_ps(px.wet.as_mut_ptr(), wet);
-        _mm512_storeu_ps(px.vol.as_mut_ptr(), _mm512_add_ps(v0, v));
-    }
-    mix(px.r, film.ks[0]);
-    mix(px.g, film.ks[1]);
-    mix(px.b, film.ks[2]);
-}
-
-/// Clears `tile`, paints the strokes of its bin in order and reads the result out as
-/// window pixels while it is still in cache.
-#[inline(always)]
-fn paint_bin_body<const SIMD: bool>(
-    tile: &mut Tile,
-    bin: &[u32],
-    strokes: &[FastStroke],
-    ground: &Ground,
-) {
-    tile.clear(ground.ks);
-    for &i in bin {
-        tile.paint::<SIMD>(&strokes[i as usize]);
-    }
-    tile.read_out::<SIMD>(ground);
-}
-
-/// [`paint_bin_body`] compiled for AVX-512, with the hand-written kernels: a lane chunk
-/// is one register. IEEE arithmetic gives the same bits in every build (Rust never
-/// fuses a multiply and an add, and the kernels do the portable code's operations in its
-/// order), which a test checks against the portable build.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn paint_bin_avx512(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: &Ground) {
-    paint_bin_body::<true>(tile, bin, strokes, ground)
-}
-
-/// [`paint_bin_body`] compiled for AVX2: two registers per lane chunk.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn paint_bin_avx2(tile: &mut Tile, bin: &[u32], strokes: &[FastStroke], ground: &Ground) {
-    paint_bin_body::<false>(tile, bin, strokes, ground)
-}
-
-fn paint_bin(
-    tile: &mut Tile,
-    bin: &[u32],
-    strokes: &[FastStroke],
-    ground: &Ground,
-    portable: bool,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if !portable && crate::simd::use_avx2() {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F, the only requirement of `paint_bin_avx512`.
-            unsafe { paint_bin_avx512(tile, bin, strokes, ground) };
-        } else {
-            // SAFETY: `use_avx2` checked that the CPU has AVX2, the only requirement of
-            // `paint_bin_avx2`.
-            unsafe { paint_bin_avx2(tile, bin, strokes, ground) };
+    let [lr, lg, lb] = [
+        s.splat(film.ks[0]),
+        s.splat(film.ks[1]),
+        s.splat(film.ks[2]),
+    ];
+    let (lw, f) = (s.splat(film.wetness), s.splat(MIX_FILM));
+    for (h, &cov) in cov.iter().enumerate() {
+        let o = 8 * h;
+        let a = cov.min(s.splat(1.0));
+        let v = (a * s.splat(film.thickness)).min(s.splat(1e6));
+        let (v0, w0) = (s.load(&px.vol[o..]), s.load(&px.wet[o..]));
+        (w0 + (lw - w0) * a).store(&mut px.wet[o..]);
+        let share = a * (v + f) / (v + v0 * w0 + f);
+        (v0 + v).store(&mut px.vol[o..]);
+        for (p, k) in [(&mut *px.r, lr), (&mut *px.g, lg), (&mut *px.b, lb)] {
+            let old = s.load(&p[o..]);
+            (old + (k - old) * share).store(&mut p[o..]);
         }
-        return;
     }
-    let _ = portable;
-    paint_bin_body::<false>(tile, bin, strokes, ground)
+}
+
+/// Clears a tile, paints the strokes of its bin in order and reads the result out as
+/// window pixels while it is still in cache.
+struct PaintBin<'a> {
+    tile: &'a mut Tile,
+    bin: &'a [u32],
+    strokes: &'a [FastStroke],
+    ground: &'a Ground,
+}
+
+impl Kernel for PaintBin<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<S: Simd>(self, s: S) {
+        let tile = self.tile;
+        tile.clear(self.ground.ks);
+        for &i in self.bin {
+            tile.paint(s, &self.strokes[i as usize]);
+        }
+        tile.read_out(s, self.ground);
+    }
 }
 
 /// Reusable tiles of one raster size, painted with the stamp footprint in linear RGB.
@@ -394,8 +313,8 @@ impl StampRaster {
         }
     }
 
-    /// Never uses the AVX2 build of the tile loop even where the CPU has it (for the test
-    /// that both builds paint the same bits).
+    /// Paints with the [`Portable`] lanes whatever the CPU has (for the test that every
+    /// token paints the same bits).
     pub fn portable(mut self) -> StampRaster {
         self.portable = true;
         self
@@ -469,7 +388,19 @@ impl StampRaster {
         self.tiles
             .par_iter_mut()
             .zip(bins.par_iter())
-            .for_each(|(tile, bin)| paint_bin(tile, bin, &strokes, &self.ground, self.portable));
+            .for_each(|(tile, bin)| {
+                let k = PaintBin {
+                    tile,
+                    bin,
+                    strokes: &strokes,
+                    ground: &self.ground,
+                };
+                if self.portable {
+                    k.run(Portable)
+                } else {
+                    simd::dispatch(k)
+                }
+            });
         Ok(())
     }
 

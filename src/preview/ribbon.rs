@@ -16,8 +16,9 @@
 //!   opacity: the same feather, hardness, pressure spread, taper and opacity rules as
 //!   [`crate::brush::stamp::StampShape`], only the geometry is the simplified one.
 //!
-//! The per-pixel work is a handful of multiplies per segment and one square root, on
-//! fixed-size lane arrays that the compiler vectorises. Each pixel's value is a function
+//! The per-pixel work is a handful of multiplies per segment and one square root, in the
+//! [`crate::simd`] lanes of the raster's kernel ([`Ribbon::chunk_with`]: a chunk of
+//! [`LANES`] pixels is [`HALVES`] eight-lane vectors). Each pixel's value is a function
 //! of its own centre, its row and the stroke alone (never of a tile or a chunk start),
 //! so a raster painted with it is the same for any tiling. This module must not depend
 //! on a canvas, and must stay conservative: beyond [`Ribbon::bounds`] and outside
@@ -27,10 +28,14 @@ use glam::Vec2;
 
 use crate::brush::bristle::finite_or;
 use crate::brush::BrushParams;
+use crate::simd::{self, F32x8, I32x8, Kernel, Simd};
 use crate::strokes::Stroke;
 
 /// Lanes of one coverage chunk: pixels evaluated together along a row.
 pub const LANES: usize = 16;
+
+/// Vectors of eight lanes in one coverage chunk.
+pub const HALVES: usize = LANES / 8;
 
 /// Rows of one [`Ribbon::row_block`].
 pub const ROW_BLOCK: usize = 16;
@@ -372,146 +377,119 @@ impl Ribbon {
     }
 
     /// Coverage (opacity included) of the [`LANES`] pixels `x, x+1, …` of row `y`,
-    /// measured against the segments that can reach the row (the nearest of them wins).
-    #[inline(always)]
+    /// measured against the segments that can reach the row (the nearest of them wins):
+    /// [`Ribbon::chunk_with`] with the process's lanes.
     pub fn chunk(&self, x: i32, y: i32) -> [f32; LANES] {
+        simd::dispatch(Chunk { ribbon: self, x, y })
+    }
+
+    /// [`Ribbon::chunk`] as lanes of `s`, [`HALVES`] vectors of eight pixels, for the
+    /// raster's kernel (inline, so it is compiled for the kernel's instruction set).
+    #[inline(always)]
+    pub fn chunk_with<S: Simd>(&self, s: S, x: i32, y: i32) -> [S::F; HALVES] {
         let yc = y as f32 + 0.5;
-        let mut xs = [0.0f32; LANES];
-        for (l, v) in xs.iter_mut().enumerate() {
-            *v = (x + l as i32) as f32 + 0.5;
+        let zero = s.splat(0.0);
+        let mut xs = [zero; HALVES];
+        for (h, v) in xs.iter_mut().enumerate() {
+            *v = (s.splat_i(x + 8 * h as i32) + s.iota()).to_f32() + s.splat(0.5);
         }
-        let mut best = [f32::INFINITY; LANES];
-        let mut wb = [0.0f32; LANES];
-        let mut sb = [0.0f32; LANES];
-        // Lane `l`'s squared distance to segment `g` on this row, with the width and arc
-        // length at its foot point.
-        let foot = |g: &Seg, l: usize| {
-            let dy = yc - g.a.y;
-            let dx = xs[l] - g.a.x;
-            let u = ((dx * g.d.x + dy * g.d.y) * g.inv_len2).clamp(0.0, 1.0);
-            let px = dx - u * g.d.x;
-            let py = dy - u * g.d.y;
-            (px * px + py * py, g.w0 + u * g.dw, g.s0 + u * g.ds)
-        };
+        let mut best = [s.splat(f32::INFINITY); HALVES];
+        let mut wb = [zero; HALVES];
+        let mut sb = [zero; HALVES];
         if let [g] = &self.segs[..] {
-            for l in 0..LANES {
-                (best[l], wb[l], sb[l]) = foot(g, l);
+            for h in 0..HALVES {
+                (best[h], wb[h], sb[h]) = g.foot(s, xs[h], yc);
             }
         } else {
             for g in &self.segs {
                 if yc < g.reach_box[1] || yc > g.reach_box[3] {
                     continue;
                 }
-                for l in 0..LANES {
-                    let (d2, w, sl) = foot(g, l);
-                    let nearer = d2 < best[l];
-                    best[l] = if nearer { d2 } else { best[l] };
-                    wb[l] = if nearer { w } else { wb[l] };
-                    sb[l] = if nearer { sl } else { sb[l] };
+                for h in 0..HALVES {
+                    let (d2, w, sl) = g.foot(s, xs[h], yc);
+                    let nearer = d2.lt(best[h]);
+                    best[h] = nearer.select(d2, best[h]);
+                    wb[h] = nearer.select(w, wb[h]);
+                    sb[h] = nearer.select(sl, sb[h]);
                 }
             }
         }
-        let (hf, invf, op) = (self.half_feather, self.inv_feather, self.opacity);
-        let (len, inv_span, floor) = self.taper_terms;
-        let mut cov = [0.0f32; LANES];
-        for l in 0..LANES {
-            // The stamp's taper (`Taper::at`), branch-free: `floor` is 1 with no taper.
-            let sl = sb[l];
-            let ta = (sl * inv_span).min(1.0);
-            let tb = ((len - sl) * inv_span).min(1.0);
-            let t = ta.min(tb).clamp(0.0, 1.0);
-            let taper = (0.25 + 0.75 * t * t * (3.0 - 2.0 * t)).min(1.0).max(floor);
-            let w = wb[l] * taper;
-            let e = ((best[l].sqrt() - w + hf) * invf).clamp(0.0, 1.0);
-            let c = 1.0 - e * e * (3.0 - 2.0 * e);
-            cov[l] = if c > 1e-4 { c * op } else { 0.0 };
+        let mut cov = [zero; HALVES];
+        for h in 0..HALVES {
+            cov[h] = self.coverage(s, best[h], wb[h], sb[h]);
         }
         cov
     }
 
-    /// [`Ribbon::chunk`] in AVX-512 registers, operation for operation (so bit for bit)
-    /// the same arithmetic.
-    ///
-    /// # Safety
-    ///
-    /// The CPU must have AVX-512F.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    #[inline]
-    pub(super) fn chunk_avx512(&self, x: i32, y: i32) -> std::arch::x86_64::__m512 {
-        use std::arch::x86_64::*;
-        const _: () = assert!(LANES == 16);
-        let yc = y as f32 + 0.5;
-        let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-        let xs = _mm512_add_ps(
-            _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(x), iota)),
-            _mm512_set1_ps(0.5),
-        );
-        let (zero, one) = (_mm512_setzero_ps(), _mm512_set1_ps(1.0));
-        let clamp01 = |v: __m512| _mm512_min_ps(_mm512_max_ps(v, zero), one);
-        let mut best = _mm512_set1_ps(f32::INFINITY);
-        let mut wb = zero;
-        let mut sb = zero;
-        let single = self.segs.len() == 1;
-        for g in &self.segs {
-            if !single && (yc < g.reach_box[1] || yc > g.reach_box[3]) {
-                continue;
-            }
-            let dy = yc - g.a.y;
-            let uy = dy * g.d.y;
-            let ddx = _mm512_set1_ps(g.d.x);
-            let dx = _mm512_sub_ps(xs, _mm512_set1_ps(g.a.x));
-            let u = clamp01(_mm512_mul_ps(
-                _mm512_add_ps(_mm512_mul_ps(dx, ddx), _mm512_set1_ps(uy)),
-                _mm512_set1_ps(g.inv_len2),
-            ));
-            let px = _mm512_sub_ps(dx, _mm512_mul_ps(u, ddx));
-            let py = _mm512_sub_ps(_mm512_set1_ps(dy), _mm512_mul_ps(u, _mm512_set1_ps(g.d.y)));
-            let d2 = _mm512_add_ps(_mm512_mul_ps(px, px), _mm512_mul_ps(py, py));
-            let w = _mm512_add_ps(_mm512_set1_ps(g.w0), _mm512_mul_ps(u, _mm512_set1_ps(g.dw)));
-            let s = _mm512_add_ps(_mm512_set1_ps(g.s0), _mm512_mul_ps(u, _mm512_set1_ps(g.ds)));
-            if single {
-                (best, wb, sb) = (d2, w, s);
-            } else {
-                let nearer = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d2, best);
-                best = _mm512_mask_blend_ps(nearer, best, d2);
-                wb = _mm512_mask_blend_ps(nearer, wb, w);
-                sb = _mm512_mask_blend_ps(nearer, sb, s);
-            }
-        }
+    /// Coverage of the lanes at squared distance `d2` from their nearest segment, whose
+    /// pressure half-width and arc length at the foot points are `w` and `sl`: the
+    /// stamp's taper, edge ramp and opacity.
+    #[inline(always)]
+    fn coverage<S: Simd>(&self, s: S, d2: S::F, w: S::F, sl: S::F) -> S::F {
+        let (one, two, three) = (s.splat(1.0), s.splat(2.0), s.splat(3.0));
         let (len, inv_span, floor) = self.taper_terms;
-        let inv_span = _mm512_set1_ps(inv_span);
-        let ta = _mm512_min_ps(_mm512_mul_ps(sb, inv_span), one);
-        let tb = _mm512_min_ps(
-            _mm512_mul_ps(_mm512_sub_ps(_mm512_set1_ps(len), sb), inv_span),
-            one,
+        // The stamp's taper (`Taper::at`), branch-free: `floor` is 1 with no taper.
+        // `min(1)` takes 1 for a NaN, as `f32::min` does, so `ta` and `tb` are never NaN
+        // and their minimum is `f32::min`'s.
+        let ta = (sl * s.splat(inv_span)).min(one);
+        let tb = ((s.splat(len) - sl) * s.splat(inv_span)).min(one);
+        let t = clamp01(s, ta.min(tb));
+        let smooth = s.splat(0.75) * t * t * (three - two * t);
+        let taper = (s.splat(0.25) + smooth).min(one).max(s.splat(floor));
+        let w = w * taper;
+        let e = (d2.sqrt() - w + s.splat(self.half_feather)) * s.splat(self.inv_feather);
+        let e = clamp01(s, e);
+        let c = one - e * e * (three - two * e);
+        // `c > 1e-4 ? c·opacity : 0`.
+        c.gt(s.splat(1e-4)) & (c * s.splat(self.opacity))
+    }
+}
+
+impl Seg {
+    /// The squared distance of the pixel centres `(xs, yc)` to this segment, with the
+    /// pressure half-width and the arc length at their foot points.
+    #[inline(always)]
+    fn foot<S: Simd>(&self, s: S, xs: S::F, yc: f32) -> (S::F, S::F, S::F) {
+        let dy = yc - self.a.y;
+        let (gx, gy) = (s.splat(self.d.x), s.splat(self.d.y));
+        let dx = xs - s.splat(self.a.x);
+        let u = clamp01(
+            s,
+            (dx * gx + s.splat(dy * self.d.y)) * s.splat(self.inv_len2),
         );
-        let t = clamp01(_mm512_min_ps(ta, tb));
-        let smooth = _mm512_mul_ps(
-            _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(0.75), t), t),
-            _mm512_sub_ps(_mm512_set1_ps(3.0), _mm512_mul_ps(_mm512_set1_ps(2.0), t)),
-        );
-        let taper = _mm512_max_ps(
-            _mm512_min_ps(_mm512_add_ps(_mm512_set1_ps(0.25), smooth), one),
-            _mm512_set1_ps(floor),
-        );
-        let w = _mm512_mul_ps(wb, taper);
-        let e = clamp01(_mm512_mul_ps(
-            _mm512_add_ps(
-                _mm512_sub_ps(_mm512_sqrt_ps(best), w),
-                _mm512_set1_ps(self.half_feather),
-            ),
-            _mm512_set1_ps(self.inv_feather),
-        ));
-        let c = _mm512_sub_ps(
-            one,
-            _mm512_mul_ps(
-                _mm512_mul_ps(e, e),
-                _mm512_sub_ps(_mm512_set1_ps(3.0), _mm512_mul_ps(_mm512_set1_ps(2.0), e)),
-            ),
-        );
-        let keep = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(c, _mm512_set1_ps(1e-4));
-        _mm512_maskz_mul_ps(keep, c, _mm512_set1_ps(self.opacity))
+        let px = dx - u * gx;
+        let py = s.splat(dy) - u * gy;
+        (
+            px * px + py * py,
+            s.splat(self.w0) + u * s.splat(self.dw),
+            s.splat(self.s0) + u * s.splat(self.ds),
+        )
+    }
+}
+
+/// `v.clamp(0.0, 1.0)` per lane, which keeps a NaN: `1 < v ? 1 : (0 > v ? 0 : v)`.
+#[inline(always)]
+fn clamp01<S: Simd>(s: S, v: S::F) -> S::F {
+    s.splat(1.0).min(s.splat(0.0).max(v))
+}
+
+/// The kernel of [`Ribbon::chunk`].
+struct Chunk<'a> {
+    ribbon: &'a Ribbon,
+    x: i32,
+    y: i32,
+}
+
+impl Kernel for Chunk<'_> {
+    type Output = [f32; LANES];
+
+    #[inline(always)]
+    fn run<S: Simd>(self, s: S) -> [f32; LANES] {
+        let mut out = [0.0; LANES];
+        for (h, v) in self.ribbon.chunk_with(s, self.x, self.y).iter().enumerate() {
+            v.store(&mut out[8 * h..]);
+        }
+        out
     }
 }
 
