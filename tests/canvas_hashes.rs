@@ -174,8 +174,7 @@ fn in_portable_build(name: &str) {
 
 #[test]
 fn preset_canvases() {
-    #[cfg(target_arch = "x86_64")]
-    if !std::arch::is_x86_feature_detected!("avx2") {
+    if impasto::simd::isa() != impasto::simd::Isa::Avx2 {
         eprintln!("note: this CPU has no AVX2; the default build is the portable one");
     }
     let lib = PresetLibrary::builtin();

@@ -52,8 +52,7 @@ fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn avx2_and_portable_builds_render_the_same_bytes() {
-    #[cfg(target_arch = "x86_64")]
-    if !std::arch::is_x86_feature_detected!("avx2") {
+    if impasto::simd::isa() != impasto::simd::Isa::Avx2 {
         eprintln!("note: this CPU has no AVX2; both renders use the baseline build");
     }
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());

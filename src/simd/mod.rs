@@ -34,7 +34,9 @@
 //! **Adding a kernel.** Write it as a struct implementing [`Kernel`], whose `run` is
 //! `#[inline(always)]` and generic over `S: Simd`, and whose helpers are
 //! `#[inline(always)]` too (a helper that is not inlined is compiled for the baseline
-//! CPU). Call it through [`dispatch`]. If it needs an operation the lanes lack, add it
+//! CPU). No closures in the loop, nor `array::from_fn`/`map` over lanes: a closure is a
+//! function of its own, compiled for the baseline CPU, and the lane operations inside it
+//! become calls. Call it through [`dispatch`]. If it needs an operation the lanes lack, add it
 //! to both [`F32x8`]/[`I32x8`] implementations with a test against the portable twin in
 //! `simd/tests.rs`, edge values included.
 
@@ -88,11 +90,6 @@ pub fn isa() -> Isa {
         }
         Isa::Portable
     })
-}
-
-/// Whether the hot loops run with AVX2 (see [`isa`]).
-pub fn use_avx2() -> bool {
-    isa() == Isa::Avx2
 }
 
 /// Whether this CPU has AVX-512F, for reports and for tests that say what they skip.
