@@ -50,6 +50,28 @@ impl Default for GrainConfig {
     }
 }
 
+impl GrainConfig {
+    /// Every value outside its documented range, as `key: problem` lines with `key` the
+    /// path of the `[canvas.grain]` key under `prefix` (empty when all are valid). The
+    /// texture itself clamps, so this is what keeps a typo from being silently ignored.
+    pub fn problems(&self, prefix: &str) -> Vec<String> {
+        let mut errs = Vec::new();
+        if !(self.scale.is_finite() && (1.0..=256.0).contains(&self.scale)) {
+            errs.push(format!(
+                "{prefix}.scale: {} px is outside [1, 256]",
+                self.scale
+            ));
+        }
+        if !(self.strength.is_finite() && (0.0..=1.0).contains(&self.strength)) {
+            errs.push(format!(
+                "{prefix}.strength: {} is outside [0, 1]",
+                self.strength
+            ));
+        }
+        errs
+    }
+}
+
 /// A 32-bit integer hash of a lattice point, mapped to `[0, 1)`.
 #[inline]
 fn hash01(x: i32, y: i32, seed: u64) -> f32 {

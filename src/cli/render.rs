@@ -11,6 +11,7 @@
 //!
 //! This file sequences the work; it must not carry any state from one frame to the next.
 
+mod budget;
 mod preflight;
 mod progress;
 mod record;
@@ -92,6 +93,16 @@ pub struct RenderArgs {
     /// frame is always complete).
     #[arg(long)]
     pub resume: bool,
+    /// Refuse scenes that would scatter more particles than this, all objects together
+    /// (estimated from mesh area × density before anything is allocated).
+    /// Default: 100000000.
+    #[arg(long)]
+    pub max_particles: Option<u64>,
+    /// Refuse scenes whose frames would need more memory than this, e.g. `8G`, `512M`.
+    /// Default: the smallest of 16 GiB, the address-space limit (`ulimit -v`), the
+    /// cgroup memory limit and the available RAM.
+    #[arg(long, value_parser = budget::parse_bytes)]
+    pub max_memory: Option<u64>,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -123,6 +134,8 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         stats: None,
         resume: false,
         baseline: crate::render::Baseline::None,
+        max_particles: None,
+        max_memory: None,
         quiet: a.quiet,
     })
 }
@@ -130,7 +143,7 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
 /// Runs `render`.
 pub fn run_render(a: RenderArgs) -> CmdResult {
     let job = preflight::check(&a)?;
-    configure_threads(a.threads)?;
+    configure_threads_quiet(a.threads, a.quiet)?;
     let mut stats =
         match &a.stats {
             Some(p) => Some(record::StatsWriter::create(p).map_err(|e| {
@@ -230,9 +243,29 @@ fn render_frame(
 
 /// Sets the global rayon pool size (once per process).
 pub fn configure_threads(threads: Option<usize>) -> CmdResult {
-    if let Some(n) = threads {
+    configure_threads_quiet(threads, false)
+}
+
+/// Most worker threads `--threads` may ask for, per core: more only costs start-up time
+/// and memory (output does not depend on the thread count).
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// [`configure_threads`], with the warning about a capped count left out when `quiet`.
+/// A count above [`MAX_THREADS_PER_CORE`] × the cores is lowered to that with a warning.
+pub fn configure_threads_quiet(threads: Option<usize>, quiet: bool) -> CmdResult {
+    if let Some(mut n) = threads {
         if n == 0 {
             return Err(Failure::input(anyhow!("--threads must be at least 1")));
+        }
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        let cap = MAX_THREADS_PER_CORE * cores;
+        if n > cap {
+            if !quiet {
+                eprintln!(
+                    "warning: --threads {n} is more than {MAX_THREADS_PER_CORE} per core; using {cap} ({cores} cores)"
+                );
+            }
+            n = cap;
         }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)

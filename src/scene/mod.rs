@@ -88,6 +88,8 @@ impl Scene {
         let f = &self.file;
         let mut errs = Vec::new();
         f.canvas.validate(&mut errs);
+        errs.extend(f.canvas.grain.problems("canvas.grain"));
+        errs.extend(f.impasto.problems().iter().map(|e| e.to_string()));
         if f.frames.end < f.frames.start {
             errs.push(format!(
                 "frames: end {} is before start {}",

@@ -238,6 +238,28 @@ impl CameraSpec {
         if self.keys.windows(2).any(|w| w[1].frame <= w[0].frame) {
             errs.push(format!("{key}.keys: key frames must strictly increase"));
         }
+        if self.orbit.is_none() {
+            if self.keys.is_empty() {
+                errs.extend(pose_problems(
+                    key,
+                    self.position,
+                    self.look_at,
+                    self.up,
+                    false,
+                    "",
+                ));
+            }
+            for (i, k) in self.keys.iter().enumerate() {
+                errs.extend(pose_problems(
+                    key,
+                    k.position.unwrap_or(self.position),
+                    k.look_at.unwrap_or(self.look_at),
+                    k.up.unwrap_or(self.up),
+                    false,
+                    &format!(".keys[{i}]"),
+                ));
+            }
+        }
         if let Some(o) = &self.orbit {
             if !(o.radius > 0.0 && o.radius.is_finite()) {
                 errs.push(format!(
@@ -255,6 +277,29 @@ impl CameraSpec {
                 ));
             }
         }
+    }
+
+    /// The eye, look-at point and up vector at `frame` (`start` is the scene's first
+    /// frame, for orbits), as the camera uses them.
+    pub fn pose_at(&self, frame: f32, start: f32) -> ([f32; 3], [f32; 3], [f32; 3]) {
+        let (pos, at, up, _) = self.tracks();
+        let (mut eye, mut target) = (pos.at(frame), at.at(frame));
+        if let Some(o) = &self.orbit {
+            let a = (o.start_angle + o.degrees_per_frame * (frame - start)).to_radians();
+            let c = glam::Vec3::from(o.center);
+            eye = (c + glam::Vec3::new(o.radius * a.sin(), o.height, o.radius * a.cos())).into();
+            target = o.center;
+        }
+        (eye, target, up.at(frame))
+    }
+
+    /// Why the camera cannot form a view at `frame`, if it cannot: the eye at its own
+    /// look-at point, or an up vector that is zero or parallel to the view direction.
+    /// `key` is the camera's key path, `at` names where in the file the pose comes from
+    /// (`""` for the static camera, `.keys[2]`, ` at frame 7`).
+    pub fn pose_problems(&self, key: &str, frame: f32, start: f32, at: &str) -> Vec<String> {
+        let (eye, target, up) = self.pose_at(frame, start);
+        pose_problems(key, eye, target, up, self.orbit.is_some(), at)
     }
 
     /// Keyed tracks (position, look-at, up, fov) built from `keys`, each falling back to
@@ -292,6 +337,48 @@ impl CameraSpec {
             ),
         )
     }
+}
+
+/// Whether `eye`, `target` and `up` form a view basis (see [`CameraSpec::pose_problems`]).
+fn pose_problems(
+    key: &str,
+    eye: [f32; 3],
+    target: [f32; 3],
+    up: [f32; 3],
+    orbit: bool,
+    at: &str,
+) -> Vec<String> {
+    use glam::Vec3;
+    let (e, t, u) = (Vec3::from(eye), Vec3::from(target), Vec3::from(up));
+    if !(e.is_finite() && t.is_finite() && u.is_finite()) {
+        return Vec::new(); // reported by the finiteness checks
+    }
+    let d = t - e;
+    let mut errs = Vec::new();
+    let (pos_key, at_key) = if orbit {
+        (format!("{key}.orbit"), format!("{key}.orbit.center"))
+    } else {
+        (
+            format!(
+                "{key}{}.position",
+                if at.starts_with('.') { at } else { "" }
+            ),
+            format!("{key}{}.look_at", if at.starts_with('.') { at } else { "" }),
+        )
+    };
+    let when = if at.starts_with('.') { "" } else { at };
+    if d.length() <= 1e-6 * e.length().max(1.0) {
+        errs.push(format!(
+            "{at_key}: {target:?} is the camera position ({pos_key}){when}; the camera must look at a point away from itself"
+        ));
+    } else if u.normalize_or_zero().cross(d.normalize()).length_squared() < 1e-8 {
+        let up_key = format!("{key}{}.up", if at.starts_with('.') { at } else { "" });
+        errs.push(format!(
+            "{up_key}: {up:?} is zero or parallel to the view direction {:?}{when}; choose an up vector across the view",
+            d.normalize().to_array()
+        ));
+    }
+    errs
 }
 
 /// The kind of a light.

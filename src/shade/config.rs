@@ -124,88 +124,112 @@ pub enum ShadeError {
 }
 
 fn check(
+    errs: &mut Vec<ShadeError>,
     ok: bool,
     key: &'static str,
     value: f32,
     expected: &'static str,
-) -> Result<(), ShadeError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(ShadeError::Invalid {
+) {
+    if !ok {
+        errs.push(ShadeError::Invalid {
             key,
             value: value.to_string(),
             expected,
-        })
+        });
     }
 }
 
 impl ShadeConfig {
-    /// Checks every field's range; the error names the key and what it accepts.
+    /// Checks every field's range; the error names the key and what it accepts (the
+    /// first of [`problems`](Self::problems)).
     pub fn validate(&self) -> Result<(), ShadeError> {
+        match self.problems().into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Every field outside its range, in field order (empty when all are valid), so a
+    /// scene check can report them all at once.
+    pub fn problems(&self) -> Vec<ShadeError> {
+        let mut errs = Vec::new();
         let nonneg = "a finite number >= 0";
         check(
+            &mut errs,
             self.relief_smoothing <= 8,
             "relief_smoothing",
             self.relief_smoothing as f32,
             "0 to 8 passes",
-        )?;
+        );
         check(
+            &mut errs,
             self.strength.is_finite() && self.strength >= 0.0,
             "strength",
             self.strength,
             nonneg,
-        )?;
+        );
         check(
+            &mut errs,
             self.grain_strength.is_finite() && self.grain_strength >= 0.0,
             "grain_strength",
             self.grain_strength,
             nonneg,
-        )?;
+        );
         check(
+            &mut errs,
             self.azimuth_deg.is_finite(),
             "azimuth_deg",
             self.azimuth_deg,
             "a finite angle in degrees",
-        )?;
+        );
         check(
+            &mut errs,
             self.elevation_deg > 0.0 && self.elevation_deg <= 90.0,
             "elevation_deg",
             self.elevation_deg,
             "degrees in (0, 90]",
-        )?;
-        for c in self.light_color {
+        );
+        if let Some(&c) = self
+            .light_color
+            .iter()
+            .find(|c| !(c.is_finite() && **c >= 0.0))
+        {
             check(
-                c.is_finite() && c >= 0.0,
+                &mut errs,
+                false,
                 "light_color",
                 c,
                 "three finite numbers >= 0",
-            )?;
+            );
         }
         check(
+            &mut errs,
             self.ambient.is_finite() && self.ambient >= 0.0,
             "ambient",
             self.ambient,
             nonneg,
-        )?;
+        );
         check(
+            &mut errs,
             self.diffuse.is_finite() && self.diffuse >= 0.0,
             "diffuse",
             self.diffuse,
             nonneg,
-        )?;
+        );
         check(
+            &mut errs,
             self.specular.is_finite() && self.specular >= 0.0,
             "specular",
             self.specular,
             nonneg,
-        )?;
+        );
         check(
+            &mut errs,
             self.gloss.is_finite() && self.gloss >= 1.0,
             "gloss",
             self.gloss,
             "a finite exponent >= 1",
-        )?;
-        Ok(())
+        );
+        errs
     }
 }

@@ -67,8 +67,9 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
             problems.push(format!("--frames: {e}"));
             None
         });
+    // The scene reader reports every problem it finds, one per line.
     let scene = Scene::load(&a.scene)
-        .map_err(|e| problems.push(e.to_string()))
+        .map_err(|e| problems.extend(e.to_string().lines().map(String::from)))
         .ok();
     let Some(scene) = scene else {
         return Err(report(problems));
@@ -89,7 +90,18 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
             problems.push(format!("output: {e}"));
         }
     }
+    problems.extend(camera_problems(&scene, &frames));
     let shade = scene.file.impasto.clone();
+    // The budget comes before Renderer::new, which scatters the particles.
+    let over_budget = super::budget::check(
+        &scene,
+        &super::budget::Budget::new(a.max_particles, a.max_memory),
+    );
+    if !over_budget.is_empty() {
+        problems.extend(over_budget);
+        problems.extend(mesh_problems(&scene, &frames));
+        return Err(report(problems));
+    }
     let renderer = match Renderer::new(scene.clone()) {
         Ok(r) => {
             problems.extend(r.validate_frames(&frames));
@@ -152,6 +164,21 @@ fn mesh_problems(scene: &Scene, frames: &[i64]) -> Vec<String> {
         }
     }
     out
+}
+
+/// The first requested frame at which a keyed or orbiting camera has no view basis
+/// (the static camera and every key are checked when the scene is read).
+fn camera_problems(scene: &Scene, frames: &[i64]) -> Vec<String> {
+    let cam = &scene.file.camera;
+    if cam.keys.is_empty() && cam.orbit.is_none() {
+        return Vec::new();
+    }
+    let start = scene.file.frames.start as f32;
+    frames
+        .iter()
+        .map(|&f| cam.pose_problems("camera", f as f32, start, &format!(" at frame {f}")))
+        .find(|p| !p.is_empty())
+        .unwrap_or_default()
 }
 
 fn report(problems: Vec<String>) -> Failure {
