@@ -35,11 +35,20 @@ pub fn load_obj(
     with_materials: bool,
     cache: &mut HashMap<PathBuf, Arc<Texture>>,
 ) -> Result<Mesh, MeshError> {
-    let text = std::fs::read(path).map_err(|source| MeshError::Io {
+    let raw = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.display().to_string(),
         source,
     })?;
     let invalid = |msg: String| MeshError::Invalid(format!("{}: {msg}", path.display()));
+    let text = match sanitize(&raw) {
+        Ok((text, warnings)) => {
+            for w in warnings {
+                warn_once(format!("{}: {w}", path.display()));
+            }
+            text
+        }
+        Err((line, what)) => return Err(invalid(format!("line {line}: {what}"))),
+    };
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let opts = tobj::LoadOptions {
         triangulate: true,
@@ -47,8 +56,18 @@ pub fn load_obj(
         ..Default::default()
     };
     let loaded = tobj::load_obj_buf(&mut text.as_slice(), &opts, |p| {
-        if with_materials {
-            tobj::load_mtl(dir.join(p))
+        let mtl = dir.join(p);
+        if with_materials && !mtl.is_file() {
+            // Exporters often reference a library they did not ship; the mesh still
+            // paints (with the default colour unless `color_source` needs a texture).
+            warn_once(format!(
+                "{}: material library {} not found; rendering without its materials",
+                path.display(),
+                mtl.display()
+            ));
+            Ok((Vec::new(), Default::default()))
+        } else if with_materials {
+            tobj::load_mtl(mtl)
         } else {
             Ok((Vec::new(), Default::default()))
         }
@@ -170,7 +189,16 @@ fn load_materials(
         let texture = match &m.diffuse_texture {
             Some(name) if !name.trim().is_empty() => {
                 let tpath = dir.join(name.trim());
-                if let Some(t) = cache.get(&tpath) {
+                if !tpath.is_file() {
+                    // Only `color_source = "texture"` reads textures; it reports a mesh
+                    // left without any.
+                    warn_once(format!(
+                        "material `{}`: texture {} not found; its faces use the material colour",
+                        m.name,
+                        tpath.display()
+                    ));
+                    None
+                } else if let Some(t) = cache.get(&tpath) {
                     Some(t.clone())
                 } else {
                     let t = Arc::new(
@@ -193,6 +221,103 @@ fn load_materials(
         });
     }
     Ok(out)
+}
+
+/// Largest accepted vertex coordinate magnitude, scene units: areas and lengths of
+/// faces with larger coordinates overflow `f32`.
+pub const MAX_COORDINATE: f32 = 1e9;
+
+/// Prints `msg` as a warning on stderr, once per process (preflight and rendering read
+/// the same meshes several times).
+fn warn_once(msg: String) {
+    use std::sync::{Mutex, OnceLock};
+    static SEEN: OnceLock<Mutex<std::collections::HashSet<String>>> = OnceLock::new();
+    let seen = SEEN.get_or_init(Default::default);
+    if seen
+        .lock()
+        .map(|mut s| s.insert(msg.clone()))
+        .unwrap_or(true)
+    {
+        eprintln!("warning: {msg}");
+    }
+}
+
+/// The OBJ text as tobj reads it, with the choices for messy files made: CR-only and
+/// CRLF line ends become LF; a comment that is not UTF-8 (Latin-1 from old exporters) is
+/// emptied; `l` (polyline) and `p` (point) elements and faces of fewer than three
+/// vertices are skipped with a warning (they are not surfaces). Line numbers are kept.
+/// Errors are `(line, problem)`: other non-UTF-8 text and coordinates beyond
+/// [`MAX_COORDINATE`].
+#[allow(clippy::type_complexity)]
+fn sanitize(raw: &[u8]) -> Result<(Vec<u8>, Vec<String>), (usize, String)> {
+    let mut out = Vec::with_capacity(raw.len() + 1);
+    let mut warnings = Vec::new();
+    let mut rest = raw;
+    let mut line_no = 0;
+    while !rest.is_empty() {
+        line_no += 1;
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n' || b == b'\r')
+            .unwrap_or(rest.len());
+        let line = &rest[..end];
+        let skip = match rest.get(end..end + 2) {
+            Some(b"\r\n") => 2,
+            _ if end < rest.len() => 1,
+            _ => 0,
+        };
+        rest = &rest[end + skip..];
+        let text = match std::str::from_utf8(line) {
+            Ok(t) => t,
+            Err(_) if line.trim_ascii_start().starts_with(b"#") => "#",
+            Err(e) => {
+                return Err((
+                    line_no,
+                    format!(
+                        "byte {} is not UTF-8 text (only comments may hold other encodings)",
+                        e.valid_up_to() + 1
+                    ),
+                ))
+            }
+        };
+        let mut words = text.split_whitespace();
+        let kept = match words.next() {
+            Some(tag @ ("l" | "p")) => {
+                let what = if tag == "l" { "polyline" } else { "point" };
+                warnings.push(format!(
+                    "line {line_no}: `{tag}` ({what}) element skipped; lines and points are not surfaces"
+                ));
+                ""
+            }
+            Some("f") if words.clone().count() < 3 => {
+                warnings.push(format!(
+                    "line {line_no}: face with {} vertices skipped; a face needs at least 3",
+                    words.count()
+                ));
+                ""
+            }
+            Some("v") => {
+                for (k, w) in words.take(3).enumerate() {
+                    if let Ok(v) = w.parse::<f32>() {
+                        if v.is_finite() && v.abs() > MAX_COORDINATE {
+                            return Err((
+                                line_no,
+                                format!(
+                                    "vertex position component {} is {v:e}, beyond ±{MAX_COORDINATE:e} scene units",
+                                    k + 1
+                                ),
+                            ));
+                        }
+                    }
+                }
+                text
+            }
+            _ => text,
+        };
+        out.extend_from_slice(kept.as_bytes());
+        out.push(b'\n');
+    }
+    Ok((out, warnings))
 }
 
 /// Finds the first line that makes an OBJ invalid: an unparsable or non-finite number,
@@ -297,5 +422,19 @@ mod tests {
         assert_eq!(l, 4);
         assert!(m.contains("vertex 4") && m.contains("only 3"), "{m}");
         assert!(diagnose(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -1\n").is_none());
+    }
+
+    #[test]
+    fn sanitizes_messy_files() {
+        let (t, w) =
+            sanitize(b"# caf\xe9\rv 0 0 0\r\nv 1 0 0\rv 0 1 0\nl 1 2\nf 1 2\nf 1 2 3").unwrap();
+        assert_eq!(t, b"#\nv 0 0 0\nv 1 0 0\nv 0 1 0\n\n\nf 1 2 3\n");
+        assert_eq!(w.len(), 2);
+        assert!(
+            w[0].starts_with("line 5:") && w[1].starts_with("line 6:"),
+            "{w:?}"
+        );
+        assert_eq!(sanitize(b"v 0 0 0\nv 1e30 0 0\n").unwrap_err().0, 2);
+        assert_eq!(sanitize(b"v 0 0 0\ng caf\xe9\n").unwrap_err().0, 2);
     }
 }
