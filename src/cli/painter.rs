@@ -114,6 +114,19 @@ pub fn run_replay(a: ReplayArgs) -> CmdResult {
     if a.verbose {
         print_report(&name, &script, &report);
     }
+    // The documented canvas limits are only true within the memory the machine has:
+    // the same budget as `impasto render` (canvas fields and output passes).
+    let (limit, source) = super::render::budget::default_memory();
+    let need = super::render::budget::canvas_bytes(stream.width, stream.height);
+    if need > limit as f64 {
+        return Err(Failure::input(anyhow!(
+            "{name}: budget: the new_3 canvas {}×{} needs about {}, over the memory limit of {} ({source}); record a smaller canvas",
+            stream.width,
+            stream.height,
+            super::render::budget::bytes_text(need),
+            super::render::budget::bytes_text(limit as f64)
+        )));
+    }
     let canvas = crate::composite::paint(&stream, &Default::default()).map_err(Failure::runtime)?;
     let out = crate::output::OutputOptions {
         format: a.format,

@@ -161,11 +161,15 @@ fn bytes_per_particle(scene: &Scene) -> u64 {
             * std::mem::size_of::<crate::strokes::StrokePoint>()) as u64
 }
 
+/// Estimated bytes of a `width`×`height` canvas with all its fields and output passes.
+pub fn canvas_bytes(width: u32, height: u32) -> f64 {
+    width as f64 * height as f64 * (CANVAS_BYTES_PER_PIXEL + PASS_BYTES_PER_PIXEL) as f64
+}
+
 /// Estimated bytes one frame needs: particles and strokes, canvas and passes.
 pub fn frame_bytes(scene: &Scene, particles: f64) -> f64 {
-    let px = scene.file.canvas.width as f64 * scene.file.canvas.height as f64;
     particles * bytes_per_particle(scene) as f64
-        + px * (CANVAS_BYTES_PER_PIXEL + PASS_BYTES_PER_PIXEL) as f64
+        + canvas_bytes(scene.file.canvas.width, scene.file.canvas.height)
 }
 
 /// Every budget problem of `scene`, as messages naming the estimate, the limit and the
@@ -223,7 +227,7 @@ fn si(v: f64) -> String {
     format!("{:.1}{u}", v / d)
 }
 
-/// Bytes as MiB or GiB.
+/// Bytes as KiB, MiB or GiB.
 pub fn bytes_text(v: f64) -> String {
     if !v.is_finite() {
         return "unbounded memory".into();
@@ -231,8 +235,10 @@ pub fn bytes_text(v: f64) -> String {
     let gib = v / (1u64 << 30) as f64;
     if gib >= 1.0 {
         format!("{gib:.1} GiB")
-    } else {
+    } else if v >= (1u64 << 20) as f64 {
         format!("{:.0} MiB", v / (1u64 << 20) as f64)
+    } else {
+        format!("{:.0} KiB", v / 1024.0)
     }
 }
 
