@@ -127,7 +127,20 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
     };
     let max_jitter = spec.orientation.max_jitter.to_radians();
 
+    // Reserve up front and fallibly (an upper bound of what the loop below makes), so a
+    // density the machine cannot hold is an error, not an abort.
+    let bound: f64 = (0..mesh.triangles.len())
+        .map(|t| mesh.area(t) as f64)
+        .filter(|a| *a > 0.0)
+        .map(|a| (a * density as f64).ceil())
+        .sum();
     let mut out = Vec::new();
+    if !(bound.is_finite() && bound < u32::MAX as f64) || out.try_reserve(bound as usize).is_err() {
+        return Err(format!(
+            "object `{}`: cannot allocate memory for about {bound:.3e} particles; lower its density",
+            spec.name
+        ));
+    }
     for t in 0..mesh.triangles.len() {
         let area = mesh.area(t);
         if !(area > 0.0) {

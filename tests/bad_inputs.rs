@@ -11,7 +11,8 @@
 //! Classes: `[impasto]` and `[canvas.grain]` ranges, camera poses and the other scene
 //! tables (all checked in preflight, with the key path); the resource budget
 //! (`--max-particles`, `--max-memory`, `--threads`); the OBJ reader's tolerant and strict
-//! cases (docs/getting-started.md); command-line options.
+//! cases (docs/getting-started.md); command-line options; messages (`replay`, OS errors,
+//! output folders).
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -35,12 +36,16 @@ struct Case {
     files: Vec<(&'static str, Vec<u8>)>,
     /// The scene file's text.
     scene: String,
-    /// Arguments after `render scene.toml`.
+    /// The command and its first arguments. Default `render scene.toml`.
+    command: Vec<&'static str>,
+    /// Arguments after the command.
     args: Vec<&'static str>,
     /// Expected exit code.
     code: i32,
     /// A phrase the message (stderr) must contain.
     phrase: &'static str,
+    /// The phrase must appear exactly once (an OS error is not printed twice).
+    once: bool,
     /// Whether a frame must be written (tolerant cases) or must not (refusals).
     writes: bool,
     /// Run under the tighter budget memory bound.
@@ -66,9 +71,11 @@ fn refuse(name: &'static str, scene: String, phrase: &'static str) -> Case {
         name,
         files: Vec::new(),
         scene,
+        command: vec!["render", "scene.toml"],
         args: Vec::new(),
         code: 2,
         phrase,
+        once: false,
         writes: false,
         budget: false,
     }
@@ -111,6 +118,24 @@ fn option(name: &'static str, args: &[&'static str], phrase: &'static str) -> Ca
     Case {
         args: args.to_vec(),
         ..refuse(name, scene(CAM, "", ""), phrase)
+    }
+}
+
+/// `impasto replay rec.txt -o out/rec.png` of `script`, with `args` after it.
+fn replay(
+    name: &'static str,
+    script: &[u8],
+    args: &[&'static str],
+    code: i32,
+    phrase: &'static str,
+) -> Case {
+    Case {
+        files: vec![("rec.txt", script.to_vec())],
+        command: vec!["replay", "rec.txt", "-o", "out/rec.png"],
+        args: args.to_vec(),
+        code,
+        writes: code == 0,
+        ..refuse(name, String::new(), phrase)
     }
 }
 
@@ -269,6 +294,53 @@ fn cases() -> Vec<Case> {
             "address-space limit",
             refuse("", scene(CAM, "", "").replace("density = 20", "density = 2e7"), "(the address-space limit (ulimit -v))"),
         ),
+        budget(
+            "painter new_3 over the memory budget",
+            Case {
+                files: vec![(
+                    "rec.txt",
+                    b"variant \"Painter Brushes\" \"F-X\" \"Big Wet Luscious\"\nnew_3 \"a\" width 16384 height 16384\nstroke_start\npnt x 1 y 1\nstroke_end\n".to_vec(),
+                )],
+                command: vec!["replay", "rec.txt", "-o", "out/rec.png"],
+                ..refuse("", String::new(), "budget: the new_3 canvas 16384×16384 needs about 30.0 GiB")
+            },
+        ),
+        // Messages.
+        Case {
+            once: true,
+            ..refuse(
+                "OS error printed once",
+                scene(CAM, "", "").replace("mesh.obj", "nothere.obj"),
+                "(os error 2)",
+            )
+        },
+        replay("replay negative new_3 width", b"new_3 \"a\" width -5 height 10\n", &[], 2, "new_3 width -5 is out of range: expected 1 to 16384 pixels"),
+        replay(
+            "replay lenient oversized new_3",
+            b"new_3 \"a\" width 20000 height 10\nstroke_start\npnt x 1 y 1\nstroke_end\n",
+            &["--lenient"],
+            2,
+            "the recording's `new_3` at line 1 was skipped (new_3 width 20000 is too large",
+        ),
+        replay(
+            "replay lenient skip is warned",
+            b"new_3 \"a\" width 20 height 10\nstroke_start\npnt x 1 y abc\npnt x 2 y 2\nstroke_end\n",
+            &["--lenient"],
+            0,
+            "warning: rec.txt: line 3, column 11: skipped",
+        ),
+        replay(
+            "replay without a variant",
+            b"new_3 \"a\" width 20 height 10\nstroke_start\npnt x 1 y 1\nstroke_end\n",
+            &["--verbose"],
+            0,
+            "variant (none: the recording has no `variant` command)",
+        ),
+        Case {
+            code: 0,
+            writes: true,
+            ..option("stats into a missing folder", &["--stats", "out/deep/stats.json"], "")
+        },
         // OBJ files: tolerant where real files are messy...
         tolerated("CR-only line ends", vec![("mesh.obj", QUAD.replace('\n', "\r").into_bytes())], ""),
         tolerated("CRLF line ends", vec![("mesh.obj", QUAD.replace('\n', "\r\n").into_bytes())], ""),
@@ -312,7 +384,7 @@ fn run(case: &Case) -> Result<(), String> {
     cmd.arg(format!("--as={bound}"))
         .arg("--")
         .arg(env!("CARGO_BIN_EXE_impasto"))
-        .args(["render", "scene.toml"])
+        .args(&case.command)
         .args(&case.args)
         .current_dir(dir.path())
         .stdout(Stdio::null())
@@ -341,6 +413,9 @@ fn run(case: &Case) -> Result<(), String> {
     }
     if !err.contains(case.phrase) {
         why.push(format!("message lacks `{}`", case.phrase));
+    }
+    if case.once && err.matches(case.phrase).count() != 1 {
+        why.push(format!("`{}` appears more than once", case.phrase));
     }
     if err.contains("panicked") {
         why.push("panicked".into());

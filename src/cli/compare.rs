@@ -132,7 +132,10 @@ pub fn run(a: CompareArgs) -> CmdResult {
     };
     let c = compare_files(&a.reference, &a.candidate, &opts).map_err(Failure::input)?;
     if let Some(path) = &a.diff {
-        write_heat_map(&c, path).map_err(Failure::runtime)?;
+        // Exit 1 is reserved for threshold failures: a diff that cannot be written is
+        // an input problem (exit 2). A missing folder is created, as `render` does.
+        super::render::create_parent(path).map_err(Failure::input)?;
+        write_heat_map(&c, path).map_err(Failure::input)?;
     }
     let r = &c.report;
     let failures = threshold_failures(r, a.fail_below_ssim, a.fail_above_flip);

@@ -115,10 +115,24 @@ pub fn main() -> i32 {
     match result {
         Ok(()) => 0,
         Err(f) => {
-            eprintln!("error: {:#}", f.error);
+            eprintln!("error: {}", error_text(&f.error));
             f.code
         }
     }
+}
+
+/// `error` and its causes joined by `: ` (as `{:#}` does), leaving out a cause whose
+/// text the message already holds, so an OS error is not printed twice.
+fn error_text(error: &anyhow::Error) -> String {
+    let mut msg = error.to_string();
+    for cause in error.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg
 }
 
 /// The command-line reference as Markdown, from the same clap definitions that parse the

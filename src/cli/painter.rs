@@ -113,6 +113,8 @@ pub fn run_replay(a: ReplayArgs) -> CmdResult {
         .map_err(|e| Failure::input(anyhow!("{name}: {e}")))?;
     if a.verbose {
         print_report(&name, &script, &report);
+    } else {
+        print_skipped(&name, &script);
     }
     // The documented canvas limits are only true within the memory the machine has:
     // the same budget as `impasto render` (canvas fields and output passes).
@@ -132,6 +134,7 @@ pub fn run_replay(a: ReplayArgs) -> CmdResult {
         format: a.format,
         ..Default::default()
     };
+    super::render::create_parent(&a.out).map_err(Failure::runtime)?;
     crate::output::write_frame(&canvas, &crate::shade::ShadeConfig::default(), &a.out, &out)
         .map_err(Failure::runtime)?;
     Ok(())
@@ -192,7 +195,33 @@ fn print_report(name: &str, script: &painter::Script, report: &painter::ReplayRe
         eprintln!("{name}: line {l}: stroke with no points dropped");
     }
     for (v, p, rule) in &report.mappings {
+        let v = v.to_string();
+        let v = if v.trim().trim_matches('/').trim().is_empty() {
+            "(none: the recording has no `variant` command)".to_string()
+        } else {
+            v
+        };
         eprintln!("{name}: variant {v} → preset `{p}` ({rule})");
+    }
+}
+
+/// Most `--lenient` skips listed one per line without `--verbose`.
+const MAX_LISTED_SKIPS: usize = 10;
+
+/// One warning line per command `--lenient` skipped (at most [`MAX_LISTED_SKIPS`], then
+/// a count), so a lenient replay never drops commands silently.
+fn print_skipped(name: &str, script: &painter::Script) {
+    for w in script.warnings.iter().take(MAX_LISTED_SKIPS) {
+        eprintln!(
+            "warning: {name}: line {}, column {}: skipped: {}",
+            w.line, w.col, w.message
+        );
+    }
+    if script.warnings.len() > MAX_LISTED_SKIPS {
+        eprintln!(
+            "warning: {name}: {} more commands skipped (--verbose lists them all)",
+            script.warnings.len() - MAX_LISTED_SKIPS
+        );
     }
 }
 

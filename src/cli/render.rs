@@ -144,13 +144,16 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
 pub fn run_render(a: RenderArgs) -> CmdResult {
     let job = preflight::check(&a)?;
     configure_threads_quiet(a.threads, a.quiet)?;
-    let mut stats =
-        match &a.stats {
-            Some(p) => Some(record::StatsWriter::create(p).map_err(|e| {
-                Failure::input(anyhow!("--stats {}: cannot write: {e}", p.display()))
-            })?),
-            None => None,
-        };
+    let mut stats = match &a.stats {
+        Some(p) => Some(
+            create_parent(p)
+                .and_then(|_| Ok(record::StatsWriter::create(p)?))
+                .map_err(|e| {
+                    Failure::input(anyhow!("--stats {}: cannot write: {e}", p.display()))
+                })?,
+        ),
+        None => None,
+    };
     let progress = Progress::new(job.frames.len(), a.quiet);
     let mut result = Ok(());
     // A finished frame's pass buffers, reused by the next frame.

@@ -594,7 +594,10 @@ impl<'a> Parser<'a> {
             seen.push(key);
             match key {
                 "width" | "height" => {
-                    let (v, t) = self.int(&k, 1, i64::MAX)?;
+                    let (v, t) = self.int(&k, i64::MIN, i64::MAX)?;
+                    if v < 1 {
+                        return fail(&t, format!("new_3 {key} {v} is out of range: expected 1 to {MAX_CANVAS_SIDE} pixels"));
+                    }
                     if v > MAX_CANVAS_SIDE as i64 {
                         return fail(&t, format!("new_3 {key} {v} is too large: impasto paints canvases of at most {MAX_CANVAS_SIDE} pixels a side"));
                     }

@@ -76,6 +76,12 @@ pub fn to_stream(
     opts: &ReplayOptions,
 ) -> Result<(StrokeStream, ReplayReport), PainterError> {
     let canvas = script.canvas.as_ref().ok_or_else(|| {
+        if let Some(w) = script.warnings.iter().find(|w| w.message.contains("new_3")) {
+            return PainterError::Replay(format!(
+                "the recording's `new_3` at line {} was skipped ({}), so the canvas size is unknown",
+                w.line, w.message
+            ));
+        }
         PainterError::Replay(
             "the recording has no `new_3` command, so the canvas size is unknown".into(),
         )
