@@ -47,7 +47,7 @@ fn table(out: &mut String, name: &str, def: &Value) {
         }
     ));
     if let Some(d) = def.get("description").and_then(Value::as_str) {
-        out.push_str(&format!("{}\n\n", one_line(d)));
+        out.push_str(&format!("{}\n\n", paragraphs(d)));
     }
     out.push_str("| key | type | default | meaning |\n|---|---|---|---|\n");
     let required: Vec<&str> = def
@@ -61,8 +61,12 @@ fn table(out: &mut String, name: &str, def: &Value) {
             let default = if required.contains(&key.as_str()) {
                 "required".to_string()
             } else {
-                p.get("default")
-                    .map_or("—".to_string(), |d| format!("`{}`", compact(d)))
+                // A null default is an infinite bound of a number (serde writes ±inf as
+                // null) or an absent optional value.
+                p.get("default").map_or("—".to_string(), |d| match d {
+                    Value::Null if type_name(p) != "number" => "none".to_string(),
+                    d => format!("`{}`", compact(d)),
+                })
             };
             let doc = p
                 .get("description")
@@ -138,6 +142,47 @@ fn compact(v: &Value) -> String {
         Value::Null => "unbounded".into(),
         other => tidy(other).to_string(),
     }
+}
+
+/// A table's description: prose joined into one line per paragraph, fenced code blocks
+/// kept line by line.
+fn paragraphs(s: &str) -> String {
+    let mut out = Vec::new();
+    let mut prose = Vec::new();
+    let mut code: Option<Vec<&str>> = None;
+    for line in s.lines() {
+        let fence = line.trim_start().starts_with("```");
+        match &mut code {
+            Some(block) => {
+                block.push(line);
+                if fence {
+                    out.push(block.join("\n"));
+                    code = None;
+                }
+            }
+            None if fence => {
+                if !prose.is_empty() {
+                    out.push(one_line(&prose.join("\n")));
+                    prose.clear();
+                }
+                code = Some(vec![line]);
+            }
+            None if line.trim().is_empty() => {
+                if !prose.is_empty() {
+                    out.push(one_line(&prose.join("\n")));
+                    prose.clear();
+                }
+            }
+            None => prose.push(line),
+        }
+    }
+    if let Some(block) = code {
+        out.push(block.join("\n"));
+    }
+    if !prose.is_empty() {
+        out.push(one_line(&prose.join("\n")));
+    }
+    out.join("\n\n")
 }
 
 fn one_line(s: &str) -> String {
