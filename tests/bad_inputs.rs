@@ -200,6 +200,12 @@ fn cases() -> Vec<Case> {
         ),
         Case {
             args: vec!["--frames", "1-3"],
+            scene: scene(
+                "interpolation = \"linear\"\n[[camera.keys]]\nframe = 1\nposition = [0, 0, 4]\n[[camera.keys]]\nframe = 3\nposition = [0, 0, -4]",
+                "",
+                "",
+            )
+            .replace("end = 1", "end = 3"),
             ..camera(
                 "keyed camera through its look_at",
                 "interpolation = \"linear\"\n[[camera.keys]]\nframe = 1\nposition = [0, 0, 4]\n[[camera.keys]]\nframe = 3\nposition = [0, 0, -4]",
@@ -207,7 +213,12 @@ fn cases() -> Vec<Case> {
             )
         },
         Case {
-            args: vec!["--frames", "1-2", "-o", "out/f.####.png"],
+            scene: scene(
+                "up = [1, 0, 0]\n[camera.orbit]\nradius = 4\nstart_angle = 0\ndegrees_per_frame = 90",
+                "",
+                "",
+            )
+            .replace("end = 1", "end = 2"),
             ..camera(
                 "orbit up parallel",
                 "up = [1, 0, 0]\n[camera.orbit]\nradius = 4\nstart_angle = 0\ndegrees_per_frame = 90",
@@ -265,7 +276,11 @@ fn cases() -> Vec<Case> {
         option("tile size 0", &["--tile-size", "0"], "--tile-size: 0 is out of range"),
         option("unknown brush model", &["--brush-model", "crayon"], "unknown brush model `crayon`"),
         option("zero threads", &["--threads", "0"], "--threads: must be at least 1"),
-        option("frames without a frame field", &["--frames", "1-2", "-o", "out/one.png"], "has no frame field"),
+        Case {
+            scene: scene(CAM, "", "").replace("end = 1", "end = 2"),
+            ..option("frames without a frame field", &["--frames", "1-2", "-o", "out/one.png"], "has no frame field")
+        },
+        option("frames outside the scene's range", &["--frames", "1-3"], "--frames: frame 2 and 1 more are outside the scene's frames 1-1"),
         option("unknown max-memory unit", &["--max-memory", "4X"], "unknown unit `X`"),
         option("zero max-memory", &["--max-memory", "0"], "must be a positive size"),
         Case {

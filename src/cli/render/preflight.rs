@@ -75,6 +75,24 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
         return Err(report(problems));
     };
     let frames = spec.unwrap_or_else(|| scene.frame_range().collect());
+    // One rule with `preview`: only frames of the scene's `[frames]` range are rendered.
+    let outside: Vec<i64> = frames
+        .iter()
+        .copied()
+        .filter(|f| !scene.frame_range().contains(f))
+        .collect();
+    if let Some(&first) = outside.first() {
+        problems.push(format!(
+            "--frames: frame {first}{} outside the scene's frames {}-{} (set [frames] start and end to render them)",
+            if outside.len() > 1 {
+                format!(" and {} more are", outside.len() - 1)
+            } else {
+                " is".to_string()
+            },
+            scene.file.frames.start,
+            scene.file.frames.end
+        ));
+    }
     let pattern = match &a.out {
         Some(p) => p.clone(),
         None => scene.resolve(&scene.file.output).display().to_string(),
