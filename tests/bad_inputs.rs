@@ -356,6 +356,11 @@ fn cases() -> Vec<Case> {
             writes: true,
             ..option("stats into a missing folder", &["--stats", "out/deep/stats.json"], "")
         },
+        Case {
+            files: vec![("bad.png", b"\x89PNG\r\n\x1a\nGARBAGE\xff\xfe".to_vec())],
+            command: vec!["compare", "bad.png", "bad.png", "--diff", "out/d/diff.png"],
+            ..refuse("corrupt PNG message is printable", String::new(), "ChunkType { type: AGE\\u{ff}")
+        },
         // OBJ files: tolerant where real files are messy...
         tolerated("CR-only line ends", vec![("mesh.obj", QUAD.replace('\n', "\r").into_bytes())], ""),
         tolerated("CRLF line ends", vec![("mesh.obj", QUAD.replace('\n', "\r\n").into_bytes())], ""),

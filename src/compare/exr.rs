@@ -25,7 +25,10 @@ impl ExrChannels {
     pub fn read(path: &Path) -> Result<ExrChannels, String> {
         let image = exr::prelude::read_all_flat_layers_from_file(path).map_err(|e| match e {
             exr::error::Error::Io(io) => io.to_string(),
-            other => format!("cannot decode OpenEXR: {other}"),
+            other => format!(
+                "cannot decode OpenEXR: {}",
+                super::load::printable(&other.to_string())
+            ),
         })?;
         let mut size: Option<(usize, usize)> = None;
         let mut channels = Vec::new();

@@ -71,7 +71,7 @@ pub fn load_image(path: &Path, background: [u8; 3]) -> Result<SrgbImage, Compare
             image::ImageError::Unsupported(_) => CompareError::UnknownFormat { path: p() },
             other => CompareError::Decode {
                 path: p(),
-                message: format!("cannot decode image: {other}"),
+                message: format!("cannot decode image: {}", printable(&other.to_string())),
             },
         })?;
         let (w, h) = (img.width(), img.height());
@@ -138,4 +138,18 @@ pub fn resize(img: &SrgbImage, width: u32, height: u32) -> SrgbImage {
         height,
         pixels: out.pixels().map(|px| px.0.map(linear_to_srgb)).collect(),
     }
+}
+
+/// `s` with control and non-ASCII characters escaped (`\u{ff}`): decoder messages quote
+/// bytes of the broken file (a PNG chunk type), which would garble the terminal.
+pub(crate) fn printable(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_graphic() || c == ' ' {
+                c.to_string()
+            } else {
+                c.escape_unicode().to_string()
+            }
+        })
+        .collect()
 }
