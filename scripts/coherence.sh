@@ -16,12 +16,12 @@ for shot in ${SHOTS:-spot walk}; do
     python3 - "$shot" "$name" "out/coherence/$shot-$name.json" <<'PY'
 import json, sys
 shot, name, path = sys.argv[1:]
-d = json.load(open(path))
-pairs = d.get("pairs", d if isinstance(d, list) else [])
-s = d.get("summary", {})
-err = s.get("mean_warping_error", sum(p["warping_error"] for p in pairs) / max(len(pairs), 1))
-pop = s.get("max_popping_fraction", max((p["popping_fraction"] for p in pairs), default=0.0))
-print(f"{shot:5} {name:12} mean warping error {err:.6f}  max popping {100*pop:.3f}% of painted pixels  ({len(pairs)} pairs)")
+d = json.load(open(path))  # impasto coherence --json: a SequenceReport
+pairs = d["pairs"]
+err, pop = d["mean_warping_error"], d["max_popping_fraction"]  # null: no pixel compared
+err = "n/a" if err is None else f"{err:.6f}"
+pop = "n/a" if pop is None else f"{100 * pop:.3f}%"
+print(f"{shot:5} {name:12} mean warping error {err}  max popping {pop} of compared pixels  ({len(pairs)} pairs)")
 PY
   done
 done
