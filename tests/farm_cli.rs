@@ -395,7 +395,10 @@ fn an_unwritable_stats_path_exits_2_before_rendering() {
     let dir = tempfile::tempdir().unwrap();
     let s = scene(dir.path());
     let out = dir.path().join("out");
-    let stats = dir.path().join("no/such/folder/stats.json");
+    // A missing folder is created (as for output paths); a folder that cannot be made,
+    // because a file is in the way, is bad input.
+    std::fs::write(dir.path().join("blocker"), "").unwrap();
+    let stats = dir.path().join("blocker/stats.json");
     let (code, _, err) = impasto(&[
         "render",
         &s,
