@@ -113,12 +113,28 @@ pub fn run_replay(a: ReplayArgs) -> CmdResult {
         .map_err(|e| Failure::input(anyhow!("{name}: {e}")))?;
     if a.verbose {
         print_report(&name, &script, &report);
+    } else {
+        print_skipped(&name, &script);
+    }
+    // The documented canvas limits are only true within the memory the machine has:
+    // the same budget as `impasto render` (canvas fields and output passes).
+    let (limit, source) = super::render::budget::default_memory();
+    let need = super::render::budget::canvas_bytes(stream.width, stream.height);
+    if need > limit as f64 {
+        return Err(Failure::input(anyhow!(
+            "{name}: budget: the new_3 canvas {}×{} needs about {}, over the memory limit of {} ({source}); record a smaller canvas",
+            stream.width,
+            stream.height,
+            super::render::budget::bytes_text(need),
+            super::render::budget::bytes_text(limit as f64)
+        )));
     }
     let canvas = crate::composite::paint(&stream, &Default::default()).map_err(Failure::runtime)?;
     let out = crate::output::OutputOptions {
         format: a.format,
         ..Default::default()
     };
+    super::render::create_parent(&a.out).map_err(Failure::runtime)?;
     crate::output::write_frame(&canvas, &crate::shade::ShadeConfig::default(), &a.out, &out)
         .map_err(Failure::runtime)?;
     Ok(())
@@ -179,7 +195,33 @@ fn print_report(name: &str, script: &painter::Script, report: &painter::ReplayRe
         eprintln!("{name}: line {l}: stroke with no points dropped");
     }
     for (v, p, rule) in &report.mappings {
+        let v = v.to_string();
+        let v = if v.trim().trim_matches('/').trim().is_empty() {
+            "(none: the recording has no `variant` command)".to_string()
+        } else {
+            v
+        };
         eprintln!("{name}: variant {v} → preset `{p}` ({rule})");
+    }
+}
+
+/// Most `--lenient` skips listed one per line without `--verbose`.
+const MAX_LISTED_SKIPS: usize = 10;
+
+/// One warning line per command `--lenient` skipped (at most [`MAX_LISTED_SKIPS`], then
+/// a count), so a lenient replay never drops commands silently.
+fn print_skipped(name: &str, script: &painter::Script) {
+    for w in script.warnings.iter().take(MAX_LISTED_SKIPS) {
+        eprintln!(
+            "warning: {name}: line {}, column {}: skipped: {}",
+            w.line, w.col, w.message
+        );
+    }
+    if script.warnings.len() > MAX_LISTED_SKIPS {
+        eprintln!(
+            "warning: {name}: {} more commands skipped (--verbose lists them all)",
+            script.warnings.len() - MAX_LISTED_SKIPS
+        );
     }
 }
 
