@@ -32,7 +32,10 @@ fn anatomy_json_covers_presets_widths_and_recordings() {
     for s in strokes {
         let de = s["core_delta_e"].as_f64().unwrap();
         let op = s["opacity"].as_f64().unwrap();
-        assert!(de.is_finite() && de >= 0.0 && (0.0..=1.0).contains(&op), "{s}");
+        assert!(
+            de.is_finite() && de >= 0.0 && (0.0..=1.0).contains(&op),
+            "{s}"
+        );
     }
     assert_eq!(v["pickup"].as_array().unwrap().len(), 3);
     let recs = v["recordings"].as_array().unwrap();
@@ -50,7 +53,12 @@ fn anatomy_json_covers_presets_widths_and_recordings() {
 #[test]
 fn anatomy_with_a_missing_recordings_folder_fails_with_its_name() {
     let out = Command::new(env!("CARGO_BIN_EXE_impasto"))
-        .args(["brushes", "anatomy", "--recordings", "/nonexistent/recordings"])
+        .args([
+            "brushes",
+            "anatomy",
+            "--recordings",
+            "/nonexistent/recordings",
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);

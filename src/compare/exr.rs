@@ -27,7 +27,7 @@ impl ExrChannels {
             exr::error::Error::Io(io) => io.to_string(),
             other => format!(
                 "cannot decode OpenEXR: {}",
-                super::load::printable(&other.to_string())
+                super::text::printable(&other.to_string())
             ),
         })?;
         let mut size: Option<(usize, usize)> = None;

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use crate::color::{linear_to_srgb, srgb_to_linear};
 
 use super::exr::{is_exr, ExrChannels};
+use super::text::printable;
 use super::CompareError;
 
 /// An opaque image of sRGB-encoded values in `[0, 1]`, row-major from the top left.
@@ -138,18 +139,4 @@ pub fn resize(img: &SrgbImage, width: u32, height: u32) -> SrgbImage {
         height,
         pixels: out.pixels().map(|px| px.0.map(linear_to_srgb)).collect(),
     }
-}
-
-/// `s` with control and non-ASCII characters escaped (`\u{ff}`): decoder messages quote
-/// bytes of the broken file (a PNG chunk type), which would garble the terminal.
-pub(crate) fn printable(s: &str) -> String {
-    s.chars()
-        .map(|c| {
-            if c.is_ascii_graphic() || c == ' ' {
-                c.to_string()
-            } else {
-                c.escape_unicode().to_string()
-            }
-        })
-        .collect()
 }

@@ -14,6 +14,7 @@ pub mod flip;
 pub mod load;
 pub mod metrics;
 pub mod ssim;
+mod text;
 
 use std::path::{Path, PathBuf};
 
