@@ -204,7 +204,10 @@ pub fn expand_pattern(pattern: &str, frame: i64) -> String {
 /// True when `pattern` contains a frame placeholder, so different frames get different
 /// paths.
 pub fn pattern_has_frame(pattern: &str) -> bool {
-    pattern.contains('#') || (0..pattern.len()).any(|i| brace_placeholder(&pattern[i..]).is_some())
+    pattern.contains('#')
+        || pattern
+            .char_indices()
+            .any(|(i, _)| brace_placeholder(&pattern[i..]).is_some())
 }
 
 /// Recognises `{frame}` or `{frame:0N}` at the start of `s`: returns (width, byte length).
@@ -229,6 +232,16 @@ mod tests {
 
     fn p(s: &str) -> Vec<i64> {
         FrameSpec::parse(s).unwrap()
+    }
+
+    /// Found by the scene fuzzer: a pattern with a multi-byte character and no `#` was
+    /// sliced inside the character.
+    #[test]
+    fn patterns_with_non_ascii_characters() {
+        assert!(!pattern_has_frame("out/é.png"));
+        assert!(pattern_has_frame("out/é{frame:04}.png"));
+        assert!(pattern_has_frame("ü.####.exr"));
+        assert_eq!(expand_pattern("é{frame:03}ß.png", 7), "é007ß.png");
     }
 
     #[test]
