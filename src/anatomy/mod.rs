@@ -107,6 +107,16 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// The per-channel median of `labs`.
+fn median_lab(labs: &[Lab]) -> Lab {
+    let channel = |f: fn(&Lab) -> f64| median(&mut labs.iter().map(f).collect::<Vec<_>>());
+    Lab {
+        l: channel(|c| c.l),
+        a: channel(|c| c.a),
+        b: channel(|c| c.b),
+    }
+}
+
 fn percentile(v: &mut [f64], q: f64) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -178,11 +188,7 @@ fn measure_stroke(
         .filter_map(|&(x, y)| img.at(x, y))
         .map(Lab::from_srgb8)
         .collect();
-    let med = Lab {
-        l: median(&mut labs.iter().map(|c| c.l).collect::<Vec<_>>()),
-        a: median(&mut labs.iter().map(|c| c.a).collect::<Vec<_>>()),
-        b: median(&mut labs.iter().map(|c| c.b).collect::<Vec<_>>()),
-    };
+    let med = median_lab(&labs);
     let near = labs
         .iter()
         .filter(|c| delta_e2000(**c, want) <= 10.0)
@@ -313,11 +319,7 @@ fn pickup(variant: (&'static str, &'static str)) -> crate::Result<f64> {
             }
         }
     }
-    let med = Lab {
-        l: median(&mut labs.iter().map(|c| c.l).collect::<Vec<_>>()),
-        a: median(&mut labs.iter().map(|c| c.a).collect::<Vec<_>>()),
-        b: median(&mut labs.iter().map(|c| c.b).collect::<Vec<_>>()),
-    };
+    let med = median_lab(&labs);
     Ok(delta_e2000(med, want))
 }
 
@@ -349,6 +351,17 @@ pub fn points_painted(text: &str) -> crate::Result<f64> {
 /// Measures every figure; `recordings` is a folder of real Painter recordings (every
 /// `*.txt` in it that holds a stroke), if any.
 pub fn run(recordings: Option<&std::path::Path>) -> crate::Result<Report> {
+    // The folder is listed first, so a wrong path fails before a second of painting.
+    let mut files: Vec<std::path::PathBuf> = match recordings {
+        Some(dir) => std::fs::read_dir(dir)
+            .map_err(|e| crate::Error::Invalid(format!("{}: {e}", dir.display())))?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|e| e == "txt"))
+            .collect(),
+        None => Vec::new(),
+    };
+    files.sort();
     let mut strokes = Vec::new();
     for &(preset, variant) in PRESETS {
         for &c in COLOURS {
@@ -364,36 +377,27 @@ pub fn run(recordings: Option<&std::path::Path>) -> crate::Result<Report> {
         pick.push((preset.to_string(), pickup(variant)?));
     }
     let mut recs = Vec::new();
-    if let Some(dir) = recordings {
-        let mut files: Vec<_> = std::fs::read_dir(dir)
-            .map_err(|e| crate::Error::Invalid(format!("{}: {e}", dir.display())))?
-            .flatten()
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|e| e == "txt"))
-            .collect();
-        files.sort();
-        for f in files {
-            let bytes = std::fs::read(&f)
-                .map_err(|e| crate::Error::Invalid(format!("{}: {e}", f.display())))?;
-            let text = String::from_utf8_lossy(&bytes);
-            if !text.contains("stroke_start") {
-                continue; // not a recording (a licence, a note)
-            }
-            let name = f
-                .file_name()
-                .unwrap_or_default()
-                .to_string_lossy()
-                .into_owned();
-            let (painted, error) = match points_painted(&text) {
-                Ok(v) => (Some(v), None),
-                Err(e) => (None, Some(e.to_string())),
-            };
-            recs.push(RecordingFigure {
-                name,
-                painted,
-                error,
-            });
+    for f in files {
+        let bytes = std::fs::read(&f)
+            .map_err(|e| crate::Error::Invalid(format!("{}: {e}", f.display())))?;
+        let text = String::from_utf8_lossy(&bytes);
+        if !text.contains("stroke_start") {
+            continue; // not a recording (a licence, a note)
         }
+        let name = f
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
+        let (painted, error) = match points_painted(&text) {
+            Ok(v) => (Some(v), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        recs.push(RecordingFigure {
+            name,
+            painted,
+            error,
+        });
     }
     Ok(Report {
         strokes,

@@ -80,16 +80,21 @@ fn forced_portable() -> bool {
         .unwrap_or(false)
 }
 
+/// The AVX2 token of this process, if it runs AVX2 lanes: decided once, on first use
+/// (the CPU has AVX2 and `IMPASTO_PORTABLE` does not ask for the baseline).
+#[cfg(target_arch = "x86_64")]
+fn avx2_token() -> Option<Avx2> {
+    static TOKEN: OnceLock<Option<Avx2>> = OnceLock::new();
+    *TOKEN.get_or_init(|| Avx2::try_new().filter(|_| !forced_portable()))
+}
+
 /// The instruction set of this process, decided on first use (see the module docs).
 pub fn isa() -> Isa {
-    static ISA: OnceLock<Isa> = OnceLock::new();
-    *ISA.get_or_init(|| {
-        #[cfg(target_arch = "x86_64")]
-        if !forced_portable() && Avx2::try_new().is_some() {
-            return Isa::Avx2;
-        }
-        Isa::Portable
-    })
+    #[cfg(target_arch = "x86_64")]
+    if avx2_token().is_some() {
+        return Isa::Avx2;
+    }
+    Isa::Portable
 }
 
 /// Whether this CPU has AVX-512F, for reports and for tests that say what they skip.
@@ -118,10 +123,8 @@ pub trait Kernel {
 #[inline]
 pub fn dispatch<K: Kernel>(kernel: K) -> K::Output {
     #[cfg(target_arch = "x86_64")]
-    if isa() == Isa::Avx2 {
-        if let Some(t) = Avx2::try_new() {
-            return avx2::run(t, kernel);
-        }
+    if let Some(t) = avx2_token() {
+        return avx2::run(t, kernel);
     }
     kernel.run(Portable)
 }
