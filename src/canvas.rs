@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 pub use grain::{grain_at, GrainConfig, GrainKind};
 
-use crate::pigment::{rgb_of_ks, Pigment, BANDS};
+use crate::pigment::{blend_optical, rgb_of_ks, Pigment, BANDS};
 
 /// Volume (height units) that stands in for the brush's own paint when weighing it
 /// against wet paint, so that thin films still mix a little into wet paint.
@@ -141,7 +141,11 @@ impl CanvasFields<'_> {
         self.wetness[i] = wet + (l.wetness.clamp(0.0, 1.0) - wet) * a;
         let vol = self.volume[i];
         let pk = l.pickup.clamp(0.0, 1.0) * wet;
-        let share = a * (v + MIX_FILM) / (v + vol * wet + MIX_FILM);
+        // The brush's paint mixes into the wet paint under it by volume (pigment
+        // mixing, in `K/S`); the film then covers the pixel by its coverage `a`, an
+        // optical blend in reflectance, so thin paint moves along the line between the
+        // two colours and never swings to a third hue.
+        let share = (v + MIX_FILM) / (v + vol * wet + MIX_FILM);
         let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
         self.volume[i] = (vol - lifted).max(0.0) + v;
         self.height[i] = (self.height[i] - lifted).max(0.0) + v;
@@ -151,7 +155,8 @@ impl CanvasFields<'_> {
         // Mixed on copies, so that the compiler sees no aliasing between the brush's
         // load and the cell and mixes the bands as one vector; the same operations per
         // band.
-        let (load, mut mix) = (*l.ks, *cell);
+        let (load, under) = (*l.ks, *cell);
+        let mut mix = under;
         if pk == 0.0 {
             // No pickup (the stamp, or a dry pixel): `carried` is exactly `load`.
             for (px, &load) in mix.iter_mut().zip(&load) {
@@ -164,6 +169,9 @@ impl CanvasFields<'_> {
                 let carried = load + (under - load) * pk;
                 *px = under + (carried - under) * share;
             }
+        }
+        if a < 1.0 {
+            mix = blend_optical(&under, &mix, a);
         }
         *cell = mix;
         let cov = self.coverage[i];

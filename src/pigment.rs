@@ -174,6 +174,47 @@ pub fn rgb_of_ks(ks: &[f32; BANDS]) -> [f32; 3] {
     out
 }
 
+/// The optical blend of a film of `over` with coverage `a` (`[0, 1]`) on `under`, both
+/// as `K/S` spectra: what a thin or broken film shows, where the ground or the paint
+/// beneath shows through (no pigment mixes). The two colours are blended in the cube
+/// roots of CIE XYZ, the space in which CIELAB is linear, so the result lies on the
+/// line between them in L*a*b* and never swings to a third hue (blending reflectance
+/// linearly bends the line from grey to red by about ΔE 12 in a*b*). The result is
+/// returned as the spectrum of its colour ([`Pigment::from_linear_rgb`]).
+pub fn blend_optical(under: &[f32; BANDS], over: &[f32; BANDS], a: f32) -> [f32; BANDS] {
+    let (u, o) = (perceptual(rgb_of_ks(under)), perceptual(rgb_of_ks(over)));
+    let a = if a.is_nan() { 0.0 } else { a.clamp(0.0, 1.0) };
+    let m = [0, 1, 2].map(|c| u[c] + (o[c] - u[c]) * a);
+    Pigment::from_linear_rgb(from_perceptual(m)).ks
+}
+
+/// Linear sRGB (D65) to CIE XYZ.
+const XYZ_OF_RGB: [[f32; 3]; 3] = [
+    [0.412_456_4, 0.357_576_1, 0.180_437_5],
+    [0.212_672_9, 0.715_152_2, 0.072_175],
+    [0.019_333_9, 0.119_192, 0.950_304_1],
+];
+
+/// CIE XYZ to linear sRGB (D65), the inverse of [`XYZ_OF_RGB`].
+const RGB_OF_XYZ: [[f32; 3]; 3] = [
+    [3.240_454_2, -1.537_138_5, -0.498_531_4],
+    [-0.969_266, 1.876_010_8, 0.041_556],
+    [0.055_643_4, -0.204_025_9, 1.057_225_2],
+];
+
+/// The cube roots of the CIE XYZ of a linear RGB colour (CIELAB up to a linear map).
+#[inline]
+fn perceptual(rgb: [f32; 3]) -> [f32; 3] {
+    XYZ_OF_RGB.map(|row| (row[0] * rgb[0] + row[1] * rgb[1] + row[2] * rgb[2]).max(0.0).cbrt())
+}
+
+/// The linear RGB of [`perceptual`] coordinates, clamped to `[0, 1]`.
+#[inline]
+fn from_perceptual(p: [f32; 3]) -> [f32; 3] {
+    let xyz = p.map(|v| v * v * v);
+    RGB_OF_XYZ.map(|row| (row[0] * xyz[0] + row[1] * xyz[1] + row[2] * xyz[2]).clamp(0.0, 1.0))
+}
+
 /// [`rgb_of_ks`] of every pixel of a row: `ks` holds `BANDS` values per pixel, `rgb`
 /// receives 3 per pixel (both as long as the row). The same bits as calling
 /// [`rgb_of_ks`] pixel by pixel: each pixel's bands are summed in the same order; only

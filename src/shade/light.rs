@@ -33,6 +33,11 @@ pub struct Light {
     specular: f32,
     gloss: f32,
     gloss_int: Option<i32>,
+    /// The specular lobe's value on a flat surface, `h_z^gloss`, subtracted so that flat
+    /// paint keeps its colour.
+    flat_spec: f32,
+    /// Whether the diffuse term is divided by `N_z` (see [`ShadeConfig::normalize_flat`]).
+    linear: bool,
 }
 
 impl Light {
@@ -51,6 +56,14 @@ impl Light {
         };
         let gloss_int =
             (cfg.gloss.fract() == 0.0 && cfg.gloss <= 4096.0).then_some(cfg.gloss as i32);
+        let flat_spec = if cfg.normalize_flat {
+            match gloss_int {
+                Some(e) => powi(h[2], e),
+                None => h[2].powf(cfg.gloss),
+            }
+        } else {
+            0.0
+        };
         Light {
             l,
             h,
@@ -60,6 +73,21 @@ impl Light {
             specular: cfg.specular,
             gloss: cfg.gloss,
             gloss_int,
+            flat_spec,
+            linear: cfg.normalize_flat,
+        }
+    }
+
+    /// The diffuse factor of a pixel whose unit normal has `N·L = ndl` and z component
+    /// `nz`: `max(N·L, 0)`, or, with `normalize_flat`, `max(N·L / N_z, 0)`, which is
+    /// `L_z − ∇h·L_xy` (the slope enters linearly, so a ridge's lit and unlit flanks
+    /// cancel and a stroke keeps its mean colour).
+    #[inline(always)]
+    fn lambert(&self, ndl: f32, nz: f32) -> f32 {
+        if self.linear {
+            (ndl / nz.max(1e-6)).max(0.0)
+        } else {
+            ndl.max(0.0)
         }
     }
 
@@ -82,9 +110,8 @@ impl Light {
         let [l0, l1, l2] = self.l;
         let [h0, h1, h2] = self.h;
         for ((n, k), s) in n.chunks_exact(3).zip(k.iter_mut()).zip(s.iter_mut()) {
-            let ndl = (n[0] * l0 + n[1] * l1 + n[2] * l2).max(0.0);
             *s = (n[0] * h0 + n[1] * h1 + n[2] * h2).max(0.0);
-            *k = self.ambient + self.diffuse * ndl;
+            *k = self.ambient + self.diffuse * self.lambert(n[0] * l0 + n[1] * l1 + n[2] * l2, n[2]);
         }
         match self.gloss_int {
             Some(mut e) => {
@@ -102,7 +129,7 @@ impl Light {
             None => s.iter_mut().for_each(|x| *x = x.powf(self.gloss)),
         }
         for (s, c) in s.iter_mut().zip(cov) {
-            *s *= self.specular * c.clamp(0.0, 1.0);
+            *s = (*s - self.flat_spec).max(0.0) * (self.specular * c.clamp(0.0, 1.0));
         }
         let [c0, c1, c2] = self.colour;
         for (((o, a), k), s) in out
@@ -121,14 +148,14 @@ impl Light {
     /// coverage `cov` (which weights the specular term).
     #[inline]
     pub fn shade(&self, n: [f32; 3], rgb: [f32; 3], cov: f32) -> [f32; 3] {
-        let ndl = (n[0] * self.l[0] + n[1] * self.l[1] + n[2] * self.l[2]).max(0.0);
+        let ndl = n[0] * self.l[0] + n[1] * self.l[1] + n[2] * self.l[2];
         let ndh = (n[0] * self.h[0] + n[1] * self.h[1] + n[2] * self.h[2]).max(0.0);
-        let k = self.ambient + self.diffuse * ndl;
+        let k = self.ambient + self.diffuse * self.lambert(ndl, n[2]);
         let p = match self.gloss_int {
             Some(e) => powi(ndh, e),
             None => ndh.powf(self.gloss),
         };
-        let s = p * (self.specular * cov.clamp(0.0, 1.0));
+        let s = (p - self.flat_spec).max(0.0) * (self.specular * cov.clamp(0.0, 1.0));
         [
             self.colour[0] * (rgb[0] * k + s),
             self.colour[1] * (rgb[1] * k + s),
