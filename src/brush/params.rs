@@ -62,6 +62,8 @@ macro_rules! brush_params {
 }
 
 brush_params! {
+    /// How round the stroke's ends are: the footprint narrows along a circle over the last half-width of the path at each end, so 1 gives a round brush's tip and 0 a flat's square end (the bristle model).
+    tip: "fraction", [0.0, 1.0], 1.0;
     /// Multiplies the stroke's projected width.
     width_scale: "factor", [0.05, 10.0], 1.0;
     /// Peak opacity of the paint film a full-pressure pass lays down.
@@ -72,8 +74,8 @@ brush_params! {
     taper: "fraction of length", [0.0, 0.5], 0.15;
     /// Paint volume laid by a full-coverage pass, in height units (1 is a thick ridge).
     thickness: "height units", [0.0, 4.0], 0.3;
-    /// Number of bristles across the brush (bristle model).
-    bristles: "count", [1.0, 256.0], 24.0;
+    /// Number of bristles across a 24 px brush (bristle model). The count scales with the square root of the width (a 96 px brush has twice as many, a 6 px one half), so bristles grow with the brush but more slowly: small strokes still show streaks and large ones get more, finer hairs instead of a magnified grid. At least 3, at most 256.
+    bristles: "count at 24 px", [1.0, 256.0], 24.0;
     /// Bristle contact radius as a fraction of the spacing between neighbouring bristles (above 1 they overlap).
     bristle_radius: "fraction of spacing", [0.1, 4.0], 1.1;
     /// Mean paint load per bristle at the start of a stroke.
@@ -82,6 +84,8 @@ brush_params! {
     load_jitter: "fraction", [0.0, 1.0], 0.2;
     /// Paint a bristle loses per pixel of travel at full contact, as a share of a full load.
     depletion: "1/px", [0.0, 1.0], 0.004;
+    /// Share of its initial load a bristle keeps however far it travels: depletion slows as the bristle empties and stops at this share (0 is Strassmann's linear depletion, which runs dry).
+    reserve: "fraction of load", [0.0, 1.0], 0.5;
     /// How far the footprint spreads under pressure: width at pressure p is `1 - spread + spread * p` of the full width.
     pressure_spread: "fraction", [0.0, 1.0], 0.5;
     /// Bristle stiffness: 1 moves as a rigid stamp, 0 lags and splays freely through curves.
@@ -98,6 +102,8 @@ brush_params! {
     plow: "fraction", [0.0, 2.0], 0.3;
     /// How strongly the deposited volume follows the individual bristles (ridges and grooves along the stroke): 0 is a flat film, 1 follows each bristle's profile.
     ridges: "fraction", [0.0, 1.0], 0.4;
+    /// Value streaks: each bristle carries paint a little lighter or darker than the stroke's colour (unevenly mixed on the palette), its reflectance scaled by up to `1 ± streaks`, constant along the stroke and blended smoothly between neighbouring bristles.
+    streaks: "fraction of reflectance", [0.0, 0.5], 0.0;
     /// Random lateral offset of each bristle from its even spacing, as a share of the spacing.
     bristle_jitter: "fraction of spacing", [0.0, 0.45], 0.3;
     /// Random variation of bristle radius, as a share of `bristle_radius`.

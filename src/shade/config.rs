@@ -62,7 +62,7 @@ pub struct ShadeConfig {
     pub ambient: f32,
     /// Lambertian diffuse factor, ≥ 0. Default: `0.7`.
     pub diffuse: f32,
-    /// Blinn–Phong specular factor, ≥ 0, weighted by paint coverage. Default: `0.12`.
+    /// Blinn–Phong specular factor, ≥ 0, weighted by paint coverage. Default: `0.06`.
     pub specular: f32,
     /// Blinn–Phong exponent (shininess), ≥ 1; higher is a tighter highlight.
     /// Default: `24.0`.
@@ -90,7 +90,7 @@ impl Default for ShadeConfig {
             light_color: [1.0, 1.0, 1.0],
             ambient: 0.3,
             diffuse: 0.7,
-            specular: 0.12,
+            specular: 0.06,
             gloss: 24.0,
             normalize_flat: true,
             relief_smoothing: 1,

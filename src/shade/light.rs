@@ -91,6 +91,19 @@ impl Light {
         }
     }
 
+    /// The diffuse factor `k` limited so that brightening does not push the albedo's
+    /// largest channel past 1: a clipped channel would shift the hue (a lit yellow
+    /// turning green). A factor at or below 1 is kept as it is.
+    #[inline(always)]
+    fn keep_hue(k: f32, albedo: [f32; 3]) -> f32 {
+        let top = albedo[0].max(albedo[1]).max(albedo[2]);
+        if k > 1.0 && top * k > 1.0 {
+            (1.0 / top).max(1.0)
+        } else {
+            k
+        }
+    }
+
     /// Shades one row: `n` and `albedo` interleaved (3 values a pixel), `cov` one a
     /// pixel, into `out` (3 a pixel). `k`, `s` and `acc` are scratch rows of `cov.len()`
     /// values.
@@ -138,6 +151,7 @@ impl Light {
             .zip(k.iter())
             .zip(s.iter())
         {
+            let k = Self::keep_hue(*k, [a[0], a[1], a[2]]);
             o[0] = c0 * (a[0] * k + s);
             o[1] = c1 * (a[1] * k + s);
             o[2] = c2 * (a[2] * k + s);
@@ -156,6 +170,7 @@ impl Light {
             None => ndh.powf(self.gloss),
         };
         let s = (p - self.flat_spec).max(0.0) * (self.specular * cov.clamp(0.0, 1.0));
+        let k = Self::keep_hue(k, rgb);
         [
             self.colour[0] * (rgb[0] * k + s),
             self.colour[1] * (rgb[1] * k + s),

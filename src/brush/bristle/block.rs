@@ -50,6 +50,8 @@ pub(super) struct Block {
     pub(super) pw: [f32; BLOCK],
     pub(super) alpha: [f32; BLOCK],
     pub(super) volume: [f32; BLOCK],
+    /// The paint's reflectance factor from the bristle streaks (1 without).
+    pub(super) tone: [f32; BLOCK],
     pub(super) n: usize,
 }
 
@@ -92,6 +94,7 @@ impl Block {
             pw: z,
             alpha: z,
             volume: z,
+            tone: z,
         }
     }
 }

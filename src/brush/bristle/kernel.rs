@@ -9,6 +9,7 @@ use super::{hair_reach, PreparedBristle};
 use crate::brush::geometry::{span_columns, RowNearest};
 use crate::canvas::{Canvas, CanvasFields, Lay};
 use crate::math::smoothstep;
+use crate::pigment::{BANDS, R_MIN};
 use crate::simd::{F32x8, I32x8, Kernel, Simd};
 
 /// Paints one prepared stroke into a canvas, through [`crate::simd::dispatch`].
@@ -255,6 +256,15 @@ impl PreparedBristle {
                 * self.opacity
                 * (film + b.pile[n] * lmean.min(1.0) * pw.min(1.0));
         }
+        // The streak factor between the two bristles nearest the pixel's nominal hair
+        // position (the middle of its window), smoothly blended.
+        let last = (self.tones.len() - 2) as f32;
+        for n in 0..b.lanes() {
+            let fi = (0.5 * (b.lo[n] + b.hi[n])).clamp(0.0, last);
+            let (j, f) = (fi.floor(), fi - fi.floor());
+            let (t0, t1) = (self.tones[j as usize], self.tones[j as usize + 1]);
+            b.tone[n] = t0 + (t1 - t0) * (f * f * (3.0 - 2.0 * f));
+        }
         if self.wet_edge > 0.0 {
             for n in 0..b.lanes() {
                 let e = ((b.t[n] - b.common[n]).abs().max(b.beyond[n])) / b.scale[n];
@@ -262,6 +272,20 @@ impl PreparedBristle {
                 b.alpha[n] = (b.alpha[n] * (1.0 + self.wet_edge * edge)).min(1.0);
             }
         }
+    }
+
+    /// The `K/S` of the stroke's colour with its reflectance scaled by a streak factor.
+    #[inline(always)]
+    fn streaked(&self, tone: f32) -> [f32; BANDS] {
+        if tone == 1.0 {
+            return self.ks;
+        }
+        let mut ks = [0.0; BANDS];
+        for (k, &r) in ks.iter_mut().zip(&self.refl) {
+            let r = (r * tone).clamp(R_MIN, 1.0);
+            *k = (1.0 - r) * (1.0 - r) / (2.0 * r);
+        }
+        ks
     }
 
     /// Evaluates the block's pixels and lays their paint; empties the block.
@@ -275,9 +299,11 @@ impl PreparedBristle {
         self.epilogue(b);
         for n in 0..b.n {
             if b.ok[n] {
+                let ks = self.streaked(b.tone[n]);
                 px.lay(
                     b.idx[n] as usize,
                     &Lay {
+                        ks: &ks,
                         coverage: b.alpha[n],
                         volume: b.volume[n],
                         ..*lay

@@ -218,6 +218,11 @@ struct PreparedBristle {
     /// Largest hair radius share.
     r_max: f32,
     ks: [f32; BANDS],
+    /// Reflectance per band of the stroke's colour (for the streaks).
+    refl: [f32; BANDS],
+    /// Per bristle, its streak factor on the reflectance, `1 ± streaks`, then one more
+    /// (the last bristle's again), so a lookup between two bristles never runs off.
+    tones: Vec<f32>,
     opacity: f32,
     thickness: f32,
     ridges: f32,

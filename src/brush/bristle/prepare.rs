@@ -30,9 +30,8 @@ struct Hairs {
 }
 
 /// Draws the bristles from `rng`, in index order.
-fn draw_hairs(params: &BrushParams, rng: &mut ChaCha8Rng) -> Hairs {
-    // Bristles.
-    let n = (params.bristles.round() as usize).clamp(1, 256);
+fn draw_hairs(params: &BrushParams, width: f32, rng: &mut ChaCha8Rng) -> Hairs {
+    let n = bristle_count(params.bristles, width);
     let spacing = 2.0 / n as f32;
     let normal = Normal::new(0.0f32, 1.0).expect("unit normal");
     let mut hairs = Vec::with_capacity(n);
@@ -84,6 +83,54 @@ fn draw_hairs(params: &BrushParams, rng: &mut ChaCha8Rng) -> Hairs {
     }
 }
 
+/// The share of the half-width `half` the footprint keeps at arc length `s` of a path
+/// `len` long: with `round` 1, a circle over the last `half` pixels at each end
+/// (`√(1 − (1 − d/half)²)` at distance `d` from the end), with 0 none; in between, the
+/// circle blended with 1. Never below 0.2, so a tip still has bristles.
+fn tip(s: f32, len: f32, half: f32, round: f32) -> f32 {
+    let d = s.min(len - s).max(0.0);
+    if round <= 0.0 || d >= half || !(half > 0.0) {
+        return 1.0;
+    }
+    let x = 1.0 - d / half;
+    let circle = (1.0 - x * x).max(0.0).sqrt().max(0.2);
+    1.0 + (circle - 1.0) * round
+}
+
+/// Each of `n` bristles' streak factor, `1 + streaks · u` with `u` uniform in
+/// `[-1, 1]`, drawn after the bristles, then the last one again.
+fn streak_tones(params: &BrushParams, n: usize, rng: &mut ChaCha8Rng) -> Vec<f32> {
+    let mut tones: Vec<f32> = (0..n)
+        .map(|_| 1.0 + params.streaks * rng.random_range(-1.0f32..1.0))
+        .collect();
+    tones.push(*tones.last().unwrap_or(&1.0));
+    tones
+}
+
+/// Bristles across a brush `width` pixels wide whose preset asks for `bristles` at
+/// [`REFERENCE_WIDTH`]: `bristles · √(width / REFERENCE_WIDTH)`, in `[3, 256]` (fewer
+/// only if the preset asks for fewer).
+fn bristle_count(bristles: f32, width: f32) -> usize {
+    let n = bristles * (width.max(1.0) / REFERENCE_WIDTH).sqrt();
+    let floor = bristles.round().clamp(1.0, 3.0);
+    (n.round().clamp(floor, 256.0)) as usize
+}
+
+/// The brush width, pixels, at which a preset's `bristles` is the bristle count.
+pub const REFERENCE_WIDTH: f32 = 24.0;
+
+/// The contact integral a bristle's depletion sees after a true integral of `cum`
+/// pixels, for a brush whose bristles keep `reserve` of their load: a saturating
+/// `K·(1 − e^(−cum/K))` with `K = (1 − reserve) · load / depletion`, so a mean bristle
+/// loses at most `1 − reserve` of its load; linear (Strassmann) when `reserve` is 0.
+fn depleted_contact(cum: f32, params: &BrushParams) -> f32 {
+    let k = (1.0 - params.reserve) * params.load / params.depletion;
+    if params.reserve <= 0.0 || !(k.is_finite() && k > 0.0) {
+        return cum;
+    }
+    k * (1.0 - (-cum / k).exp())
+}
+
 /// The arc-length tables of `frame`'s path for a brush of `width` pixels (half-width
 /// `half`): samples `ds` apart, about one a pixel; returns them and `ds`.
 fn tables(frame: &PathFrame, params: &BrushParams, width: f32, half: f32) -> (Vec<Sample>, f32) {
@@ -103,7 +150,8 @@ fn tables(frame: &PathFrame, params: &BrushParams, width: f32, half: f32) -> (Ve
         let s = j as f32 * ds;
         let (p_raw, tilt) = frame.pressure_tilt_in(frame.seek(s, &mut at_s), s);
         let p = p_raw.clamp(0.0, 1.0) * taper(s, len, params.taper);
-        let h = (half * (1.0 - params.pressure_spread + params.pressure_spread * p)).max(MIN_HALF);
+        let h = (half * (1.0 - params.pressure_spread + params.pressure_spread * p) * tip(s, len, half, params.tip))
+            .max(MIN_HALF);
         let kappa = if len > 0.0 {
             let a = frame.dir_of(frame.seek((s - probe).max(0.0), &mut at_lo));
             let b = frame.dir_of(frame.seek((s + probe).min(len), &mut at_hi));
@@ -131,7 +179,7 @@ fn tables(frame: &PathFrame, params: &BrushParams, width: f32, half: f32) -> (Ve
             off,
             tilt * params.tilt_shift * h,
             tilt,
-            cum,
+            depleted_contact(cum, params),
             pile,
         ]));
     }
@@ -192,7 +240,8 @@ pub(super) fn prepare(stroke: &Stroke, params: &BrushParams) -> PreparedBristle 
     let width = (finite_or(stroke.width, 0.0) * params.width_scale).clamp(0.0, MAX_WIDTH);
     let half = (width * 0.5).max(0.5);
     let mut rng = ChaCha8Rng::seed_from_u64(stroke.seed);
-    let hs = draw_hairs(params, &mut rng);
+    let hs = draw_hairs(params, width, &mut rng);
+    let tones = streak_tones(params, hs.hairs.len(), &mut rng);
     let (samples, ds) = tables(&frame, params, width, half);
     let (reach, mut seg_cut2) = reach_and_cuts(&frame, &samples, ds, &hs);
     let bounds = point_bounds(&points, reach);
@@ -221,6 +270,8 @@ pub(super) fn prepare(stroke: &Stroke, params: &BrushParams) -> PreparedBristle 
         mean_limp: hs.mean_limp,
         r_max: hs.r_max,
         ks: *Pigment::from_linear_rgb(stroke.color).ks(),
+        refl: Pigment::from_linear_rgb(stroke.color).reflectance(),
+        tones,
         opacity: (params.opacity * finite_or(stroke.opacity, 0.0)).clamp(0.0, 1.0),
         thickness: params.thickness,
         ridges: params.ridges,
