@@ -118,6 +118,7 @@ pub fn reflectance_of_ks(ks: f32) -> f32 {
 
 impl Pigment {
     /// From linear RGB reflectance in `[0, 1]` (values outside, and NaN, are clamped).
+    #[inline(always)]
     pub fn from_linear_rgb(rgb: [f32; 3]) -> Pigment {
         let sp = spectral();
         let rgb = rgb.map(|c| if c.is_nan() { 0.0 } else { c.clamp(0.0, 1.0) });
@@ -163,6 +164,7 @@ impl Pigment {
 }
 
 /// Linear RGB of a `K/S` spectrum (as stored in canvas pixels), clamped to `[0, 1]`.
+#[inline(always)]
 pub fn rgb_of_ks(ks: &[f32; BANDS]) -> [f32; 3] {
     let sp = spectral();
     let r = ks.map(reflectance_of_ks);
@@ -181,10 +183,15 @@ pub fn rgb_of_ks(ks: &[f32; BANDS]) -> [f32; 3] {
 /// line between them in L*a*b* and never swings to a third hue (blending reflectance
 /// linearly bends the line from grey to red by about ΔE 12 in a*b*). The result is
 /// returned as the spectrum of its colour ([`Pigment::from_linear_rgb`]).
+#[inline(always)]
 pub fn blend_optical(under: &[f32; BANDS], over: &[f32; BANDS], a: f32) -> [f32; BANDS] {
     let (u, o) = (perceptual(rgb_of_ks(under)), perceptual(rgb_of_ks(over)));
     let a = if a.is_nan() { 0.0 } else { a.clamp(0.0, 1.0) };
-    let m = [0, 1, 2].map(|c| u[c] + (o[c] - u[c]) * a);
+    let m = [
+        u[0] + (o[0] - u[0]) * a,
+        u[1] + (o[1] - u[1]) * a,
+        u[2] + (o[2] - u[2]) * a,
+    ];
     Pigment::from_linear_rgb(from_perceptual(m)).ks
 }
 
@@ -203,16 +210,38 @@ const RGB_OF_XYZ: [[f32; 3]; 3] = [
 ];
 
 /// The cube roots of the CIE XYZ of a linear RGB colour (CIELAB up to a linear map).
-#[inline]
+#[inline(always)]
 fn perceptual(rgb: [f32; 3]) -> [f32; 3] {
-    XYZ_OF_RGB.map(|row| (row[0] * rgb[0] + row[1] * rgb[1] + row[2] * rgb[2]).max(0.0).cbrt())
+    let mut out = [0.0; 3];
+    for (o, row) in out.iter_mut().zip(&XYZ_OF_RGB) {
+        *o = cbrt(row[0] * rgb[0] + row[1] * rgb[1] + row[2] * rgb[2]);
+    }
+    out
+}
+
+/// The cube root of `x` for `x` in `[0, 1.1]` (0 below, NaN as 0), to about 1e-4
+/// relative (far below an 8-bit code): a bit-level first guess (within a few percent)
+/// and one Halley step, which triples the correct digits. Plain arithmetic, so every build gives the
+/// same bits.
+#[inline(always)]
+fn cbrt(x: f32) -> f32 {
+    if !(x > 1.0e-30) {
+        return 0.0;
+    }
+    let y = f32::from_bits(x.to_bits() / 3 + 709_921_077);
+    let y3 = y * y * y;
+    y * (y3 + 2.0 * x) / (2.0 * y3 + x)
 }
 
 /// The linear RGB of [`perceptual`] coordinates, clamped to `[0, 1]`.
-#[inline]
+#[inline(always)]
 fn from_perceptual(p: [f32; 3]) -> [f32; 3] {
-    let xyz = p.map(|v| v * v * v);
-    RGB_OF_XYZ.map(|row| (row[0] * xyz[0] + row[1] * xyz[1] + row[2] * xyz[2]).clamp(0.0, 1.0))
+    let xyz = [p[0] * p[0] * p[0], p[1] * p[1] * p[1], p[2] * p[2] * p[2]];
+    let mut out = [0.0; 3];
+    for (o, row) in out.iter_mut().zip(&RGB_OF_XYZ) {
+        *o = (row[0] * xyz[0] + row[1] * xyz[1] + row[2] * xyz[2]).clamp(0.0, 1.0);
+    }
+    out
 }
 
 /// [`rgb_of_ks`] of every pixel of a row: `ks` holds `BANDS` values per pixel, `rgb`
