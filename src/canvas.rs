@@ -86,6 +86,17 @@ pub struct Lay<'a> {
     pub depth: f32,
 }
 
+/// A laid film's colour before its optical blend (see [`CanvasFields::lay_film`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Film {
+    /// `K/S` of the pixel before the film.
+    pub under: [f32; BANDS],
+    /// `K/S` of the film's paint after mixing into the wet paint there.
+    pub mixed: [f32; BANDS],
+    /// The film's coverage, `(0, 1]`.
+    pub coverage: f32,
+}
+
 /// The grain of the rectangle `(x0, y0, w, h)` at absolute coordinates, rows in parallel
 /// (each value is [`grain_at`] of its pixel, so the result does not depend on threads).
 pub fn grain_field(cfg: &GrainConfig, (x0, y0, w, h): (i32, i32, usize, usize)) -> Array2<f32> {
@@ -127,10 +138,34 @@ impl CanvasFields<'_> {
     /// of its paint loop (see [`crate::simd`]) mixes the bands with its wider lanes.
     #[inline(always)]
     pub fn lay(&mut self, i: usize, l: &Lay) {
+        if let Some(film) = self.lay_film(i, l) {
+            let ks = if film.coverage < 1.0 {
+                blend_optical(&film.under, &film.mixed, film.coverage)
+            } else {
+                film.mixed
+            };
+            self.set_pigment(i, &ks);
+        }
+    }
+
+    /// Sets the `K/S` of flat pixel `i`.
+    #[inline(always)]
+    pub fn set_pigment(&mut self, i: usize, ks: &[f32; BANDS]) {
+        self.pigment[i * BANDS..i * BANDS + BANDS].copy_from_slice(ks);
+    }
+
+    /// Every part of [`CanvasFields::lay`] but the last: the volume, height, wetness,
+    /// coverage and depth are updated, and the pixel's new colour is returned as the
+    /// film's parts, for the caller to blend ([`blend_optical`] where the coverage is
+    /// below 1, else the mixed paint) and store with [`CanvasFields::set_pigment`]
+    /// (a brush blends eight pixels at once). `None`, and nothing changed, where the
+    /// coverage is not positive.
+    #[inline(always)]
+    pub fn lay_film(&mut self, i: usize, l: &Lay) -> Option<Film> {
         let a = if l.coverage > 0.0 {
             l.coverage.min(1.0)
         } else {
-            return;
+            return None;
         };
         let v = if l.volume > 0.0 {
             l.volume.min(1e6)
@@ -149,13 +184,13 @@ impl CanvasFields<'_> {
         let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
         self.volume[i] = (vol - lifted).max(0.0) + v;
         self.height[i] = (self.height[i] - lifted).max(0.0) + v;
-        let cell: &mut [f32; BANDS] = (&mut self.pigment[i * BANDS..i * BANDS + BANDS])
+        let under: [f32; BANDS] = self.pigment[i * BANDS..i * BANDS + BANDS]
             .try_into()
             .expect("BANDS values per pixel");
         // Mixed on copies, so that the compiler sees no aliasing between the brush's
         // load and the cell and mixes the bands as one vector; the same operations per
         // band.
-        let (load, under) = (*l.ks, *cell);
+        let load = *l.ks;
         let mut mix = under;
         if pk == 0.0 {
             // No pickup (the stamp, or a dry pixel): `carried` is exactly `load`.
@@ -170,16 +205,17 @@ impl CanvasFields<'_> {
                 *px = under + (carried - under) * share;
             }
         }
-        if a < 1.0 {
-            mix = blend_optical(&under, &mix, a);
-        }
-        *cell = mix;
         let cov = self.coverage[i];
         self.coverage[i] = cov + (1.0 - cov) * a;
         let depth = &mut self.depth[i];
         if (a >= 0.5 || *depth == f32::INFINITY) && l.depth.is_finite() {
             *depth = l.depth;
         }
+        Some(Film {
+            under,
+            mixed: mix,
+            coverage: a,
+        })
     }
 }
 

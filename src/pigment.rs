@@ -26,7 +26,7 @@
 
 use std::sync::OnceLock;
 
-use crate::simd::{self, F32x8, Kernel, Simd};
+use crate::simd::{self, F32x8, I32x8, Kernel, Simd};
 
 /// Number of spectral bands.
 pub const BANDS: usize = 8;
@@ -219,6 +219,90 @@ fn perceptual(rgb: [f32; 3]) -> [f32; 3] {
     out
 }
 
+/// The exponent bias of the bit-level cube root guess: a third of the bits of `x`
+/// plus this are the bits of about `∛x`.
+const CBRT_BIAS: f32 = 709_921_077.0;
+
+/// [`cbrt`] on lanes, with the same operations, so each lane gets [`cbrt`]'s bits.
+#[inline(always)]
+fn cbrt_lanes<S: Simd>(s: S, x: S::F) -> S::F {
+    let guess = (x.to_bits().to_f32() * s.splat(1.0 / 3.0) + s.splat(CBRT_BIAS)).trunc();
+    let y = guess.to_f32_bits();
+    let y3 = y * y * y;
+    let r = y * (y3 + s.splat(2.0) * x) / (s.splat(2.0) * y3 + x);
+    x.gt(s.splat(1.0e-30)).select(r, s.splat(0.0))
+}
+
+/// [`blend_optical`] of eight pixels at once on `s`'s lanes, band-major: lane `l` of
+/// `under[i]` is band `i` of pixel `l`, and so is the result's. The same operations in
+/// the same order as [`blend_optical`], so every lane gets its bits (tested).
+#[inline(always)]
+pub fn blend_optical_lanes<S: Simd>(s: S, under: [S::F; BANDS], over: [S::F; BANDS], a: S::F) -> [S::F; BANDS] {
+    let sp = spectral();
+    let (zero, one) = (s.splat(0.0), s.splat(1.0));
+    let (u, o) = (
+        perceptual_lanes(s, rgb_lanes(s, sp, under)),
+        perceptual_lanes(s, rgb_lanes(s, sp, over)),
+    );
+    let a = one.min(zero.max(a));
+    let mut xyz = [zero; 3];
+    for c in 0..3 {
+        let m = u[c] + (o[c] - u[c]) * a;
+        xyz[c] = m * m * m;
+    }
+    let mut rgb = [zero; 3];
+    for (v, row) in rgb.iter_mut().zip(&RGB_OF_XYZ) {
+        let x = s.splat(row[0]) * xyz[0] + s.splat(row[1]) * xyz[1] + s.splat(row[2]) * xyz[2];
+        *v = one.min(zero.max(x));
+    }
+    // `Pigment::from_linear_rgb` of the (already clamped) colour.
+    let mut out = [zero; BANDS];
+    for (i, o) in out.iter_mut().enumerate() {
+        let r = rgb[0] * s.splat(sp.basis[0][i]) + rgb[1] * s.splat(sp.basis[1][i]) + rgb[2] * s.splat(sp.basis[2][i]);
+        let r = s.splat(R_MIN) + s.splat(1.0 - R_MIN) * r;
+        let r = one.min(s.splat(R_MIN).max(r));
+        *o = (one - r) * (one - r) / (s.splat(2.0) * r);
+    }
+    out
+}
+
+/// [`perceptual`] on lanes, with the same operations.
+#[inline(always)]
+fn perceptual_lanes<S: Simd>(s: S, rgb: [S::F; 3]) -> [S::F; 3] {
+    let mut out = [s.splat(0.0); 3];
+    for (o, row) in out.iter_mut().zip(&XYZ_OF_RGB) {
+        let x = s.splat(row[0]) * rgb[0] + s.splat(row[1]) * rgb[1] + s.splat(row[2]) * rgb[2];
+        *o = cbrt_lanes(s, x);
+    }
+    out
+}
+
+/// Linear RGB of eight pixels' band-major `K/S` (lane `l` of `ks[i]` is band `i` of
+/// pixel `l`), as [`rgb_of_ks`] computes it: reflectance per band, the projection
+/// summed in band order from `-0.0` (as `Iterator::sum` folds), the clamp.
+#[inline(always)]
+fn rgb_lanes<S: Simd>(s: S, sp: &Spectral, ks: [S::F; BANDS]) -> [S::F; 3] {
+    let (zero, one) = (s.splat(0.0), s.splat(1.0));
+    let mut r = ks;
+    for k in &mut r {
+        // `reflectance_of_ks`: `k.max(0.0)` is `k > 0 ? k : 0` (a NaN gives 0; a -0 gives
+        // +0, which gives the same reflectance).
+        let x = k.max(zero);
+        *k = one + x - (x * x + s.splat(2.0) * x).sqrt();
+    }
+    let mut out = [zero; 3];
+    for (o, proj) in out.iter_mut().zip(&sp.proj) {
+        let mut v = s.splat(-0.0);
+        for (&p, band) in proj.iter().zip(&r) {
+            v = v + s.splat(p) * *band;
+        }
+        // `clamp(0.0, 1.0)`, which keeps a NaN: `1 < x ? 1 : (0 > x ? 0 : x)`.
+        let x = (v - s.splat(R_MIN)) / s.splat(1.0 - R_MIN);
+        *o = one.min(zero.max(x));
+    }
+    out
+}
+
 /// The cube root of `x` for `x` in `[0, 1.1]` (0 below, NaN as 0), to about 1e-4
 /// relative (far below an 8-bit code): a bit-level first guess (within a few percent)
 /// and one Halley step, which triples the correct digits. Plain arithmetic, so every build gives the
@@ -228,7 +312,7 @@ fn cbrt(x: f32) -> f32 {
     if !(x > 1.0e-30) {
         return 0.0;
     }
-    let y = f32::from_bits(x.to_bits() / 3 + 709_921_077);
+    let y = f32::from_bits(((x.to_bits() as i32 as f32) * (1.0 / 3.0) + CBRT_BIAS) as i32 as u32);
     let y3 = y * y * y;
     y * (y3 + 2.0 * x) / (2.0 * y3 + x)
 }
@@ -294,24 +378,10 @@ impl Kernel for KsRow<'_> {
 #[inline(always)]
 fn rgb_of_eight<S: Simd>(s: S, sp: &Spectral, px: [S::F; 8]) -> [f32; 24] {
     const _: () = assert!(BANDS == 8);
-    let (zero, one) = (s.splat(0.0), s.splat(1.0));
-    // Band-major: lane `l` of `r[i]` is band `i` of pixel `l`.
-    let mut r = F32x8::transpose(px);
-    for k in &mut r {
-        // `reflectance_of_ks`: `k.max(0.0)` is `k > 0 ? k : 0` (a NaN gives 0; a -0 gives
-        // +0, which gives the same reflectance).
-        let x = k.max(zero);
-        *k = one + x - (x * x + s.splat(2.0) * x).sqrt();
-    }
+    let rgb = rgb_lanes(s, sp, F32x8::transpose(px));
     let mut out = [0.0; 24];
-    for (c, proj) in sp.proj.iter().enumerate() {
-        let mut v = s.splat(-0.0);
-        for (&p, band) in proj.iter().zip(&r) {
-            v = v + s.splat(p) * *band;
-        }
-        // `clamp(0.0, 1.0)`, which keeps a NaN: `1 < x ? 1 : (0 > x ? 0 : x)`.
-        let x = (v - s.splat(R_MIN)) / s.splat(1.0 - R_MIN);
-        for (l, x) in one.min(zero.max(x)).to_array().into_iter().enumerate() {
+    for (c, v) in rgb.iter().enumerate() {
+        for (l, x) in v.to_array().into_iter().enumerate() {
             out[3 * l + c] = x;
         }
     }

@@ -52,6 +52,12 @@ pub(super) struct Block {
     pub(super) volume: [f32; BLOCK],
     /// The paint's reflectance factor from the bristle streaks (1 without).
     pub(super) tone: [f32; BLOCK],
+    /// The laid films' `K/S` before and after mixing, coverage and pixel index, in
+    /// order, for the optical blend eight at a time.
+    pub(super) under: [[f32; 8]; BLOCK],
+    pub(super) over: [[f32; 8]; BLOCK],
+    pub(super) cover: [f32; BLOCK],
+    pub(super) cell: [u32; BLOCK],
     pub(super) n: usize,
 }
 
@@ -95,6 +101,10 @@ impl Block {
             alpha: z,
             volume: z,
             tone: z,
+            under: [[0.0; 8]; BLOCK],
+            over: [[0.0; 8]; BLOCK],
+            cover: z,
+            cell: [0; BLOCK],
         }
     }
 }

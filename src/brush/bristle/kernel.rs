@@ -9,7 +9,7 @@ use super::{hair_reach, PreparedBristle};
 use crate::brush::geometry::{span_columns, RowNearest};
 use crate::canvas::{Canvas, CanvasFields, Lay};
 use crate::math::smoothstep;
-use crate::pigment::{BANDS, R_MIN};
+use crate::pigment::{blend_optical_lanes, BANDS, R_MIN};
 use crate::simd::{F32x8, I32x8, Kernel, Simd};
 
 /// Paints one prepared stroke into a canvas, through [`crate::simd::dispatch`].
@@ -274,6 +274,35 @@ impl PreparedBristle {
         }
     }
 
+    /// The optical blend of the block's first `m` laid films, eight at a time
+    /// ([`blend_optical_lanes`]), where their coverage is below 1 (elsewhere the mixed
+    /// paint), stored into their pixels. Lanes past `m` hold stale films, computed and
+    /// never stored.
+    #[inline(always)]
+    fn blend_films<S: Simd>(s: S, b: &Block, m: usize, px: &mut CanvasFields) {
+        for c0 in (0..m).step_by(8) {
+            let mut under = [s.splat(0.0); 8];
+            let mut over = [s.splat(0.0); 8];
+            for l in 0..8 {
+                under[l] = s.load(&b.under[c0 + l]);
+                over[l] = s.load(&b.over[c0 + l]);
+            }
+            let (under, over) = (S::F::transpose(under), S::F::transpose(over));
+            let a = s.load(&b.cover[c0..]);
+            let blended = blend_optical_lanes(s, under, over, a);
+            let thin = a.lt(s.splat(1.0));
+            let mut out = [s.splat(0.0); 8];
+            for i in 0..8 {
+                out[i] = thin.select(blended[i], over[i]);
+            }
+            let out = S::F::transpose(out);
+            for (l, v) in out.iter().enumerate().take((m - c0).min(8)) {
+                let i = b.cell[c0 + l] as usize;
+                v.store(&mut px.pigment[i * 8..i * 8 + 8]);
+            }
+        }
+    }
+
     /// The `K/S` of the stroke's colour with its reflectance scaled by a streak factor.
     #[inline(always)]
     fn streaked(&self, tone: f32) -> [f32; BANDS] {
@@ -297,20 +326,24 @@ impl PreparedBristle {
         self.prologue(s, b);
         self.hairs(s, b);
         self.epilogue(b);
+        let mut m = 0;
         for n in 0..b.n {
             if b.ok[n] {
                 let ks = self.streaked(b.tone[n]);
-                px.lay(
-                    b.idx[n] as usize,
-                    &Lay {
-                        ks: &ks,
-                        coverage: b.alpha[n],
-                        volume: b.volume[n],
-                        ..*lay
-                    },
-                );
+                let lay = Lay {
+                    ks: &ks,
+                    coverage: b.alpha[n],
+                    volume: b.volume[n],
+                    ..*lay
+                };
+                if let Some(film) = px.lay_film(b.idx[n] as usize, &lay) {
+                    (b.under[m], b.over[m]) = (film.under, film.mixed);
+                    (b.cover[m], b.cell[m]) = (film.coverage, b.idx[n]);
+                    m += 1;
+                }
             }
         }
+        Self::blend_films(s, b, m, px);
         b.n = 0;
     }
 }
