@@ -237,7 +237,12 @@ fn cbrt_lanes<S: Simd>(s: S, x: S::F) -> S::F {
 /// `under[i]` is band `i` of pixel `l`, and so is the result's. The same operations in
 /// the same order as [`blend_optical`], so every lane gets its bits (tested).
 #[inline(always)]
-pub fn blend_optical_lanes<S: Simd>(s: S, under: [S::F; BANDS], over: [S::F; BANDS], a: S::F) -> [S::F; BANDS] {
+pub fn blend_optical_lanes<S: Simd>(
+    s: S,
+    under: [S::F; BANDS],
+    over: [S::F; BANDS],
+    a: S::F,
+) -> [S::F; BANDS] {
     let sp = spectral();
     let (zero, one) = (s.splat(0.0), s.splat(1.0));
     let (u, o) = (
@@ -258,7 +263,9 @@ pub fn blend_optical_lanes<S: Simd>(s: S, under: [S::F; BANDS], over: [S::F; BAN
     // `Pigment::from_linear_rgb` of the (already clamped) colour.
     let mut out = [zero; BANDS];
     for (i, o) in out.iter_mut().enumerate() {
-        let r = rgb[0] * s.splat(sp.basis[0][i]) + rgb[1] * s.splat(sp.basis[1][i]) + rgb[2] * s.splat(sp.basis[2][i]);
+        let r = rgb[0] * s.splat(sp.basis[0][i])
+            + rgb[1] * s.splat(sp.basis[1][i])
+            + rgb[2] * s.splat(sp.basis[2][i]);
         let r = s.splat(R_MIN) + s.splat(1.0 - R_MIN) * r;
         let r = one.min(s.splat(R_MIN).max(r));
         *o = (one - r) * (one - r) / (s.splat(2.0) * r);
@@ -466,6 +473,94 @@ mod tests {
                 "{}, {n} pixels",
                 simd::isa().name()
             );
+        }
+    }
+
+    /// The eight-pixel optical blend gives each lane exactly the scalar blend's bits,
+    /// with the portable token and the process's, over colours from black to white,
+    /// K/S extremes and coverages from 0 to 1.
+    #[test]
+    fn lane_blend_matches_scalar_bits() {
+        struct Blend<'a>(&'a [[f32; BANDS]; 8], &'a [[f32; BANDS]; 8], [f32; 8]);
+        impl Kernel for Blend<'_> {
+            type Output = [[f32; BANDS]; 8];
+            fn run<S: Simd>(self, s: S) -> Self::Output {
+                let load = |p: &[[f32; BANDS]; 8]| {
+                    let mut v = [s.splat(0.0); 8];
+                    for (v, p) in v.iter_mut().zip(p) {
+                        *v = s.load(p);
+                    }
+                    F32x8::transpose(v)
+                };
+                let out = blend_optical_lanes(s, load(self.0), load(self.1), s.lanes(self.2));
+                F32x8::transpose(out).map(|v| v.to_array())
+            }
+        }
+        let colours = [
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.9, 0.8, 0.0],
+            [0.216, 0.216, 0.216],
+            [0.02, 0.3, 0.05],
+            [0.5, 0.1, 0.7],
+        ];
+        let mut under = [[0.0; BANDS]; 8];
+        let mut over = [[0.0; BANDS]; 8];
+        for (k, c) in colours.iter().enumerate() {
+            under[k] = *Pigment::from_linear_rgb(*c).ks();
+            over[(k + 3) % 8] = *Pigment::from_linear_rgb(*c).ks();
+        }
+        over[7][2] = 1e6;
+        under[6][0] = 0.0;
+        let a = [0.0, 1e-6, 0.1, 0.25, 0.5, 0.75, 0.999, 1.0];
+        let want: Vec<[f32; BANDS]> = (0..8)
+            .map(|l| blend_optical(&under[l], &over[l], a[l]))
+            .collect();
+        let portable = Blend(&under, &over, a).run(Portable);
+        let native = simd::dispatch(Blend(&under, &over, a));
+        for l in 0..8 {
+            assert_eq!(
+                portable[l].map(f32::to_bits),
+                want[l].map(f32::to_bits),
+                "portable lane {l}"
+            );
+            assert_eq!(
+                native[l].map(f32::to_bits),
+                want[l].map(f32::to_bits),
+                "native lane {l}"
+            );
+        }
+    }
+
+    /// A thin film lies on the CIELAB line from what is under it to the paint: its
+    /// hue never swings to a third one (red over grey does not turn orange or olive).
+    #[test]
+    fn optical_blend_follows_the_lab_line() {
+        let lab = |rgb: [f32; 3]| {
+            let p = perceptual(rgb);
+            // CIELAB up to scale: a* ∝ fx − fy, b* ∝ fy − fz with the D65 white.
+            let w = perceptual([1.0; 3]);
+            let f = [p[0] / w[0], p[1] / w[1], p[2] / w[2]];
+            (500.0 * (f[0] - f[1]), 200.0 * (f[1] - f[2]))
+        };
+        let grey = Pigment::from_linear_rgb([0.216; 3]);
+        for paint in [
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.85, 0.0],
+            [0.1, 0.6, 0.2],
+        ] {
+            let p = Pigment::from_linear_rgb(paint);
+            let (pa, pb) = lab(paint);
+            let n = pa.hypot(pb);
+            for a in [0.1, 0.3, 0.5, 0.7, 0.9] {
+                let mixed = Pigment::from_ks(blend_optical(grey.ks(), p.ks(), a)).to_linear_rgb();
+                let (ma, mb) = lab(mixed);
+                let off = (ma * pb - mb * pa).abs() / n;
+                assert!(off < 1.0, "{paint:?} at {a}: {off} off the line");
+            }
         }
     }
 

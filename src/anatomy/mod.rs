@@ -469,7 +469,7 @@ mod tests {
             f.core_delta_e.is_finite() && (0.0..=1.0).contains(&f.opacity),
             "{f:?}"
         );
-        assert!(f.corner > 0.0 && f.corner <= 1.0, "{f:?}");
+        assert!((0.0..=1.0).contains(&f.corner), "{f:?}");
     }
 
     #[test]

@@ -124,7 +124,8 @@ impl Light {
         let [h0, h1, h2] = self.h;
         for ((n, k), s) in n.chunks_exact(3).zip(k.iter_mut()).zip(s.iter_mut()) {
             *s = (n[0] * h0 + n[1] * h1 + n[2] * h2).max(0.0);
-            *k = self.ambient + self.diffuse * self.lambert(n[0] * l0 + n[1] * l1 + n[2] * l2, n[2]);
+            *k =
+                self.ambient + self.diffuse * self.lambert(n[0] * l0 + n[1] * l1 + n[2] * l2, n[2]);
         }
         match self.gloss_int {
             Some(mut e) => {

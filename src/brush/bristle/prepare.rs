@@ -150,8 +150,10 @@ fn tables(frame: &PathFrame, params: &BrushParams, width: f32, half: f32) -> (Ve
         let s = j as f32 * ds;
         let (p_raw, tilt) = frame.pressure_tilt_in(frame.seek(s, &mut at_s), s);
         let p = p_raw.clamp(0.0, 1.0) * taper(s, len, params.taper);
-        let h = (half * (1.0 - params.pressure_spread + params.pressure_spread * p) * tip(s, len, half, params.tip))
-            .max(MIN_HALF);
+        let h = (half
+            * (1.0 - params.pressure_spread + params.pressure_spread * p)
+            * tip(s, len, half, params.tip))
+        .max(MIN_HALF);
         let kappa = if len > 0.0 {
             let a = frame.dir_of(frame.seek((s - probe).max(0.0), &mut at_lo));
             let b = frame.dir_of(frame.seek((s + probe).min(len), &mut at_hi));
