@@ -10,9 +10,11 @@
 //! Pigment is stored as Kubelka–Munk `K/S` per spectral band (see [`crate::pigment`]),
 //! so that mixing is a linear interpolation per band. [`Canvas::lay`] is the one place
 //! paint meets paint: the brush's paint is first contaminated by the wet paint under it
-//! (pickup), then mixed into the pixel in proportion to the new volume against the wet
-//! volume already there; dry paint and bare ground are simply covered in proportion to
-//! the new paint's coverage.
+//! (pickup), then mixed into the wet paint it reaches in proportion to the volumes
+//! (pigment mixing: blue into wet yellow greens), and the film then covers the pixel by
+//! its coverage with an optical blend that follows the CIELAB line from what was there
+//! to the paint. Dry paint and bare ground are only covered, never mixed; a thin film
+//! covers rather than mixes.
 //!
 //! The canvas does not know about strokes or brushes. It stores paint and mixes it; it
 //! must never read a pixel outside its own rectangle, and a pixel's update depends only
@@ -178,9 +180,14 @@ impl CanvasFields<'_> {
         let pk = l.pickup.clamp(0.0, 1.0) * wet;
         // The brush's paint mixes into the wet paint under it by volume (pigment
         // mixing, in `K/S`); the film then covers the pixel by its coverage `a`, an
-        // optical blend in reflectance, so thin paint moves along the line between the
+        // optical blend in CIELAB terms, so thin paint moves along the line between the
         // two colours and never swings to a third hue.
-        let share = (v + MIX_FILM) / (v + vol * wet + MIX_FILM);
+        // Only the wet paint a brush stroke's own film can reach mixes (at most twice
+        // the new volume), and only as much as the film is opaque: a thin, broken film
+        // (coverage `a` < 1) covers rather than mixes, so its edge does not turn the
+        // paint under it a third hue.
+        let reach = (vol * wet).min(2.0 * v);
+        let share = 1.0 - (1.0 - (v + MIX_FILM) / (v + reach + MIX_FILM)) * a;
         let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
         self.volume[i] = (vol - lifted).max(0.0) + v;
         self.height[i] = (self.height[i] - lifted).max(0.0) + v;
@@ -448,10 +455,12 @@ impl Canvas {
     /// The paint model for one pixel at local `(r, c)` (which must be inside):
     ///
     /// 1. pickup: the brush's paint becomes `load + (under - load) · pickup · wetness`;
-    /// 2. mix: its share of the pixel's colour is
-    ///    `coverage · (v + F) / (v + V·W + F)` (`v` new volume, `V·W` wet volume there,
-    ///    `F` a thin-film constant), so it covers ground and dry paint by its coverage
-    ///    and blends into wet paint by volume;
+    /// 2. mix: the brush's paint mixes into the wet paint there by volume, in `K/S`,
+    ///    with share `1 - (1 - (v + F) / (v + min(V·W, 2v) + F)) · a` (`v` new volume,
+    ///    `V·W` wet volume there, `F` a thin-film constant, `a` the coverage): only the
+    ///    wet paint the film can reach mixes, and a thin film covers rather than mixes;
+    ///    then the film covers the pixel by its coverage `a` with an optical blend
+    ///    ([`crate::pigment::blend_optical`]), along the CIELAB line between the two;
     /// 3. lift: the brush removes `lift · pickup · wetness · coverage` of the volume and
     ///    height there, then adds `v` to both;
     /// 4. wetness moves toward the new paint's wetness, coverage accumulates as

@@ -43,6 +43,7 @@ pub mod demo;
 pub mod error;
 pub mod frames;
 pub mod gallery;
+pub mod sheet;
 pub mod math;
 pub mod mesh;
 pub mod output;

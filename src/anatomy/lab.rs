@@ -30,7 +30,23 @@ fn decode(c: u8) -> f64 {
 impl Lab {
     /// The CIELAB colour of an 8-bit sRGB triple (D65).
     pub fn from_srgb8(rgb: [u8; 3]) -> Lab {
-        let [r, g, b] = rgb.map(decode);
+        Lab::from_linear(rgb.map(decode))
+    }
+
+    /// The CIELAB colour of an sRGB-encoded triple in `[0, 1]` (D65).
+    pub fn from_srgb(rgb: [f32; 3]) -> Lab {
+        Lab::from_linear(rgb.map(|c| {
+            let v = c.clamp(0.0, 1.0) as f64;
+            if v <= 0.04045 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        }))
+    }
+
+    /// The CIELAB colour of linear sRGB light (D65).
+    fn from_linear([r, g, b]: [f64; 3]) -> Lab {
         let x = 0.4124564 * r + 0.3575761 * g + 0.1804375 * b;
         let y = 0.2126729 * r + 0.7151522 * g + 0.0721750 * b;
         let z = 0.0193339 * r + 0.1191920 * g + 0.9503041 * b;

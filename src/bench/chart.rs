@@ -14,7 +14,7 @@ const FONT_PATHS: &[&str] = &[
 ];
 
 /// Registers a system sans-serif font for labels; false if none is installed.
-fn load_font() -> bool {
+pub(crate) fn load_font() -> bool {
     static LOADED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *LOADED.get_or_init(|| {
         for p in FONT_PATHS {

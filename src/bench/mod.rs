@@ -13,7 +13,7 @@
 //! has to do, independent of how the model spends it. This module measures; it never
 //! decides what is fast enough.
 
-mod chart;
+pub(crate) mod chart;
 
 pub use chart::write_chart;
 

@@ -126,7 +126,7 @@ pub fn run(cmd: BrushesCommand) -> CmdResult {
         }
         BrushesCommand::Gallery(a) => {
             let lib = library(&a.lib)?;
-            let img = gallery::render_gallery(&lib).map_err(Failure::runtime)?;
+            let img = crate::sheet::render_sheet(&lib).map_err(Failure::runtime)?;
             gallery::write_png(&img, &a.out).map_err(Failure::runtime)?;
             for (i, p) in lib.iter().enumerate() {
                 println!("row {:>2}: {}", i + 1, p.name);

@@ -182,6 +182,12 @@ pub fn run(a: CompareArgs) -> CmdResult {
             fmt3(r.mean_abs_error, 4)
         );
         println!("max abs error    {}", fmt3(r.max_abs_error, 4));
+        println!(
+            "CIEDE2000        mean {:.3}  p95 {:.3}  false hue {:.3} %",
+            r.delta_e_mean,
+            r.delta_e_p95,
+            100.0 * r.false_hue
+        );
         if let Some(path) = &a.diff {
             println!("diff             {}", path.display());
         }

@@ -126,6 +126,13 @@ pub struct Report {
     pub mean_abs_error: [f64; 3],
     /// Maximum absolute error of R, G, B in 8-bit code values.
     pub max_abs_error: [f64; 3],
+    /// Mean CIEDE2000 colour difference.
+    pub delta_e_mean: f64,
+    /// 95th percentile CIEDE2000 colour difference.
+    pub delta_e_p95: f64,
+    /// Share of pixels with a false hue: ΔE > 15 and a hue turn over 40° between two
+    /// chromatic (C* > 10) colours.
+    pub false_hue: f64,
 }
 
 /// A report and the per-pixel FLIP map behind it.
@@ -197,6 +204,7 @@ fn compare_named(
     let flip_mean = flip_map.iter().map(|&v| v as f64).sum::<f64>() / flip_map.len() as f64;
     let flip_max = flip_map.iter().fold(0.0f64, |m, &v| m.max(v as f64));
     let (mean_abs_error, max_abs_error) = metrics::channel_errors(reference, candidate);
+    let (delta_e_mean, delta_e_p95, false_hue) = metrics::colour_errors(reference, candidate);
     Ok(Comparison {
         report: Report {
             width: w,
@@ -209,6 +217,9 @@ fn compare_named(
             flip_max,
             mean_abs_error,
             max_abs_error,
+            delta_e_mean,
+            delta_e_p95,
+            false_hue,
         },
         flip_map,
     })
