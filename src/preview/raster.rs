@@ -58,8 +58,8 @@ use crate::simd::{self, F32x8, I32x8, Kernel, Portable, Simd};
 const MIX_FILM: f32 = 0.05;
 
 /// The largest per-channel `K/S` that takes part in a wet mix: that of a reflectance of
-/// 0.03.
-const MIX_KS_CAP: f32 = (1.0 - 0.03) * (1.0 - 0.03) / (2.0 * 0.03);
+/// 0.01.
+const MIX_KS_CAP: f32 = (1.0 - 0.01) * (1.0 - 0.01) / (2.0 * 0.01);
 
 /// Per-channel `K/S` of a linear RGB colour (the mixing space of the raster).
 #[inline]
