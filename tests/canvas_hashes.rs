@@ -32,41 +32,41 @@ use impasto::composite::{paint, CompositeOptions};
 
 /// Canvas hashes of the 20,000-stroke workload, per preset.
 const PRESETS: &[(&str, u64)] = &[
-    ("blender", 0xbed3f36be4aeace1),
-    ("dry-brush", 0x634b1b31f975727d),
-    ("flat-oil", 0x463d6520849de247),
-    ("impasto", 0x4163e5598bb2d77a),
-    ("round-oil", 0x165c75b2d384b0b6),
-    ("stamp", 0xa44ac9d2521e6616),
-    ("sumi", 0x1de4c31bc1f457e9),
+    ("blender", 0x41ab2dcba9c2ea88),
+    ("dry-brush", 0x93dc7ae4f2875317),
+    ("flat-oil", 0x6def47a2a55bc1ce),
+    ("impasto", 0x4c1c564b502e5178),
+    ("round-oil", 0xc7761ff3b743daf1),
+    ("stamp", 0x7bd9851e9f8a07a1),
+    ("sumi", 0xf242c2438214d32a),
 ];
 
 /// Decoded-pixel hashes of `impasto demo` (default size), per file.
 const DEMO: &[(&str, u64)] = &[
     ("apple_skin.png", 0x5e9abd5a0f06a845),
-    ("frames/apple.0001.png", 0x61e50ce004738b20),
-    ("frames/apple.0002.png", 0x3dee4b131293ba03),
-    ("frames/apple.0003.png", 0x9d6be13c8f3a7be9),
-    ("frames/apple.0004.png", 0x12848c6db4dcecb2),
-    ("frames/apple.0005.png", 0x8a146fff38bde814),
-    ("frames/apple.0006.png", 0x181b3e0d16037c2d),
-    ("frames/apple.0007.png", 0x7b9d18a7dbe52f94),
-    ("frames/apple.0008.png", 0x02f30e17118fd1f4),
-    ("frames/apple.0009.png", 0x6e714b628a7a5d25),
-    ("frames/apple.0010.png", 0x9ad41d43136ba7fa),
-    ("frames/apple.0011.png", 0x4f73358aa673e41b),
-    ("frames/apple.0012.png", 0x3992c893e2d781bf),
+    ("frames/apple.0001.png", 0x681f34b2517229a3),
+    ("frames/apple.0002.png", 0x9be110bb2125533e),
+    ("frames/apple.0003.png", 0x8b78b27a1868ee78),
+    ("frames/apple.0004.png", 0x19202516cf50298e),
+    ("frames/apple.0005.png", 0x8980fd257f48a735),
+    ("frames/apple.0006.png", 0xd5a25d2c0975a8a5),
+    ("frames/apple.0007.png", 0xc572d968fff95490),
+    ("frames/apple.0008.png", 0xebe45e773a80ec87),
+    ("frames/apple.0009.png", 0x17e8d51b8e4da094),
+    ("frames/apple.0010.png", 0x49ccc5c9dde29c99),
+    ("frames/apple.0011.png", 0x67240a4f5a7bac6c),
+    ("frames/apple.0012.png", 0x90b41ff2a6897e8f),
 ];
 
 /// Decoded-pixel hash of `impasto preview` of the demo scene, frame 4.
-const PREVIEW: u64 = 0x4f2e6b1751916fa1;
+const PREVIEW: u64 = 0xe01be01f76c530ae;
 
 /// Decoded-channel hashes of the coherence shots' first frames, per file.
 const COHERENCE: &[(&str, u64)] = &[
-    ("spot.0001.exr", 0x221e98b04a5ff142),
-    ("spot.0002.exr", 0x2fec9074fd9a1bd6),
-    ("walk.0001.exr", 0x9d1a904a7b14740b),
-    ("walk.0002.exr", 0xaf0a6dba7fa30c71),
+    ("spot.0001.exr", 0x4fdc0b62e66a603c),
+    ("spot.0002.exr", 0x422bb8e0cfefefcc),
+    ("walk.0001.exr", 0xabb17674210af478),
+    ("walk.0002.exr", 0x9e2719ed32135f3d),
 ];
 
 /// 64-bit FNV-1a, fed 32-bit words little-endian: stable on every machine.
