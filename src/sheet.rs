@@ -106,15 +106,36 @@ pub fn row_stream(preset: &BrushPreset) -> StrokeStream {
     let strokes = vec![
         (line(x(0), x(0) + 70.0, mid, 20, |_| 1.0), 8.0, RED, 0),
         (line(x(1), x(1) + 110.0, mid, 30, |_| 1.0), 24.0, RED, 0),
-        (line(x(2) + 10.0, x(2) + 180.0, mid, 40, |_| 1.0), 96.0, RED, 0),
+        (
+            line(x(2) + 10.0, x(2) + 180.0, mid, 40, |_| 1.0),
+            96.0,
+            RED,
+            0,
+        ),
         (
             line(x(3), x(3) + 200.0, mid, 40, |f| 0.05 + 0.95 * f),
             36.0,
             BLUE,
             0,
         ),
-        (vec![pt(x(4) + 55.0, 10.0, 1.0), pt(x(4) + 55.0, ROW_H as f32 - 10.0, 1.0)], 36.0, YELLOW, 2),
-        (vec![pt(x(5) + 55.0, 10.0, 1.0), pt(x(5) + 55.0, ROW_H as f32 - 10.0, 1.0)], 36.0, YELLOW, 3),
+        (
+            vec![
+                pt(x(4) + 55.0, 10.0, 1.0),
+                pt(x(4) + 55.0, ROW_H as f32 - 10.0, 1.0),
+            ],
+            36.0,
+            YELLOW,
+            2,
+        ),
+        (
+            vec![
+                pt(x(5) + 55.0, 10.0, 1.0),
+                pt(x(5) + 55.0, ROW_H as f32 - 10.0, 1.0),
+            ],
+            36.0,
+            YELLOW,
+            3,
+        ),
         (line(x(4), x(4) + 110.0, mid, 30, |_| 0.9), 24.0, BLUE, 0),
         (line(x(5), x(5) + 110.0, mid, 30, |_| 0.9), 24.0, BLUE, 0),
         (wave, 24.0, GREEN, 1),
@@ -155,7 +176,10 @@ pub fn render_row(preset: &BrushPreset) -> Result<image::RgbImage> {
     let bytes = png_samples(&passes, &OutputOptions::default());
     let (w, h) = (passes.width() as u32, passes.height_px() as u32);
     let ch = bytes.len() / (w as usize * h as usize).max(1);
-    let rgb: Vec<u8> = bytes.chunks_exact(ch.max(1)).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    let rgb: Vec<u8> = bytes
+        .chunks_exact(ch.max(1))
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
     image::RgbImage::from_raw(w, h, rgb)
         .ok_or_else(|| Error::Invalid("sheet row: unexpected PNG sample layout".into()))
 }
@@ -165,7 +189,9 @@ pub fn render_row(preset: &BrushPreset) -> Result<image::RgbImage> {
 pub fn render_sheet(lib: &PresetLibrary) -> Result<image::RgbImage> {
     let presets: Vec<&BrushPreset> = lib.iter().collect();
     let height = HEAD_H + presets.len() as u32 * ROW_H;
-    let ground = CanvasConfig::default().ground.map(crate::color::linear_to_srgb8);
+    let ground = CanvasConfig::default()
+        .ground
+        .map(crate::color::linear_to_srgb8);
     let mut img = image::RgbImage::from_pixel(SHEET_W, height, image::Rgb(ground));
     for (i, p) in presets.iter().enumerate() {
         let row = render_row(p)?;
@@ -188,11 +214,13 @@ fn label(img: &mut image::RgbImage, names: &[&str]) -> Result<()> {
         let head = ("sans-serif", 15).into_font().color(&RGBColor(40, 36, 30));
         let name = ("sans-serif", 17).into_font().color(&RGBColor(20, 18, 15));
         for (text, x) in COLUMNS {
-            root.draw_text(text, &head, (x as i32, 6)).map_err(|e| bad(e.to_string()))?;
+            root.draw_text(text, &head, (x as i32, 6))
+                .map_err(|e| bad(e.to_string()))?;
         }
         for (i, n) in names.iter().enumerate() {
             let y = (HEAD_H + i as u32 * ROW_H + ROW_H / 2 - 9) as i32;
-            root.draw_text(n, &name, (10, y)).map_err(|e| bad(e.to_string()))?;
+            root.draw_text(n, &name, (10, y))
+                .map_err(|e| bad(e.to_string()))?;
         }
         root.present().map_err(|e| bad(e.to_string()))?;
     }

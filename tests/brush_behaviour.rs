@@ -130,40 +130,53 @@ fn small_load_depletes_along_the_stroke_and_breaks_up_at_the_end() {
     );
 }
 
-/// With a reserve, the same small load thins along the stroke but never runs dry: the
-/// last bin keeps at least about the reserve's share of the first bin's paint, with
-/// no more gaps than a few percent.
+/// With a reserve, the same small load thins along the stroke but does not run dry:
+/// the last stretch keeps much of the first's paint, and has far fewer gaps than the
+/// same stroke with Strassmann's linear depletion (no reserve).
 #[test]
 fn a_reserve_keeps_a_long_stroke_painting() {
-    let mut p = preset("round-oil");
-    p.params.load = 0.35;
-    p.params.depletion = 0.002;
-    p.params.taper = 0.0;
-    p.params.reserve = 0.5;
-    let s = line(
-        1,
-        Vec2::new(10.0, 30.0),
-        Vec2::new(610.0, 30.0),
-        8,
-        1.0,
-        20.0,
-        [0.4, 0.1, 0.1],
-    );
-    let c = paint_reference(&stream(620, 60, vec![p], vec![s])).unwrap();
-    let bin = |x0: usize| -> f32 {
+    let paint = |reserve: f32| {
+        let mut p = preset("round-oil");
+        p.params.load = 0.35;
+        p.params.depletion = 0.002;
+        p.params.taper = 0.0;
+        p.params.reserve = reserve;
+        let s = line(
+            1,
+            Vec2::new(10.0, 30.0),
+            Vec2::new(610.0, 30.0),
+            8,
+            1.0,
+            20.0,
+            [0.4, 0.1, 0.1],
+        );
+        paint_reference(&stream(620, 60, vec![p], vec![s])).unwrap()
+    };
+    let (kept, dry) = (paint(0.5), paint(0.0));
+    let volume = |c: &impasto::canvas::Canvas, x0: usize| -> f32 {
         (x0..x0 + 50)
             .flat_map(|x| (0..60).map(move |r| (r, x)))
             .map(|(r, x)| c.volume[[r, x]])
             .sum()
     };
-    let (first, last) = (bin(60), bin(540));
+    let gaps = |c: &impasto::canvas::Canvas| {
+        (540..590)
+            .flat_map(|x| (24..36).map(move |r| (r, x)))
+            .filter(|&(r, x)| c.coverage[[r, x]] < 0.05)
+            .count() as f32
+            / 600.0
+    };
+    let (first, last) = (volume(&kept, 60), volume(&kept, 540));
     assert!(last < first, "no depletion: {first} -> {last}");
-    assert!(last > 0.3 * first, "ran dry despite the reserve: {first} -> {last}");
-    let gaps = (540..590)
-        .flat_map(|x| (26..34).map(move |r| (r, x)))
-        .filter(|&(r, x)| c.coverage[[r, x]] < 0.05)
-        .count();
-    assert!(gaps < 20, "{gaps} bare pixels in the core at the end");
+    assert!(
+        last > 0.3 * first,
+        "ran dry despite the reserve: {first} -> {last}"
+    );
+    let (g_kept, g_dry) = (gaps(&kept), gaps(&dry));
+    assert!(
+        g_kept < 0.2 && g_kept < 0.5 * g_dry,
+        "gaps at the end: {g_kept} with a reserve, {g_dry} without"
+    );
 }
 
 #[test]

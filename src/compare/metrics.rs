@@ -28,7 +28,10 @@ pub fn colour_errors(a: &SrgbImage, b: &SrgbImage) -> (f64, f64, f64) {
     let n = d.len().max(1);
     let mean = d.iter().sum::<f64>() / n as f64;
     d.sort_by(f64::total_cmp);
-    let p95 = d.get(((n as f64 * 0.95) as usize).min(n - 1)).copied().unwrap_or(0.0);
+    let p95 = d
+        .get(((n as f64 * 0.95) as usize).min(n - 1))
+        .copied()
+        .unwrap_or(0.0);
     (mean, p95, false_hue as f64 / n as f64)
 }
 
