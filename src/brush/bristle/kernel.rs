@@ -9,7 +9,7 @@ use super::{hair_reach, PreparedBristle};
 use crate::brush::geometry::{span_columns, RowNearest};
 use crate::canvas::{Canvas, CanvasFields, Lay};
 use crate::math::smoothstep;
-use crate::pigment::{blend_optical_lanes, BANDS, R_MIN};
+use crate::pigment::{blend_optical_lanes, BANDS};
 use crate::simd::{F32x8, I32x8, Kernel, Simd};
 
 /// Paints one prepared stroke into a canvas, through [`crate::simd::dispatch`].
@@ -303,18 +303,12 @@ impl PreparedBristle {
         }
     }
 
-    /// The `K/S` of the stroke's colour with its reflectance scaled by a streak factor.
+    /// The `K/S` of the stroke's colour at the streak level nearest factor `tone`.
     #[inline(always)]
-    fn streaked(&self, tone: f32) -> [f32; BANDS] {
-        if tone == 1.0 {
-            return self.ks;
-        }
-        let mut ks = [0.0; BANDS];
-        for (k, &r) in ks.iter_mut().zip(&self.refl) {
-            let r = (r * tone).clamp(R_MIN, 1.0);
-            *k = (1.0 - r) * (1.0 - r) / (2.0 * r);
-        }
-        ks
+    fn streaked(&self, tone: f32) -> &[f32; BANDS] {
+        let last = self.tone_ks.len() - 1;
+        let l = ((tone - self.tone_lo) * self.tone_inv_step + 0.5).max(0.0) as usize;
+        &self.tone_ks[l.min(last)]
     }
 
     /// Evaluates the block's pixels and lays their paint; empties the block.
@@ -329,9 +323,8 @@ impl PreparedBristle {
         let mut m = 0;
         for n in 0..b.n {
             if b.ok[n] {
-                let ks = self.streaked(b.tone[n]);
                 let lay = Lay {
-                    ks: &ks,
+                    ks: self.streaked(b.tone[n]),
                     coverage: b.alpha[n],
                     volume: b.volume[n],
                     ..*lay

@@ -118,6 +118,9 @@ impl Sample {
     }
 }
 
+/// Streak levels of a stroke with streaks (see `PreparedBristle::tone_ks`).
+const TONE_LEVELS: usize = 33;
+
 /// Hairs per [`HairLanes`] group.
 const LANES: usize = 4;
 
@@ -218,11 +221,18 @@ struct PreparedBristle {
     /// Largest hair radius share.
     r_max: f32,
     ks: [f32; BANDS],
-    /// Reflectance per band of the stroke's colour (for the streaks).
-    refl: [f32; BANDS],
     /// Per bristle, its streak factor on the reflectance, `1 ± streaks`, then one more
     /// (the last bristle's again), so a lookup between two bristles never runs off.
     tones: Vec<f32>,
+    /// The stroke's `K/S` with its reflectance scaled by each of [`TONE_LEVELS`] streak
+    /// factors evenly spread over `1 ± streaks` (one level, the plain colour, without
+    /// streaks): a pixel takes the level nearest its factor (steps of about 1% of
+    /// reflectance, a fraction of a unit of L*), so no pixel converts a colour.
+    tone_ks: Vec<[f32; BANDS]>,
+    /// `1 - streaks`, the factor of level 0.
+    tone_lo: f32,
+    /// Levels per unit of streak factor.
+    tone_inv_step: f32,
     opacity: f32,
     thickness: f32,
     ridges: f32,

@@ -6,10 +6,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::{hair_lanes, hair_reach, Hair, PreparedBristle, Sample, MAX_WIDTH, MIN_HALF};
+use super::{
+    hair_lanes, hair_reach, Hair, PreparedBristle, Sample, MAX_WIDTH, MIN_HALF, TONE_LEVELS,
+};
 use crate::brush::geometry::{finite_or, point_bounds, sanitized_points, taper, PathFrame};
 use crate::brush::BrushParams;
-use crate::pigment::Pigment;
+use crate::pigment::{ks_of_reflectance, Pigment, BANDS, R_MIN};
 use crate::strokes::Stroke;
 
 /// Most samples in a stroke's arc-length tables.
@@ -105,6 +107,22 @@ fn streak_tones(params: &BrushParams, n: usize, rng: &mut ChaCha8Rng) -> Vec<f32
         .collect();
     tones.push(*tones.last().unwrap_or(&1.0));
     tones
+}
+
+/// The stroke colour's `K/S` at each streak level: its reflectance scaled by factors
+/// evenly spread over `1 ± streaks` ([`TONE_LEVELS`] of them, or just the colour).
+fn tone_levels(color: [f32; 3], streaks: f32) -> Vec<[f32; BANDS]> {
+    let p = Pigment::from_linear_rgb(color);
+    if !(streaks > 0.0) {
+        return vec![*p.ks()];
+    }
+    let refl = p.reflectance();
+    (0..TONE_LEVELS)
+        .map(|l| {
+            let f = 1.0 - streaks + 2.0 * streaks * l as f32 / (TONE_LEVELS - 1) as f32;
+            refl.map(|r| ks_of_reflectance((r * f).clamp(R_MIN, 1.0)))
+        })
+        .collect()
 }
 
 /// Bristles across a brush `width` pixels wide whose preset asks for `bristles` at
@@ -272,7 +290,13 @@ pub(super) fn prepare(stroke: &Stroke, params: &BrushParams) -> PreparedBristle 
         mean_limp: hs.mean_limp,
         r_max: hs.r_max,
         ks: *Pigment::from_linear_rgb(stroke.color).ks(),
-        refl: Pigment::from_linear_rgb(stroke.color).reflectance(),
+        tone_ks: tone_levels(stroke.color, params.streaks),
+        tone_lo: 1.0 - params.streaks,
+        tone_inv_step: if params.streaks > 0.0 {
+            (TONE_LEVELS - 1) as f32 / (2.0 * params.streaks)
+        } else {
+            0.0
+        },
         tones,
         opacity: (params.opacity * finite_or(stroke.opacity, 0.0)).clamp(0.0, 1.0),
         thickness: params.thickness,
