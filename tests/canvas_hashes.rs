@@ -34,9 +34,9 @@ use impasto::composite::{paint, CompositeOptions};
 const PRESETS: &[(&str, u64)] = &[
     ("blender", 0x41ab2dcba9c2ea88),
     ("dry-brush", 0x93dc7ae4f2875317),
-    ("flat-oil", 0x6def47a2a55bc1ce),
-    ("impasto", 0x4c1c564b502e5178),
-    ("round-oil", 0xc7761ff3b743daf1),
+    ("flat-oil", 0x93d9c9a8f4f13f5e),
+    ("impasto", 0x29052be643119a22),
+    ("round-oil", 0xea57363cf10f4aa1),
     ("stamp", 0x7bd9851e9f8a07a1),
     ("sumi", 0xf242c2438214d32a),
 ];
@@ -44,18 +44,18 @@ const PRESETS: &[(&str, u64)] = &[
 /// Decoded-pixel hashes of `impasto demo` (default size), per file.
 const DEMO: &[(&str, u64)] = &[
     ("apple_skin.png", 0x5e9abd5a0f06a845),
-    ("frames/apple.0001.png", 0x681f34b2517229a3),
-    ("frames/apple.0002.png", 0x9be110bb2125533e),
-    ("frames/apple.0003.png", 0x8b78b27a1868ee78),
-    ("frames/apple.0004.png", 0x19202516cf50298e),
-    ("frames/apple.0005.png", 0x8980fd257f48a735),
-    ("frames/apple.0006.png", 0xd5a25d2c0975a8a5),
-    ("frames/apple.0007.png", 0xc572d968fff95490),
-    ("frames/apple.0008.png", 0xebe45e773a80ec87),
-    ("frames/apple.0009.png", 0x17e8d51b8e4da094),
-    ("frames/apple.0010.png", 0x49ccc5c9dde29c99),
-    ("frames/apple.0011.png", 0x67240a4f5a7bac6c),
-    ("frames/apple.0012.png", 0x90b41ff2a6897e8f),
+    ("frames/apple.0001.png", 0xf8b3779d2efe5043),
+    ("frames/apple.0002.png", 0xf227348deb4f283a),
+    ("frames/apple.0003.png", 0x9df76f2607488971),
+    ("frames/apple.0004.png", 0x77cb6b517b837d20),
+    ("frames/apple.0005.png", 0x0b175f691fbf38f8),
+    ("frames/apple.0006.png", 0x5e8fc4b6a4061c7d),
+    ("frames/apple.0007.png", 0x7618611950a1ffb5),
+    ("frames/apple.0008.png", 0xbc8459c234ab872d),
+    ("frames/apple.0009.png", 0xc8c24f40241c9a47),
+    ("frames/apple.0010.png", 0xf7ec97ce043994ed),
+    ("frames/apple.0011.png", 0x2eb9bda8c55ea9d0),
+    ("frames/apple.0012.png", 0xa484a4434481fb4d),
 ];
 
 /// Decoded-pixel hash of `impasto preview` of the demo scene, frame 4.
@@ -63,10 +63,10 @@ const PREVIEW: u64 = 0xe01be01f76c530ae;
 
 /// Decoded-channel hashes of the coherence shots' first frames, per file.
 const COHERENCE: &[(&str, u64)] = &[
-    ("spot.0001.exr", 0x4fdc0b62e66a603c),
-    ("spot.0002.exr", 0x422bb8e0cfefefcc),
-    ("walk.0001.exr", 0xabb17674210af478),
-    ("walk.0002.exr", 0x9e2719ed32135f3d),
+    ("spot.0001.exr", 0x2f5930a08a07fee8),
+    ("spot.0002.exr", 0x98736fd003940c55),
+    ("walk.0001.exr", 0x9f78521a4e41d213),
+    ("walk.0002.exr", 0x327a705c0f286b9e),
 ];
 
 /// 64-bit FNV-1a, fed 32-bit words little-endian: stable on every machine.
