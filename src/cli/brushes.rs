@@ -2,7 +2,7 @@
 //! brush presets.
 //!
 //! Argument parsing and printing only; the presets and their documented TOML form come
-//! from [`crate::brush`], the swatch sheet from [`crate::gallery`].
+//! from [`crate::brush`], the anatomy sheet from [`crate::sheet`].
 
 use std::path::PathBuf;
 
@@ -19,7 +19,7 @@ pub enum BrushesCommand {
     List(LibArgs),
     /// Print one preset as TOML, every parameter annotated from the parameter table.
     Show(ShowArgs),
-    /// Render a swatch sheet, one row per preset, as a PNG.
+    /// Render the anatomy sheet, one labelled row per preset (strokes at 8, 24 and 96 px, pressure ramp, over wet and dry paint, depletion), as a PNG.
     Gallery(GalleryArgs),
     /// Print the brush parameter table (Markdown), as in `docs/brushes.md`.
     Params,
