@@ -273,23 +273,9 @@ pub fn blend_optical_lanes<S: Simd>(
     out
 }
 
-/// The linear RGB of [`perceptual_lanes`] coordinates, clamped to `[0, 1]` (the lanes'
-/// [`from_perceptual`]).
-#[inline(always)]
-pub(crate) fn from_perceptual_lanes<S: Simd>(s: S, p: [S::F; 3]) -> [S::F; 3] {
-    let (zero, one) = (s.splat(0.0), s.splat(1.0));
-    let xyz = [p[0] * p[0] * p[0], p[1] * p[1] * p[1], p[2] * p[2] * p[2]];
-    let mut out = [zero; 3];
-    for (v, row) in out.iter_mut().zip(&RGB_OF_XYZ) {
-        let x = s.splat(row[0]) * xyz[0] + s.splat(row[1]) * xyz[1] + s.splat(row[2]) * xyz[2];
-        *v = one.min(zero.max(x));
-    }
-    out
-}
-
 /// [`perceptual`] on lanes, with the same operations.
 #[inline(always)]
-pub(crate) fn perceptual_lanes<S: Simd>(s: S, rgb: [S::F; 3]) -> [S::F; 3] {
+fn perceptual_lanes<S: Simd>(s: S, rgb: [S::F; 3]) -> [S::F; 3] {
     let mut out = [s.splat(0.0); 3];
     for (o, row) in out.iter_mut().zip(&XYZ_OF_RGB) {
         let x = s.splat(row[0]) * rgb[0] + s.splat(row[1]) * rgb[1] + s.splat(row[2]) * rgb[2];

@@ -113,15 +113,17 @@ fn difference(a: &image::RgbImage, b: &image::RgbImage, keep: &[bool]) -> (f64, 
 }
 
 /// Measured on the bench scene at 1280×720 (19,516 strokes, about 9 layers), frame 3,
-/// over the pixels both paint: mean 2.27, 95th percentile 10, max 50 codes. The tail is
-/// where strongly different wet paints mix: the raster mixes on three channels with a
-/// capped absorption (so blue and yellow never go black), production over eight
-/// spectral bands (before the colour-fidelity change, whose wet mix and optical blend
-/// the raster now follows, it was mean 2.29, p95 5, max 91). See `docs/preview.md`. The
-/// bounds leave a small margin over the measurement so that a change in either model
-/// shows up here.
-const MEAN_BOUND: f64 = 3.0;
-const P95_BOUND: u8 = 11;
+/// over the pixels both paint: mean 3.90, 95th percentile 12, max 125 codes. The
+/// difference is the colour model, not the footprint: production covers with a thin
+/// film by an optical blend along the CIELAB line and mixes over eight spectral bands;
+/// the raster weighs a thin film into the pixel's three-channel `K/S` and caps the
+/// absorption where paints mix, so blue and yellow never go black. (Following
+/// production's optical blend in the raster measured mean 2.27, p95 10, but painted
+/// 2.7 times slower; before the colour-fidelity change the figures were mean 2.29,
+/// p95 5, max 91.) See `docs/preview.md`. The bounds leave a small margin over the
+/// measurement so that a change in either model shows up here.
+const MEAN_BOUND: f64 = 4.2;
+const P95_BOUND: u8 = 13;
 /// Whether any pixel within one pixel (8-neighbourhood) of `i` is set in `mask`.
 fn near(mask: &[bool], w: usize, h: usize, i: usize) -> bool {
     near_by(mask, w, h, i, 1)

@@ -42,10 +42,7 @@ use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
 use crate::output::FramePasses;
-use crate::pigment::{
-    from_perceptual_lanes, ks_of_reflectance, perceptual_lanes, reflectance_of_ks, rgb_of_ks,
-    Pigment, R_MIN,
-};
+use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::stream::StrokeStream;
 
 use super::ribbon::{Ribbon, RibbonScratch, HALVES, LANES, ROW_BLOCK};
@@ -257,82 +254,34 @@ fn lay<S: Simd>(s: S, cov: [S::F; HALVES], film: &Film, px: Px) {
         s.splat(film.ks[2]),
     ];
     let (lw, f) = (s.splat(film.wetness), s.splat(MIX_FILM));
-    let (zero, one) = (s.splat(0.0), s.splat(1.0));
+    let one = s.splat(1.0);
     for (h, &cov) in cov.iter().enumerate() {
         let o = 8 * h;
         let a = cov.min(one);
         let v = (a * s.splat(film.thickness)).min(s.splat(1e6));
         let (v0, w0) = (s.load(&px.vol[o..]), s.load(&px.wet[o..]));
         (w0 + (lw - w0) * a).store(&mut px.wet[o..]);
-        // The production rule (`CanvasFields::lay_film`): only the wet paint the film
-        // reaches mixes, a thin film covers rather than mixes.
+        // The production rule (`CanvasFields::lay_film`) for what mixes: only the wet
+        // paint the film reaches. The film's coverage then weighs the mix itself (in
+        // `K/S`, as before the optical blend): production blends a thin film along the
+        // CIELAB line instead, which costs the preview more than its budget.
         let reach = (v0 * w0).min(s.splat(2.0) * v);
-        let share = one - (one - (v + f) / (v + reach + f)) * a;
+        let share = a * (v + f) / (v + reach + f);
         (v0 + v).store(&mut px.vol[o..]);
-        let old = [s.load(&px.r[o..]), s.load(&px.g[o..]), s.load(&px.b[o..])];
         // Three channels cannot hold the spectral overlap that keeps blue and yellow
-        // green in the eight bands, so where paints really mix (share below 1) each
-        // channel's absorption is capped at `MIX_KS_CAP` first: such mixes go dark
-        // green or grey, never black. An unmixed film (share 1) keeps its exact colour.
+        // green in the eight bands, so where paints mix (share below 1) each channel's
+        // absorption is capped at `MIX_KS_CAP` first: such mixes go dark, never black.
+        // A fully covering film (share 1) keeps its exact colour.
         let cap = s.splat(MIX_KS_CAP);
-        let mut mixed = [zero; 3];
-        for (c, k) in [lr, lg, lb].into_iter().enumerate() {
-            let (o0, k0) = (old[c].min(cap), k.min(cap));
-            let m = o0 + (k0 - o0) * share;
-            mixed[c] = share.lt(one).select(m, old[c] + (k - old[c]) * share);
+        for (p, k) in [(&mut *px.r, lr), (&mut *px.g, lg), (&mut *px.b, lb)] {
+            let old = s.load(&p[o..]);
+            let (o0, k0) = (old.min(cap), k.min(cap));
+            let capped = o0 + (k0 - o0) * share;
+            let exact = old + (k - old) * share;
+            // A lane with no coverage has share 0 and keeps its bits.
+            share.lt(one).select(capped, exact).store(&mut p[o..]);
         }
-        // Then the optical blend by coverage along the CIELAB line, where the film is
-        // thin (`pigment::blend_optical`, on three channels).
-        let thin = a.lt(one) & a.gt(zero);
-        let out = if thin.movemask() != 0 {
-            let u = perceptual_lanes(s, rgb3_lanes(s, old));
-            let m = perceptual_lanes(s, rgb3_lanes(s, mixed));
-            let p = [
-                u[0] + (m[0] - u[0]) * a,
-                u[1] + (m[1] - u[1]) * a,
-                u[2] + (m[2] - u[2]) * a,
-            ];
-            let k = ks3_lanes(s, from_perceptual_lanes(s, p));
-            [
-                thin.select(k[0], mixed[0]),
-                thin.select(k[1], mixed[1]),
-                thin.select(k[2], mixed[2]),
-            ]
-        } else {
-            mixed
-        };
-        // Lanes with no coverage keep their bits.
-        let none = a.gt(zero);
-        none.select(out[0], old[0]).store(&mut px.r[o..]);
-        none.select(out[1], old[1]).store(&mut px.g[o..]);
-        none.select(out[2], old[2]).store(&mut px.b[o..]);
     }
-}
-
-/// [`rgb3`] on lanes.
-#[inline(always)]
-fn rgb3_lanes<S: Simd>(s: S, ks: [S::F; 3]) -> [S::F; 3] {
-    let (zero, one) = (s.splat(0.0), s.splat(1.0));
-    let mut out = [zero; 3];
-    for (o, k) in out.iter_mut().zip(ks) {
-        let x = k.max(zero);
-        let r = one + x - (x * x + s.splat(2.0) * x).sqrt();
-        *o = one.min(zero.max((r - s.splat(R_MIN)) / s.splat(1.0 - R_MIN)));
-    }
-    out
-}
-
-/// [`ks3`] on lanes.
-#[inline(always)]
-fn ks3_lanes<S: Simd>(s: S, rgb: [S::F; 3]) -> [S::F; 3] {
-    let (zero, one) = (s.splat(0.0), s.splat(1.0));
-    let mut out = [zero; 3];
-    for (o, c) in out.iter_mut().zip(rgb) {
-        let r = s.splat(R_MIN) + s.splat(1.0 - R_MIN) * one.min(zero.max(c));
-        let r = one.min(s.splat(R_MIN).max(r));
-        *o = (one - r) * (one - r) / (s.splat(2.0) * r);
-    }
-    out
 }
 
 /// Clears a tile, paints the strokes of its bin in order and reads the result out as
