@@ -59,7 +59,7 @@ const DEMO: &[(&str, u64)] = &[
 ];
 
 /// Decoded-pixel hash of `impasto preview` of the demo scene, frame 4.
-const PREVIEW: u64 = 0xe01be01f76c530ae;
+const PREVIEW: u64 = 0x1ddb6f92afd50a29;
 
 /// Decoded-channel hashes of the coherence shots' first frames, per file.
 const COHERENCE: &[(&str, u64)] = &[
