@@ -23,7 +23,7 @@ use std::path::Path;
 
 use glam::Vec2;
 
-use crate::brush::{BrushParams, BrushPreset, PresetLibrary};
+use crate::brush::{BrushPreset, PresetLibrary};
 use crate::canvas::{Canvas, CanvasConfig};
 use crate::composite;
 use crate::error::{Error, Result};
@@ -103,20 +103,7 @@ pub fn row_stream(preset: &BrushPreset) -> StrokeStream {
             )
         })
         .collect();
-    let stripe_brush = BrushPreset {
-        name: "gallery-stripe".into(),
-        description: "wet stripe under the drag test".into(),
-        model: "stamp".into(),
-        painter: Vec::new(),
-        params: BrushParams {
-            opacity: 1.0,
-            hardness: 0.8,
-            taper: 0.0,
-            thickness: 0.5,
-            wetness: 1.0,
-            ..Default::default()
-        },
-    };
+    let stripe_brush = crate::sheet::stripe_brush("gallery-stripe", 0.5, 1.0);
     StrokeStream {
         frame: 0,
         width: ROW_W,

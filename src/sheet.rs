@@ -66,8 +66,9 @@ fn line(x0: f32, x1: f32, y: f32, n: usize, p: impl Fn(f32) -> f32) -> Vec<Strok
         .collect()
 }
 
-/// A stamp brush that lays the yellow stripes, wet (`wetness` 1) or dry (0).
-fn stripe_brush(name: &str, wetness: f32) -> BrushPreset {
+/// A stamp brush that lays a stripe for a drag test: `thickness` height units, wet
+/// (`wetness` 1) or dry (0). The gallery's golden rows use it too.
+pub(crate) fn stripe_brush(name: &str, thickness: f32, wetness: f32) -> BrushPreset {
     BrushPreset {
         name: name.into(),
         description: "stripe under the drag test".into(),
@@ -77,7 +78,7 @@ fn stripe_brush(name: &str, wetness: f32) -> BrushPreset {
             opacity: 1.0,
             hardness: 0.8,
             taper: 0.0,
-            thickness: 0.4,
+            thickness,
             wetness,
             ..Default::default()
         },
@@ -149,8 +150,8 @@ pub fn row_stream(preset: &BrushPreset) -> StrokeStream {
         brushes: vec![
             preset.clone(),
             dry,
-            stripe_brush("sheet-wet-stripe", 1.0),
-            stripe_brush("sheet-dry-stripe", 0.0),
+            stripe_brush("sheet-wet-stripe", 0.4, 1.0),
+            stripe_brush("sheet-dry-stripe", 0.4, 0.0),
         ],
         strokes: strokes
             .into_iter()
