@@ -93,6 +93,22 @@ fn single_strokes_meet_the_fidelity_thresholds() {
             bad.push(format!("pickup {}: ΔE {d:.2} > 8 three widths on", p[0]));
         }
     }
+    // Relief: ridges along the stroke (the slope across it) on most thick paint, at
+    // both widths, level and at 30°.
+    let relief = v["relief"].as_array().unwrap();
+    assert!(relief.len() >= 12, "{} relief figures", relief.len());
+    for r in relief {
+        if !(num(r, "across") >= 0.6 && num(r, "pixels") >= 1000.0) {
+            bad.push(format!(
+                "relief {} at {} px, {}°: {:.1}% of {} thick pixels slope across",
+                r["preset"],
+                r["width"],
+                r["angle"],
+                100.0 * num(r, "across"),
+                r["pixels"]
+            ));
+        }
+    }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 

@@ -17,6 +17,9 @@
 //!   ground's and the paint's colours, over the outer band (`W/4 < |t| ≤ W/2 + 1`);
 //! - **pickup**: a blue stroke dragged across a wet yellow one: ΔE of its core to blue,
 //!   three widths after the crossing;
+//! - **relief**: the share of a stroke's thick-paint pixels whose surface slope runs
+//!   across the stroke, so that its ridges lie along it ([`relief`]), for straight
+//!   strokes at 24 and 64 px, level and at 30°;
 //! - **real recordings**: the share of the recorded points of real Painter recordings
 //!   whose pixel (or a neighbour) is painted.
 //!
@@ -24,9 +27,12 @@
 
 pub mod lab;
 pub mod recording;
+pub mod relief;
 
 use lab::{delta_e2000, Lab};
-use recording::{painted, replay, script_text, straight, Image, ScriptedStroke, GROUND};
+use recording::{
+    line, painted, replay, replay_canvas, script_text, straight, Image, ScriptedStroke, GROUND,
+};
 
 /// The presets the anatomy figures cover, as Painter variants the built-in brush map
 /// sends to them.
@@ -75,6 +81,22 @@ pub struct StrokeFigures {
     pub edge_p90: f64,
 }
 
+/// One stroke's relief figure.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ReliefFigure {
+    /// Preset.
+    pub preset: String,
+    /// Width, pixels.
+    pub width: f32,
+    /// Direction of travel, degrees from the x axis (y down).
+    pub angle: f32,
+    /// Share of thick-paint pixels whose slope runs across the stroke (within 30° of
+    /// perpendicular to it).
+    pub across: f64,
+    /// Thick-paint pixels measured.
+    pub pixels: usize,
+}
+
 /// One recording's figure.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct RecordingFigure {
@@ -94,6 +116,8 @@ pub struct Report {
     /// Per preset, ΔE2000 to blue of a blue stroke three widths after crossing wet
     /// yellow.
     pub pickup: Vec<(String, f64)>,
+    /// Per preset, width and direction: how much of the relief runs along the stroke.
+    pub relief: Vec<ReliefFigure>,
     /// Per recording: its file name and the share of its points painted, or why it
     /// could not be replayed (as `impasto replay` would say).
     pub recordings: Vec<RecordingFigure>,
@@ -204,6 +228,45 @@ fn measure_stroke(
         streak_across: std(&rows),
         streak_along: std(&cols),
         edge_p90: edge_p90(&img, &lay, ground, want),
+    })
+}
+
+/// The relief figure of one straight stroke of `preset` at width `w`, travelling at
+/// `angle` degrees from the x axis (y down), in the slate of [`COLOURS`].
+fn measure_relief(
+    preset: &str,
+    variant: (&'static str, &'static str),
+    w: f32,
+    angle: f32,
+) -> crate::Result<ReliefFigure> {
+    let lay = Layout::new(w);
+    let len = lay.x1 - lay.x0;
+    let (c, s) = (angle.to_radians().cos(), angle.to_radians().sin());
+    let mid = (0.5 * (lay.x0 + lay.x1), lay.cy);
+    let from = (mid.0 - 0.5 * len * c, mid.1 - 0.5 * len * s);
+    let to = (mid.0 + 0.5 * len * c, mid.1 + 0.5 * len * s);
+    let side = (lay.canvas.0 as f32).max(len * s.abs() + 3.0 * w + 64.0);
+    let (cw, ch) = (lay.canvas.0, (side as u32).max(lay.canvas.1));
+    let (from, to) = {
+        let dy = 0.5 * (ch as f32 - lay.canvas.1 as f32);
+        ((from.0, from.1 + dy), (to.0, to.1 + dy))
+    };
+    let stroke = ScriptedStroke {
+        variant,
+        color: COLOURS[7].1,
+        width: w,
+        points: line(from, to),
+    };
+    let canvas = replay_canvas(&script_text(cw, ch, &[stroke]))?;
+    let body = relief::Body { from, to, width: w };
+    let (across, pixels) =
+        relief::across_share(&canvas, &crate::shade::ShadeConfig::default(), &body);
+    Ok(ReliefFigure {
+        preset: preset.to_string(),
+        width: w,
+        angle,
+        across,
+        pixels,
     })
 }
 
@@ -376,6 +439,14 @@ pub fn run(recordings: Option<&std::path::Path>) -> crate::Result<Report> {
     for &(preset, variant) in PRESETS {
         pick.push((preset.to_string(), pickup(variant)?));
     }
+    let mut relief = Vec::new();
+    for &(preset, variant) in PRESETS {
+        for w in [24.0, 64.0] {
+            for angle in [0.0, 30.0] {
+                relief.push(measure_relief(preset, variant, w, angle)?);
+            }
+        }
+    }
     let mut recs = Vec::new();
     for f in files {
         let bytes = std::fs::read(&f)
@@ -402,6 +473,7 @@ pub fn run(recordings: Option<&std::path::Path>) -> crate::Result<Report> {
     Ok(Report {
         strokes,
         pickup: pick,
+        relief,
         recordings: recs,
     })
 }
@@ -427,6 +499,16 @@ pub fn table(r: &Report) -> String {
     }
     for (p, d) in &r.pickup {
         s += &format!("pickup {p}: ΔE to blue 3 widths after wet yellow {d:.2}\n");
+    }
+    for f in &r.relief {
+        s += &format!(
+            "relief {} W {} at {}°: {:.1}% of {} thick-paint pixels slope across the stroke\n",
+            f.preset,
+            f.width,
+            f.angle,
+            100.0 * f.across,
+            f.pixels
+        );
     }
     for f in &r.recordings {
         match (f.painted, &f.error) {

@@ -3,6 +3,7 @@
 //! default impasto lighting, relief and grain).
 
 use crate::brush::PresetLibrary;
+use crate::canvas::Canvas;
 use crate::output::png::png_samples;
 use crate::output::{FramePasses, OutputOptions};
 use crate::painter::{self, BrushMap, ParseOptions, ReplayOptions};
@@ -31,6 +32,18 @@ pub fn straight(x0: f32, x1: f32, y: f32, p: impl Fn(f32) -> f32) -> Vec<(f32, f
         .map(|i| {
             let f = i as f32 / n as f32;
             (x0 + (x1 - x0) * f, y, p(f))
+        })
+        .collect()
+}
+
+/// A straight stroke from `from` to `to` at pressure 1, a point every 2 px.
+pub fn line(from: (f32, f32), to: (f32, f32)) -> Vec<(f32, f32, f32)> {
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let n = (((dx * dx + dy * dy).sqrt() / 2.0).ceil() as usize).max(1);
+    (0..=n)
+        .map(|i| {
+            let f = i as f32 / n as f32;
+            (from.0 + dx * f, from.1 + dy * f, 1.0)
         })
         .collect()
 }
@@ -85,13 +98,7 @@ impl Image {
 /// Replays `text` as `impasto replay` does with its defaults and returns the PNG's
 /// pixels.
 pub fn replay(text: &str) -> crate::Result<Image> {
-    let bad = |e: painter::PainterError| crate::Error::Invalid(e.to_string());
-    let script = painter::parse(text, &ParseOptions::default()).map_err(bad)?;
-    let lib = PresetLibrary::builtin();
-    let opts = ReplayOptions { default_size: 20.0 };
-    let (stream, _) =
-        painter::to_stream(&script, &lib, &BrushMap::default(), &opts).map_err(bad)?;
-    let canvas = crate::composite::paint(&stream, &Default::default())?;
+    let canvas = replay_canvas(text)?;
     let passes = FramePasses::from_canvas(&canvas, &ShadeConfig::default())?;
     let out = OutputOptions::default();
     let bytes = png_samples(&passes, &out);
@@ -102,6 +109,18 @@ pub fn replay(text: &str) -> crate::Result<Image> {
         .map(|p| [p[0], p[1], p[2]])
         .collect();
     Ok(Image { width, height, rgb })
+}
+
+/// Replays `text` as `impasto replay` does with its defaults and returns the painted
+/// canvas, before shading.
+pub fn replay_canvas(text: &str) -> crate::Result<Canvas> {
+    let bad = |e: painter::PainterError| crate::Error::Invalid(e.to_string());
+    let script = painter::parse(text, &ParseOptions::default()).map_err(bad)?;
+    let lib = PresetLibrary::builtin();
+    let opts = ReplayOptions { default_size: 20.0 };
+    let (stream, _) =
+        painter::to_stream(&script, &lib, &BrushMap::default(), &opts).map_err(bad)?;
+    crate::composite::paint(&stream, &Default::default())
 }
 
 /// Whether `c` differs from `ground` by more than 0.06 in summed 0–1 RGB: "painted".
