@@ -9,9 +9,10 @@
 //! stroke of the stream, in the stream's order, with an approximate footprint:
 //!
 //! - **Where and how much**: a [`Ribbon`], the stroke's path simplified to a few tapered
-//!   segments (within a third of a pixel of the stamp's path and half-width), with the
-//!   stamp's own edge ramp, pressure, taper, hardness and opacity. Edges can move by a
-//!   fraction of a pixel against the production stamp; no stroke is added or dropped.
+//!   segments (within a third of a pixel of the stamp's path and half-width), measured
+//!   by the stamp's own footprint engine and coverage rule (edge ramp, pressure, taper,
+//!   hardness and opacity). Edges can move by a fraction of a pixel against the
+//!   production stamp; no stroke is added or dropped.
 //! - **How much of the new paint shows** is the production rule: the share of the new
 //!   film over the wet paint under it, `a·(v + f) / (v + V·w + f)` (coverage `a`, the
 //!   new volume `v`, the volume `V` and wetness `w` already there), with the same volume
@@ -23,14 +24,15 @@
 //! The difference to the production stamp on the bench scene is measured by a test
 //! (`tests/preview_raster.rs`) with documented bounds. There is no height, so no impasto
 //! lighting, and no depth or coverage pass; a preview file is the unshaded picture.
-//! Tiles are kept between frames and cleared as they are painted; strokes are binned
-//! into tiles in painting order and tiles paint in parallel. A stroke's rows are cut to
-//! its capsules ([`Ribbon::row_block`]) and its lane chunks listed before any is painted,
-//! so the branchy row geometry stays out of the chunks' arithmetic. Each tile is read
-//! out as window pixels as soon as it is painted, while it is in cache. Each pixel's
-//! value depends only on the strokes over it, in order, and each stroke's coverage only
-//! on the pixel's position, so the picture and its window pixels are bit-identical for
-//! any tile size and thread count (tested).
+//! Tiles are kept between frames and cleared as they are painted, and so are the
+//! strokes' ribbons, rebuilt in place ([`Ribbon::renew_in`]); strokes are binned into
+//! tiles in painting order and tiles paint in parallel. A stroke's rows are cut to its
+//! capsules eight at a time ([`Ribbon::clip_rows`]) and then painted row by row, in
+//! whole lane chunks from each row's first reachable column ([`Ribbon::row_with`],
+//! [`Ribbon::chunk_with`]). Each tile is read out as window pixels as soon as it is
+//! painted, while it is in cache. Each pixel's value depends only on the strokes over
+//! it, in order, and each stroke's coverage only on the pixel's position, so the picture
+//! and its window pixels are bit-identical for any tile size and thread count (tested).
 //!
 //! A lane chunk is [`LANES`] = 16 pixels, two eight-lane vectors. The whole tile loop
 //! (clear, paint every stroke of the bin, read out) is one [`crate::simd`] kernel,
@@ -41,11 +43,13 @@
 use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
+use crate::brush::BrushParams;
 use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::stream::StrokeStream;
+use crate::strokes::Stroke;
 
-use super::ribbon::{Ribbon, RibbonScratch, HALVES, LANES, ROW_BLOCK};
+use super::ribbon::{Ribbon, RibbonRow, RibbonScratch, HALVES, LANES, ROW_BLOCK};
 use super::PreviewError;
 use crate::color::Srgb8;
 use crate::simd::{self, F32x8, I32x8, Kernel, Portable, Simd};
@@ -98,8 +102,8 @@ struct Tile {
     words: Vec<u32>,
     /// Scratch: linear RGB of one row, planar.
     rgb: [Vec<f32>; 3],
-    /// Scratch: the lane chunks `(x, y)` of the stroke being painted.
-    chunks: Vec<(i32, i32)>,
+    /// Scratch: the footprint of the row being painted.
+    row: RibbonRow,
 }
 
 impl Tile {
@@ -162,40 +166,40 @@ impl Tile {
             thickness: sh.thickness,
             wetness: sh.wetness.clamp(0.0, 1.0),
         };
-        // First the rows' reachable columns, as a list of lane chunks; then the chunks,
-        // one after another. Kept apart, the branchy row geometry does not stall the
-        // long arithmetic of the chunks, which the processor can then overlap.
-        let mut chunks = std::mem::take(&mut self.chunks);
-        chunks.clear();
-        for yb in (y0..y1).step_by(ROW_BLOCK) {
-            let spans = sh.row_block(yb, self.x0, tx1);
-            for (y, &(rx0, rx1)) in (yb..y1).zip(&spans) {
-                // Whole chunks from the row's first reachable column; lanes past its last
-                // get coverage 0 from the geometry itself and are left exactly as they
-                // were.
-                for x in (rx0..rx1).step_by(LANES) {
-                    chunks.push((x, y));
-                }
+        let Some((y0, y1)) = sh.rows_near(simd, (self.x0, tx1), (y0, y1)) else {
+            return;
+        };
+        let mut row = std::mem::take(&mut self.row);
+        let st = self.stride;
+        for y in y0..y1 {
+            if (y - y0) % ROW_BLOCK as i32 == 0 {
+                sh.clip_rows(simd, y, &mut row);
+            }
+            // The row's reachable columns, measured once; then its lane chunks, whole
+            // from the first of them: lanes past the last get coverage 0 and are left
+            // exactly as they were.
+            let Some((rx0, rx1)) = sh.row_with(y, self.x0, tx1, &mut row) else {
+                continue;
+            };
+            let r = (y - self.y0) as usize;
+            let fields = &mut self.px[r * FIELDS * st..][..FIELDS * st];
+            let (red, rest) = fields.split_at_mut(st);
+            let (green, rest) = rest.split_at_mut(st);
+            let (blue, rest) = rest.split_at_mut(st);
+            let (vol, wet) = rest.split_at_mut(st);
+            for x in (rx0..rx1).step_by(LANES) {
+                let c = (x - self.x0) as usize;
+                let px = Px {
+                    vol: (&mut vol[c..c + LANES]).try_into().expect("chunk"),
+                    wet: (&mut wet[c..c + LANES]).try_into().expect("chunk"),
+                    r: (&mut red[c..c + LANES]).try_into().expect("chunk"),
+                    g: (&mut green[c..c + LANES]).try_into().expect("chunk"),
+                    b: (&mut blue[c..c + LANES]).try_into().expect("chunk"),
+                };
+                lay(simd, sh.chunk_with(simd, &row, x), &film, px);
             }
         }
-        for &(x, y) in &chunks {
-            let s = self.stride;
-            let (row, c) = ((y - self.y0) as usize, (x - self.x0) as usize);
-            let fields = &mut self.px[row * FIELDS * s..][..FIELDS * s];
-            let (r, rest) = fields.split_at_mut(s);
-            let (g, rest) = rest.split_at_mut(s);
-            let (b, rest) = rest.split_at_mut(s);
-            let (vol, wet) = rest.split_at_mut(s);
-            let px = Px {
-                vol: (&mut vol[c..c + LANES]).try_into().expect("chunk"),
-                wet: (&mut wet[c..c + LANES]).try_into().expect("chunk"),
-                r: (&mut r[c..c + LANES]).try_into().expect("chunk"),
-                g: (&mut g[c..c + LANES]).try_into().expect("chunk"),
-                b: (&mut b[c..c + LANES]).try_into().expect("chunk"),
-            };
-            lay(simd, sh.chunk_with(simd, x, y), &film, px);
-        }
-        self.chunks = chunks;
+        self.row = row;
     }
 }
 
@@ -307,6 +311,24 @@ impl Kernel for PaintBin<'_> {
     }
 }
 
+/// The parameters of the brush `s` names.
+fn params_of<'a>(stream: &'a StrokeStream, s: &Stroke) -> Result<&'a BrushParams, crate::Error> {
+    let preset = stream.brushes.get(s.brush).ok_or_else(|| {
+        crate::Error::Invalid(format!(
+            "stroke {} names brush #{} of {}",
+            s.id,
+            s.brush,
+            stream.brushes.len()
+        ))
+    })?;
+    Ok(&preset.params)
+}
+
+/// Per-channel `K/S` of a stroke's paint as the canvas would show it.
+fn stroke_ks(s: &Stroke) -> [f32; 3] {
+    ks3(rgb_of_ks(Pigment::from_linear_rgb(s.color).ks()))
+}
+
 /// Reusable tiles of one raster size, painted with the stamp footprint in linear RGB.
 pub struct StampRaster {
     tile: u32,
@@ -316,6 +338,8 @@ pub struct StampRaster {
     tiles_x: usize,
     ground: Ground,
     portable: bool,
+    /// The strokes of the last frame painted, kept for their memory.
+    strokes: Vec<FastStroke>,
 }
 
 impl StampRaster {
@@ -329,6 +353,7 @@ impl StampRaster {
             tiles_x: 0,
             ground: Ground::default(),
             portable: false,
+            strokes: Vec::new(),
         }
     }
 
@@ -380,24 +405,30 @@ impl StampRaster {
     /// used, but every stroke is painted with the stamp footprint whatever its model.
     pub fn paint(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
         self.layout(stream);
-        let strokes: Vec<FastStroke> = stream
-            .strokes
+        // The strokes of the last frame are made over into this frame's, so that their
+        // memory is reused; any more are new.
+        let strokes = &mut self.strokes;
+        strokes.truncate(stream.strokes.len());
+        let kept = strokes.len();
+        strokes
+            .par_iter_mut()
+            .zip(stream.strokes[..kept].par_iter())
+            .try_for_each_init(RibbonScratch::default, |scratch, (f, s)| {
+                f.shape.renew_in(s, params_of(stream, s)?, scratch);
+                f.ks = stroke_ks(s);
+                Ok::<_, crate::Error>(())
+            })?;
+        let more: Vec<FastStroke> = stream.strokes[kept..]
             .par_iter()
             .map_init(RibbonScratch::default, |scratch, s| {
-                let preset = stream.brushes.get(s.brush).ok_or_else(|| {
-                    crate::Error::Invalid(format!(
-                        "stroke {} names brush #{} of {}",
-                        s.id,
-                        s.brush,
-                        stream.brushes.len()
-                    ))
-                })?;
                 Ok(FastStroke {
-                    shape: Ribbon::new_in(s, &preset.params, scratch),
-                    ks: ks3(rgb_of_ks(Pigment::from_linear_rgb(s.color).ks())),
+                    shape: Ribbon::new_in(s, params_of(stream, s)?, scratch),
+                    ks: stroke_ks(s),
                 })
             })
             .collect::<Result<_, crate::Error>>()?;
+        strokes.extend(more);
+        let strokes = &self.strokes;
         let bins = crate::composite::bin_strokes(
             strokes.iter().map(|s| s.shape.bounds),
             self.width,
@@ -411,7 +442,7 @@ impl StampRaster {
                 let k = PaintBin {
                     tile,
                     bin,
-                    strokes: &strokes,
+                    strokes,
                     ground: &self.ground,
                 };
                 if self.portable {

@@ -9,7 +9,7 @@ use rand_distr::{Distribution, Normal};
 use super::{
     hair_lanes, hair_reach, Hair, PreparedBristle, Sample, MAX_WIDTH, MIN_HALF, TONE_LEVELS,
 };
-use crate::brush::geometry::{finite_or, point_bounds, sanitized_points, taper, PathFrame};
+use crate::brush::geometry::{finite_or, point_bounds, sanitized_points, PathFrame, Taper};
 use crate::brush::BrushParams;
 use crate::pigment::{ks_of_reflectance, Pigment, BANDS, R_MIN};
 use crate::strokes::Stroke;
@@ -164,10 +164,11 @@ fn tables(frame: &PathFrame, params: &BrushParams, width: f32, half: f32) -> (Ve
     // Every argument of the segment searches below grows with `j`, so each search
     // resumes where the last one ended.
     let (mut at_s, mut at_lo, mut at_hi) = (0, 0, 0);
+    let taper = Taper::new(len, params.taper);
     for j in 0..m {
         let s = j as f32 * ds;
         let (p_raw, tilt) = frame.pressure_tilt_in(frame.seek(s, &mut at_s), s);
-        let p = p_raw.clamp(0.0, 1.0) * taper(s, len, params.taper);
+        let p = p_raw.clamp(0.0, 1.0) * taper.at(s);
         let h = (half
             * (1.0 - params.pressure_spread + params.pressure_spread * p)
             * tip(s, len, half, params.tip))

@@ -20,16 +20,17 @@ pub fn finite_or(v: f32, d: f32) -> f32 {
 
 /// A copy of `stroke`'s points with every value made finite and in range.
 pub fn sanitized_points(stroke: &Stroke) -> Vec<StrokePoint> {
-    stroke
-        .points
-        .iter()
-        .filter(|p| p.pos.is_finite())
-        .map(|p| StrokePoint {
-            pos: p.pos.clamp(Vec2::splat(-MAX_COORD), Vec2::splat(MAX_COORD)),
-            pressure: finite_or(p.pressure, 0.0).clamp(0.0, 1.0),
-            tilt: finite_or(p.tilt, 0.0).clamp(-1.0, 1.0),
-        })
-        .collect()
+    stroke.points.iter().filter_map(sanitized_point).collect()
+}
+
+/// `p` with every value made finite and in range, or `None` if its position is not
+/// finite (such points are dropped): what [`sanitized_points`] keeps of each point.
+pub fn sanitized_point(p: &StrokePoint) -> Option<StrokePoint> {
+    p.pos.is_finite().then(|| StrokePoint {
+        pos: p.pos.clamp(Vec2::splat(-MAX_COORD), Vec2::splat(MAX_COORD)),
+        pressure: finite_or(p.pressure, 0.0).clamp(0.0, 1.0),
+        tilt: finite_or(p.tilt, 0.0).clamp(-1.0, 1.0),
+    })
 }
 
 /// Pixel bounds of the box around `points` (the origin if there are none), widened by

@@ -48,7 +48,21 @@ impl PathFrame {
     /// Builds the frame of a stroke path. Zero-length segments are dropped; a path whose
     /// points all coincide becomes a single point with direction +x.
     pub fn new(points: &[StrokePoint]) -> PathFrame {
-        let mut segs = Vec::with_capacity(points.len());
+        let mut frame = PathFrame {
+            segs: Vec::with_capacity(points.len()),
+            octets: Vec::new(),
+            length: 0.0,
+        };
+        frame.rebuild(points);
+        frame
+    }
+
+    /// Makes this the frame of another path, as [`PathFrame::new`] would, keeping the
+    /// memory it holds: a caller that prepares many strokes one after another (a
+    /// preview frame after frame) allocates nothing once its frames are large enough.
+    pub fn rebuild(&mut self, points: &[StrokePoint]) {
+        let segs = &mut self.segs;
+        segs.clear();
         let mut s = 0.0;
         for w in points.windows(2) {
             let d = w[1].pos - w[0].pos;
@@ -87,12 +101,9 @@ impl PathFrame {
                 inv_dir: Vec2::new(1.0, 0.0),
             });
         }
-        let octets = segs.chunks(OCTET).map(Octet::new).collect();
-        PathFrame {
-            segs,
-            octets,
-            length: s,
-        }
+        self.octets.clear();
+        self.octets.extend(segs.chunks(OCTET).map(Octet::new));
+        self.length = s;
     }
 
     /// Stroke-space position of point `q` (a pixel centre), from the nearest segment.

@@ -1,11 +1,10 @@
 //! The footprint engine's row passes: which pixels of a row a stroke's path can reach,
 //! and, for each of them, where it lies in stroke space.
 //!
-//! The hot path of every brush is [`PathFrame::nearest_row`] (or
-//! [`PathFrame::nearest_row_foot`]): for one pixel row it clips each segment's capsule
-//! to an x range ([`PathFrame::row_spans`], eight segments at a time) and finds, for
-//! every pixel of the row at once, the nearest segment among those whose range holds
-//! the pixel. Every pixel's answer is computed from its own centre `x + 0.5` (never
+//! The hot path of every brush is [`PathFrame::nearest_row`] (or the foot pass of
+//! `super::foot`): for one pixel row it clips each segment's capsule to an x range
+//! ([`PathFrame::row_spans`], eight segments at a time) and finds, for every pixel of
+//! the row at once, the nearest segment among those whose range holds the pixel. Every pixel's answer is computed from its own centre `x + 0.5` (never
 //! accumulated along the row), so it does not depend on where the row or a tile starts.
 //! The passes are written once on [`crate::simd`] lanes; they must not look at a canvas.
 
@@ -139,81 +138,6 @@ impl PathFrame {
             }
         }
     }
-
-    /// [`PathFrame::nearest_row`] for brushes that need only the distance, the arc length
-    /// and the pressure (the stamp): per pixel, the squared distance to the nearest
-    /// segment and, at that segment's foot point, the arc length (as in
-    /// [`RowNearest::s`]) and the pressure interpolated along the segment. Doing it in the
-    /// segment pass saves a per-pixel segment lookup. Pixels no span holds get an infinite
-    /// distance.
-    #[inline(always)]
-    pub fn nearest_row_foot<S: Simd>(
-        &self,
-        s: S,
-        yc: f32,
-        spans: &[RowSpan],
-        x0: i32,
-        x1: i32,
-        out: &mut RowFoot,
-    ) {
-        let n = (x1 - x0).max(0) as usize;
-        // Padded by a chunk, as in `nearest_row`; lanes past the row are never read.
-        let padded = n + ROW_CHUNK;
-        out.x0 = x0;
-        out.len = n;
-        out.d2.clear();
-        out.d2.resize(padded, f32::INFINITY);
-        out.s.clear();
-        out.s.resize(padded, 0.0);
-        out.pressure.clear();
-        out.pressure.resize(padded, 0.0);
-        for sp in spans {
-            // Exact for the finite, clamped coordinates of a path.
-            let a = ((-s.floor(0.5 - sp.lo)).max(x0 as f32) as i32).max(x0);
-            let b = ((s.floor(sp.hi - 0.5) + 1.0).min(x1 as f32) as i32).min(x1);
-            if a >= b {
-                continue;
-            }
-            let seg = &self.segs[sp.seg];
-            let (dx, dy, len) = (seg.dir.x, seg.dir.y, seg.len);
-            let ry = yc - seg.a.y;
-            let (al_c, pp_c) = (ry * dy, dx * ry);
-            let ax = seg.a.x - 0.5;
-            let (s0, p0, dp, inv_len) = (seg.s0, seg.p0, seg.p1 - seg.p0, seg.inv_len);
-            let (ia, ib) = ((a - x0) as usize, (b - x0) as usize);
-            // Lane `xi` of the segment: its squared distance, and the foot point's arc
-            // length and pressure.
-            let lane = |xi: i32| {
-                let rx = xi as f32 - ax;
-                let along = rx * dx + al_c;
-                let perp = pp_c - dy * rx;
-                let u = clamp_foot(along, len);
-                let e = along - u;
-                (e * e + perp * perp, s0 + u, p0 + dp * (u * inv_len))
-            };
-            // Whole chunks from `ia` on local arrays, masked to `[ia, ib)`, so that the
-            // selects become blends and a short span is one or two vector passes.
-            const L: usize = ROW_CHUNK;
-            for c in (ia..ib).step_by(L) {
-                let r = c..c + L;
-                let mut d: [f32; L] = out.d2[r.clone()].try_into().expect("chunk");
-                let mut sv: [f32; L] = out.s[r.clone()].try_into().expect("chunk");
-                let mut pv: [f32; L] = out.pressure[r.clone()].try_into().expect("chunk");
-                let valid = ib - c;
-                let xa = a + (c - ia) as i32;
-                for l in 0..L {
-                    let (d2, sl, p) = lane(xa + l as i32);
-                    let better = (l < valid) & (d2 < d[l]);
-                    sv[l] = if better { sl } else { sv[l] };
-                    pv[l] = if better { p } else { pv[l] };
-                    d[l] = if better { d2 } else { d[l] };
-                }
-                out.d2[r.clone()].copy_from_slice(&d);
-                out.s[r.clone()].copy_from_slice(&sv);
-                out.pressure[r].copy_from_slice(&pv);
-            }
-        }
-    }
 }
 
 /// Per-pixel nearest-segment results of one row; see [`PathFrame::nearest_row`].
@@ -243,8 +167,9 @@ impl RowNearest {
     pub const NONE: u32 = u32::MAX;
 }
 
-/// Pixels [`PathFrame::nearest_row`] evaluates together.
-const ROW_CHUNK: usize = 8;
+/// Pixels [`PathFrame::nearest_row`] and [`PathFrame::nearest_row_foot`] evaluate
+/// together.
+pub(super) const ROW_CHUNK: usize = 8;
 
 /// One segment's constants on one row, for [`PathFrame::nearest_row`].
 struct SegLane {
@@ -305,21 +230,6 @@ impl SegLane {
             .to_bits()
             .store_u32(&mut out.seg[c..]);
     }
-}
-
-/// Per-pixel results of one row from [`PathFrame::nearest_row_foot`].
-#[derive(Clone, Debug, Default)]
-pub struct RowFoot {
-    /// Absolute x of the first pixel.
-    pub x0: i32,
-    /// Pixels in the row. The lane arrays are padded past it (see [`RowNearest::len`]).
-    pub len: usize,
-    /// Squared distance to the nearest segment (infinite where no span holds the pixel).
-    pub d2: Vec<f32>,
-    /// Arc length of the foot point on the nearest segment.
-    pub s: Vec<f32>,
-    /// Interpolated pressure at the foot point.
-    pub pressure: Vec<f32>,
 }
 
 /// A conservative x range of one segment's capsule on one pixel row; see

@@ -1,6 +1,7 @@
 //! A path's segments, and eight of them at a time as the row clipping takes them: the
 //! records [`super::PathFrame`] is built from, and the branch-free capsule chord of a
-//! pixel row on [`crate::simd`] lanes. Geometry only.
+//! pixel row on [`crate::simd`] lanes (eight segments on one row, or one segment on
+//! eight rows). Geometry only.
 
 use glam::Vec2;
 
@@ -52,19 +53,26 @@ pub(super) struct Octet {
 
 impl Octet {
     pub(super) fn new(segs: &[Segment]) -> Octet {
-        let far =
-            |f: fn(&Segment) -> f32, pad: f32| std::array::from_fn(|l| segs.get(l).map_or(pad, f));
-        Octet {
-            ax: far(|g| g.a.x, 0.0),
-            ay: far(|g| g.a.y, 1.0e30),
-            bx: far(|g| g.b.x, 0.0),
-            by: far(|g| g.b.y, 1.0e30),
-            dx: far(|g| g.dir.x, 1.0),
-            dy: far(|g| g.dir.y, 0.0),
-            inv_dx: far(|g| g.inv_dir.x, 1.0),
-            inv_dy: far(|g| g.inv_dir.y, 0.0),
-            len: far(|g| g.len, 0.0),
+        // A plain loop over the segments (not a closure per field): this runs once per
+        // eight segments of every stroke a brush prepares.
+        let mut o = Octet {
+            ax: [0.0; OCTET],
+            ay: [1.0e30; OCTET],
+            bx: [0.0; OCTET],
+            by: [1.0e30; OCTET],
+            dx: [1.0; OCTET],
+            dy: [0.0; OCTET],
+            inv_dx: [1.0; OCTET],
+            inv_dy: [0.0; OCTET],
+            len: [0.0; OCTET],
+        };
+        for (l, g) in segs.iter().take(OCTET).enumerate() {
+            (o.ax[l], o.ay[l], o.bx[l], o.by[l]) = (g.a.x, g.a.y, g.b.x, g.b.y);
+            (o.dx[l], o.dy[l], o.inv_dx[l], o.inv_dy[l]) =
+                (g.dir.x, g.dir.y, g.inv_dir.x, g.inv_dir.y);
+            o.len[l] = g.len;
         }
+        o
     }
 
     /// Lane `l`'s part of [`super::PathFrame::rows_near_columns`]: the y range `(lo, hi, near)`
@@ -92,16 +100,33 @@ impl Octet {
             [s.load(&self.dx), s.load(&self.dy)],
             [s.load(&self.inv_dx), s.load(&self.inv_dy)],
             s.load(&self.len),
-            yc,
+            s.splat(yc),
             reach,
         )
     }
 }
 
+/// The [`capsule_chord`]s of segment `g` at eight rows, lane `l` at the row `y = yc[l]`:
+/// `(lo, hi, meets)`, `meets` as a mask. Lane for lane the same arithmetic as
+/// [`Octet::clip`] of a lane holding `g`, so the same bits.
+#[inline(always)]
+pub(super) fn clip_rows<S: Simd>(s: S, g: &Segment, yc: S::F, reach: f32) -> (S::F, S::F, S::F) {
+    capsule_chord(
+        s,
+        [s.splat(g.a.x), s.splat(g.a.y)],
+        [s.splat(g.b.x), s.splat(g.b.y)],
+        [s.splat(g.dir.x), s.splat(g.dir.y)],
+        [s.splat(g.inv_dir.x), s.splat(g.inv_dir.y)],
+        s.splat(g.len),
+        yc,
+        reach,
+    )
+}
+
 /// The chord of the row `y = yc` through the `reach`-capsule of the segment from `a` to
 /// `b` (direction `dir`, its per-component inverse `inv_dir` as [`Segment`] keeps it,
-/// length `len`), for eight segments at once, branch-free: `(lo, hi, meets)`, before
-/// the rounding pad. A capsule is convex, so its chord is one interval: the hull of the
+/// length `len`), for eight segments or rows at once (each lane its own segment and row),
+/// branch-free: `(lo, hi, meets)`, before the rounding pad. A capsule is convex, so its chord is one interval: the hull of the
 /// chords of its two end disks and of its body (the points whose foot lies on the
 /// segment and whose lateral distance is at most `reach`).
 #[allow(clippy::too_many_arguments)]
@@ -113,14 +138,14 @@ fn capsule_chord<S: Simd>(
     dir: [S::F; 2],
     inv_dir: [S::F; 2],
     len: S::F,
-    yc: f32,
+    ycv: S::F,
     reach: f32,
 ) -> (S::F, S::F, S::F) {
     // Every value below is finite or infinite, never NaN, for a real segment: the path's
     // points are finite, `reach` is not NaN, and no `∞ - ∞` or `0 · ∞` arises (an
     // axis-parallel direction takes the flat side of `clip`). `min(a, b)` is written
     // `b.min(a)`, that is `b < a ? b : a`, and `max` likewise.
-    let (zero, ycv, reachv) = (s.splat(0.0), s.splat(yc), s.splat(reach));
+    let (zero, reachv) = (s.splat(0.0), s.splat(reach));
     let out_rows = ycv.lt(b[1].min(a[1]) - reachv) | ycv.gt(b[1].max(a[1]) + reachv);
     let r2 = s.splat(reach * reach);
     let (mut lo, mut hi) = (s.splat(f32::INFINITY), s.splat(f32::NEG_INFINITY));

@@ -1,12 +1,14 @@
 //! The footprint engine against its definitions: the row passes agree with
 //! [`PathFrame::locate`], the eight-lane clipping with the scalar capsule chord it
-//! replaced, and every token with the portable one, bit for bit.
+//! replaced, the eight-row foot pass with the one-row one, the taper's lanes with
+//! [`Taper::at`], and every token with the portable one, bit for bit.
 
 use glam::Vec2;
 use proptest::prelude::*;
 
-use super::{PathFrame, RowNearest, RowSpan};
+use super::{FootBlock, FootRow, Near, PathFrame, RowNearest, RowSpan, Taper, ROW_BLOCK};
 use crate::simd::Portable;
+use crate::simd::{F32x8, Simd};
 use crate::strokes::StrokePoint;
 
 /// Evaluates `$e` with `$s` bound to the AVX2 token where the CPU has it, else to the
@@ -144,6 +146,61 @@ fn frame(pts: &[(f32, f32)]) -> PathFrame {
     PathFrame::new(&points)
 }
 
+/// A path through `pts` with a pressure per point, for the foot passes.
+fn pressed_frame(pts: &[(f32, f32, f32)]) -> PathFrame {
+    let points: Vec<StrokePoint> = pts
+        .iter()
+        .map(|&(x, y, p)| StrokePoint {
+            pos: Vec2::new(x, y),
+            pressure: p,
+            tilt: 0.0,
+        })
+        .collect();
+    PathFrame::new(&points)
+}
+
+/// The lanes of `n` as bits, `(d2, s, pressure)` per pixel.
+fn near_bits<S: Simd>(n: &Near<S::F>) -> Vec<[u32; 3]> {
+    let (d, s, p) = (n.d2.to_array(), n.s.to_array(), n.pressure.to_array());
+    (0..8)
+        .map(|l| [d[l].to_bits(), s[l].to_bits(), p[l].to_bits()])
+        .collect()
+}
+
+/// Checks, on token `s`, that every row of the block at `y0` keeps the spans, bit for
+/// bit, that `foot_row` keeps of that row's `row_spans` for the columns `x0..x1`, and
+/// that its nearest segment is the row's wherever that lies within the reach.
+fn check_block<S: Simd>(s: S, f: &PathFrame, y0: i32, reach: f32, x0: i32, x1: i32) {
+    let mut block = FootBlock::default();
+    f.foot_block(s, y0, reach, &mut block);
+    let (mut spans, mut row) = (Vec::new(), FootRow::default());
+    for j in 0..ROW_BLOCK {
+        let yc = (y0 + j as i32) as f32 + 0.5;
+        f.row_spans(Portable, yc, reach, &mut spans);
+        let want = f.foot_row(Portable, yc, &spans, x0, x1, &mut row);
+        assert_eq!(block.row(j, x0, x1), want, "row {j}: pixel range");
+        assert_eq!(block.row_lanes(j, x0, x1), row.lanes, "row {j}: spans");
+        // Within the reach (less the rounding of the distance), the same nearest; the
+        // columns' pixels only (the block is not cut to them).
+        let cut = (reach - 1e-3).max(0.0).powi(2);
+        for xa in (x0..x1).step_by(16) {
+            let got = block.nearest::<S, 2>(s, j, xa);
+            let exact = row.nearest::<Portable, 2>(Portable, xa);
+            for (h, (g, e)) in got.iter().zip(&exact).enumerate() {
+                let (g, e) = (near_bits::<S>(g), near_bits::<Portable>(e));
+                for l in (0..8).filter(|&l| xa + ((8 * h + l) as i32) < x1) {
+                    let x = xa + (8 * h + l) as i32;
+                    if f32::from_bits(e[l][0]) < cut {
+                        assert_eq!(g[l], e[l], "row {j}, pixel {x}");
+                    } else {
+                        assert!(f32::from_bits(g[l][0]) >= cut, "row {j}, pixel {x}");
+                    }
+                }
+            }
+        }
+    }
+}
+
 proptest! {
     /// The row pass gives every pixel the stroke-space position on a nearest segment
     /// that `locate` defines (up to rounding), wherever the row and its pixel range
@@ -276,5 +333,43 @@ proptest! {
         }
         prop_assert!(dist(sp.lo) <= reach + 0.02, "lo {} at {}", sp.lo, dist(sp.lo));
         prop_assert!(dist(sp.hi) <= reach + 0.02, "hi {} at {}", sp.hi, dist(sp.hi));
+    }
+
+    /// The foot pass eight rows at a time keeps, on every token, the spans the one-row
+    /// pass keeps of each row's clipping, bit for bit, and gives its nearest segment
+    /// wherever that lies within the reach, from any block and column start, on paths
+    /// with repeated points, axis-parallel segments and far coordinates.
+    #[test]
+    fn foot_blocks_are_the_rows_foot_passes(
+        pts in proptest::collection::vec(
+            (-40i32..40, -40i32..40, 0u8..4, 0.0f32..=1.0)
+                .prop_map(|(x, y, k, p)| (x as f32 * 0.75, y as f32 * if k == 0 { 0.0 } else { 0.61 }, p)),
+            1..12,
+        ),
+        far in prop_oneof![Just(0.0f32), Just(3000.5f32), Just(900_000.25f32)],
+        y0 in -45i32..40, x0 in -50i32..0, w in 1i32..90, reach in 0.0f32..14.0,
+    ) {
+        let pts: Vec<(f32, f32, f32)> = pts.iter().map(|&(x, y, p)| (x + far, y + far, p)).collect();
+        let f = pressed_frame(&pts);
+        let (y0, x0) = (y0 + far as i32, x0 + far as i32);
+        check_block(Portable, &f, y0, reach, x0, x0 + w);
+        other_token!(|s| check_block(s, &f, y0, reach, x0, x0 + w));
+    }
+
+    /// The taper's lanes are [`Taper::at`], bit for bit, on every token: inside and
+    /// outside the stroke, with and without a taper.
+    #[test]
+    fn taper_lanes_are_taper_at(
+        len in prop_oneof![Just(0.0f32), 0.0f32..300.0],
+        share in prop_oneof![Just(0.0f32), 0.0f32..0.5],
+        at in proptest::collection::vec(-20.0f32..320.0, 8),
+    ) {
+        let taper = Taper::new(len, share);
+        let lanes: [f32; 8] = at.clone().try_into().expect("eight");
+        let want: Vec<u32> = lanes.iter().map(|&s| taper.at(s).to_bits()).collect();
+        let got = taper.at_lanes(Portable, Portable.lanes(lanes)).to_array().map(f32::to_bits);
+        prop_assert_eq!(&got[..], &want[..]);
+        let other = other_token!(|s| taper.at_lanes(s, s.lanes(lanes)).to_array().map(f32::to_bits));
+        prop_assert_eq!(&other[..], &want[..]);
     }
 }
