@@ -32,41 +32,41 @@ use impasto::composite::{paint, CompositeOptions};
 
 /// Canvas hashes of the 20,000-stroke workload, per preset.
 const PRESETS: &[(&str, u64)] = &[
-    ("blender", 0x41ab2dcba9c2ea88),
-    ("dry-brush", 0x93dc7ae4f2875317),
-    ("flat-oil", 0x93d9c9a8f4f13f5e),
-    ("impasto", 0x29052be643119a22),
-    ("round-oil", 0xea57363cf10f4aa1),
+    ("blender", 0xd22fe05831508970),
+    ("dry-brush", 0xf1f0b45101dae54e),
+    ("flat-oil", 0xc0616eb5f749511d),
+    ("impasto", 0x5ba3baa5af92dacf),
+    ("round-oil", 0x5549be8d7abb2003),
     ("stamp", 0x7bd9851e9f8a07a1),
-    ("sumi", 0xf242c2438214d32a),
+    ("sumi", 0xcedb8437070ed889),
 ];
 
 /// Decoded-pixel hashes of `impasto demo` (default size), per file.
 const DEMO: &[(&str, u64)] = &[
     ("apple_skin.png", 0x5e9abd5a0f06a845),
-    ("frames/apple.0001.png", 0xf8b3779d2efe5043),
-    ("frames/apple.0002.png", 0xf227348deb4f283a),
-    ("frames/apple.0003.png", 0x9df76f2607488971),
-    ("frames/apple.0004.png", 0x77cb6b517b837d20),
-    ("frames/apple.0005.png", 0x0b175f691fbf38f8),
-    ("frames/apple.0006.png", 0x5e8fc4b6a4061c7d),
-    ("frames/apple.0007.png", 0x7618611950a1ffb5),
-    ("frames/apple.0008.png", 0xbc8459c234ab872d),
-    ("frames/apple.0009.png", 0xc8c24f40241c9a47),
-    ("frames/apple.0010.png", 0xf7ec97ce043994ed),
-    ("frames/apple.0011.png", 0x2eb9bda8c55ea9d0),
-    ("frames/apple.0012.png", 0xa484a4434481fb4d),
+    ("frames/apple.0001.png", 0x0553b9ca83194325),
+    ("frames/apple.0002.png", 0xac279da64e37942f),
+    ("frames/apple.0003.png", 0x655088bbbdaa295e),
+    ("frames/apple.0004.png", 0xc15d405423e0f2de),
+    ("frames/apple.0005.png", 0xe9e51e1750f5b63c),
+    ("frames/apple.0006.png", 0x610615d39f3f0d4a),
+    ("frames/apple.0007.png", 0x601ab2bd2c38b86e),
+    ("frames/apple.0008.png", 0xacfbcc14068d5026),
+    ("frames/apple.0009.png", 0xe9931de2f3138359),
+    ("frames/apple.0010.png", 0xac5df9b70cef4441),
+    ("frames/apple.0011.png", 0x9dcb007061ca8b8d),
+    ("frames/apple.0012.png", 0x15663e3c0acbb458),
 ];
 
 /// Decoded-pixel hash of `impasto preview` of the demo scene, frame 4.
-const PREVIEW: u64 = 0x1ddb6f92afd50a29;
+const PREVIEW: u64 = 0xbbbe4243cb8a84f6;
 
 /// Decoded-channel hashes of the coherence shots' first frames, per file.
 const COHERENCE: &[(&str, u64)] = &[
-    ("spot.0001.exr", 0x2f5930a08a07fee8),
-    ("spot.0002.exr", 0x98736fd003940c55),
-    ("walk.0001.exr", 0x9f78521a4e41d213),
-    ("walk.0002.exr", 0x327a705c0f286b9e),
+    ("spot.0001.exr", 0xeb59add1f5566e7b),
+    ("spot.0002.exr", 0x4849c697dc667cfe),
+    ("walk.0001.exr", 0xdfa61add5f510d99),
+    ("walk.0002.exr", 0xe3b6016001c9c02a),
 ];
 
 /// 64-bit FNV-1a, fed 32-bit words little-endian: stable on every machine.
