@@ -84,6 +84,10 @@ pub struct Lay<'a> {
     pub lift: f32,
     /// Wetness of the freshly laid paint, `[0, 1]`.
     pub wetness: f32,
+    /// Share of the brush's own colour in the paint it lays, `[0, 1]`: below 1, the
+    /// paint at the pixel stands in for the rest, as if picked up whatever its
+    /// wetness (a blender). 1 for every brush that lays its own colour.
+    pub tint: f32,
     /// Camera depth of the stroke.
     pub depth: f32,
 }
@@ -197,6 +201,13 @@ impl CanvasFields<'_> {
         // Mixed on copies, so that the compiler sees no aliasing between the brush's
         // load and the cell and mixes the bands as one vector; the same operations per
         // band.
+        // What of the pixel's paint the brush's paint takes on before it is laid: the
+        // wet paint it picks up and, below a full `tint`, the rest.
+        let pk = if l.tint < 1.0 {
+            1.0 - (1.0 - pk) * l.tint.clamp(0.0, 1.0)
+        } else {
+            pk
+        };
         let load = *l.ks;
         let mut mix = under;
         if pk == 0.0 {
@@ -447,6 +458,7 @@ impl Canvas {
                 pickup: 0.0,
                 lift: 0.0,
                 wetness: 1.0,
+                tint: 1.0,
                 depth: d.depth,
             },
         );
@@ -454,7 +466,9 @@ impl Canvas {
 
     /// The paint model for one pixel at local `(r, c)` (which must be inside):
     ///
-    /// 1. pickup: the brush's paint becomes `load + (under - load) · pickup · wetness`;
+    /// 1. pickup: the brush's paint becomes `load + (under - load) · k` with
+    ///    `k = pickup · wetness`, or `1 - (1 - pickup · wetness) · tint` below a full
+    ///    `tint`;
     /// 2. mix: the brush's paint mixes into the wet paint there by volume, in `K/S`,
     ///    with share `1 - (1 - (v + F) / (v + min(V·W, 2v) + F)) · a` (`v` new volume,
     ///    `V·W` wet volume there, `F` a thin-film constant, `a` the coverage): only the
@@ -562,6 +576,38 @@ mod tests {
     }
 
     #[test]
+    fn tint_zero_keeps_the_colour_and_tint_one_is_the_loaded_colour() {
+        let mut cv = Canvas::new(&CanvasConfig::default(), 2, 1);
+        let ground = cv.ks_at(0, 0);
+        let red = Pigment::from_linear_rgb([0.8, 0.01, 0.01]);
+        for (c, tint) in [(0, 0.0), (1, 1.0)] {
+            cv.lay(
+                0,
+                c,
+                &Lay {
+                    ks: red.ks(),
+                    coverage: 1.0,
+                    volume: 0.5,
+                    pickup: 0.0,
+                    lift: 0.0,
+                    wetness: 1.0,
+                    tint,
+                    depth: 1.0,
+                },
+            );
+        }
+        let (kept, laid) = (cv.ks_at(0, 0), cv.ks_at(0, 1));
+        for b in 0..BANDS {
+            assert!(
+                (kept[b] - ground[b]).abs() <= 1e-5 * ground[b].max(1.0),
+                "{kept:?} {ground:?}"
+            );
+        }
+        assert_eq!(laid, *red.ks());
+        assert!(cv.volume[[0, 0]] > 0.0, "a tint-0 brush still lays volume");
+    }
+
+    #[test]
     fn wet_paint_mixes_dry_paint_is_covered() {
         let cfg = CanvasConfig::default();
         let mut cv = Canvas::new(&cfg, 2, 1);
@@ -578,6 +624,7 @@ mod tests {
                     pickup: 0.0,
                     lift: 0.0,
                     wetness: 1.0,
+                    tint: 1.0,
                     depth: 1.0,
                 },
             );
@@ -594,6 +641,7 @@ mod tests {
                     pickup: 0.0,
                     lift: 0.0,
                     wetness: 1.0,
+                    tint: 1.0,
                     depth: 0.5,
                 },
             );

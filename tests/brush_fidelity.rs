@@ -109,6 +109,24 @@ fn single_strokes_meet_the_fidelity_thresholds() {
             ));
         }
     }
+    // Media: dry-brush broken by the grain without periodic gaps, sumi's ends taper.
+    let m = &v["media"];
+    let cov = num(m, "dry_coverage");
+    if !((0.4..=0.8).contains(&cov) && num(m, "dry_secondary_peak") <= 0.3) {
+        bad.push(format!(
+            "dry-brush: coverage {cov:.2} (want 0.4-0.8), secondary peak {:.2} (want <= 0.3)",
+            num(m, "dry_secondary_peak")
+        ));
+    }
+    if !(num(m, "sumi_end_ratio") <= 0.4) {
+        bad.push(format!(
+            "sumi: width 5% from the ends {:.2} of the middle (want <= 0.4)",
+            num(m, "sumi_end_ratio")
+        ));
+    }
+    // The blender's own pigment is reported, not asserted: holding it to 10% would
+    // leave the real Blender Bristle recording unpainted (docs/brushes.md, Media).
+    assert!(num(m, "blender_new_pigment").is_finite(), "{m}");
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 

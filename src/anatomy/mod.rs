@@ -20,12 +20,15 @@
 //! - **relief**: the share of a stroke's thick-paint pixels whose surface slope runs
 //!   across the stroke, so that its ridges lie along it ([`relief`]), for straight
 //!   strokes at 24 and 64 px, level and at 30°;
+//! - **media**: dry-brush's broken coverage, sumi's tapered ends and how little
+//!   pigment the blender adds ([`media`]);
 //! - **real recordings**: the share of the recorded points of real Painter recordings
 //!   whose pixel (or a neighbour) is painted.
 //!
 //! This module measures; it must not change how anything paints.
 
 pub mod lab;
+pub mod media;
 pub mod recording;
 pub mod relief;
 
@@ -118,6 +121,8 @@ pub struct Report {
     pub pickup: Vec<(String, f64)>,
     /// Per preset, width and direction: how much of the relief runs along the stroke.
     pub relief: Vec<ReliefFigure>,
+    /// Whether dry-brush, sumi and blender read as their media.
+    pub media: media::MediaFigures,
     /// Per recording: its file name and the share of its points painted, or why it
     /// could not be replayed (as `impasto replay` would say).
     pub recordings: Vec<RecordingFigure>,
@@ -132,7 +137,7 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// The per-channel median of `labs`.
-fn median_lab(labs: &[Lab]) -> Lab {
+pub(crate) fn median_lab(labs: &[Lab]) -> Lab {
     let channel = |f: fn(&Lab) -> f64| median(&mut labs.iter().map(f).collect::<Vec<_>>());
     Lab {
         l: channel(|c| c.l),
@@ -474,6 +479,7 @@ pub fn run(recordings: Option<&std::path::Path>) -> crate::Result<Report> {
         strokes,
         pickup: pick,
         relief,
+        media: media::measure()?,
         recordings: recs,
     })
 }
@@ -510,6 +516,20 @@ pub fn table(r: &Report) -> String {
             f.pixels
         );
     }
+    let m = &r.media;
+    s += &format!(
+        "dry-brush: {:.1}% of the body painted, secondary autocorrelation peak {:.2}\n",
+        100.0 * m.dry_coverage,
+        m.dry_secondary_peak
+    );
+    s += &format!(
+        "sumi: width 5% from the ends {:.2} of the middle's\n",
+        m.sumi_end_ratio
+    );
+    s += &format!(
+        "blender: {:.1}% of the way from the ground to its own colour\n",
+        100.0 * m.blender_new_pigment
+    );
     for f in &r.recordings {
         match (f.painted, &f.error) {
             (Some(v), _) => {

@@ -120,6 +120,8 @@ brush_params! {
     flow: "1/load", [0.5, 50.0], 5.0;
     /// Share of the wet paint picked up under the brush that is lifted off the canvas (flattens wet paint; smear).
     lift: "fraction", [0.0, 1.0], 0.3;
+    /// Share of the brush's own colour in the paint it lays; the rest is the paint already at the pixel, wet or dry, so a blender (low `tint`) tints bare ground only faintly and mostly works the paint that is there. 1 lays the loaded colour as it is.
+    tint: "fraction", [0.0, 1.0], 1.0;
     /// Extra coverage near the stroke's edges where wet paint or ink pools (Lee's wet edge), as a share of the coverage.
     wet_edge: "fraction", [0.0, 1.0], 0.0;
 }

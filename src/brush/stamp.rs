@@ -211,6 +211,7 @@ impl Kernel for StampPaint<'_> {
             pickup: 0.0,
             lift: 0.0,
             wetness: sh.wetness,
+            tint: 1.0,
             depth: stamp.depth,
         };
         let mut row = StampRow::default();

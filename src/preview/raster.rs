@@ -165,6 +165,7 @@ impl Tile {
             ks: s.ks,
             thickness: sh.thickness,
             wetness: sh.wetness.clamp(0.0, 1.0),
+            tint: sh.tint,
         };
         let Some((y0, y1)) = sh.rows_near(simd, (self.x0, tx1), (y0, y1)) else {
             return;
@@ -228,6 +229,8 @@ struct Film {
     ks: [f32; 3],
     thickness: f32,
     wetness: f32,
+    /// Share of the brush's own colour in what it lays (production's `Lay::tint`).
+    tint: f32,
 }
 
 /// One lane chunk of a tile's fields.
@@ -270,7 +273,9 @@ fn lay<S: Simd>(s: S, cov: [S::F; HALVES], film: &Film, px: Px) {
         // `K/S`, as before the optical blend): production blends a thin film along the
         // CIELAB line instead, which costs the preview more than its budget.
         let reach = (v0 * w0).min(s.splat(2.0) * v);
-        let share = a * (v + f) / (v + reach + f);
+        // Below a full tint, the paint already there stands in for the rest of the
+        // brush's own colour (`× 1` leaves every other brush's share as it is).
+        let share = a * (v + f) / (v + reach + f) * s.splat(film.tint);
         (v0 + v).store(&mut px.vol[o..]);
         // Three channels cannot hold the spectral overlap that keeps blue and yellow
         // green in the eight bands, so where paints mix (share below 1) each channel's
@@ -282,8 +287,9 @@ fn lay<S: Simd>(s: S, cov: [S::F; HALVES], film: &Film, px: Px) {
             let (o0, k0) = (old.min(cap), k.min(cap));
             let capped = o0 + (k0 - o0) * share;
             let exact = old + (k - old) * share;
-            // A lane with no coverage has share 0 and keeps its bits.
-            share.lt(one).select(capped, exact).store(&mut p[o..]);
+            // A lane with no coverage (or no tint) has share 0 and keeps its bits.
+            let mixes = share.lt(one) & share.gt(s.splat(0.0));
+            mixes.select(capped, exact).store(&mut p[o..]);
         }
     }
 }

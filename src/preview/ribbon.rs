@@ -73,6 +73,8 @@ pub struct Ribbon {
     pub thickness: f32,
     /// Wetness of the laid film, `[0, 1]`.
     pub wetness: f32,
+    /// Share of the brush's own colour in the film, `[0, 1]` (the brush's `tint`).
+    pub tint: f32,
 }
 
 /// A path point before simplification, with its pressure half-width (before the taper).
@@ -167,6 +169,7 @@ impl Ribbon {
             bounds: (0, 0, 0, 0),
             opacity: 0.0,
             thickness: 0.0,
+            tint: 1.0,
             wetness: 0.0,
         };
         r.renew_in(stroke, params, scratch);
@@ -222,6 +225,7 @@ impl Ribbon {
         (self.half_feather, self.inv_feather) = (0.5 * feather, 1.0 / feather);
         self.opacity = (params.opacity * finite_or(stroke.opacity, 0.0)).clamp(0.0, 1.0);
         (self.thickness, self.wetness) = (params.thickness, params.wetness);
+        self.tint = params.tint.clamp(0.0, 1.0);
     }
 
     /// Number of segments of the simplified path.

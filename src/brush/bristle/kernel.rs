@@ -62,6 +62,7 @@ impl PreparedBristle {
             pickup: self.pickup,
             lift: self.lift,
             wetness: self.wetness,
+            tint: self.tint,
             depth: self.depth,
         };
         // Taken out of the thread-local rather than borrowed in a closure: a closure would

@@ -242,6 +242,7 @@ struct PreparedBristle {
     pickup: f32,
     lift: f32,
     wetness: f32,
+    tint: f32,
     wet_edge: f32,
     depth: f32,
 }

@@ -308,6 +308,7 @@ pub(super) fn prepare(stroke: &Stroke, params: &BrushParams) -> PreparedBristle 
         pickup: params.pickup,
         lift: params.lift,
         wetness: params.wetness,
+        tint: params.tint,
         wet_edge: params.wet_edge,
         depth: finite_or(stroke.depth, f32::MAX),
     }
