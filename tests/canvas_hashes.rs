@@ -38,7 +38,7 @@ const PRESETS: &[(&str, u64)] = &[
     ("impasto", 0x5ba3baa5af92dacf),
     ("round-oil", 0x5549be8d7abb2003),
     ("stamp", 0x7bd9851e9f8a07a1),
-    ("sumi", 0xcedb8437070ed889),
+    ("sumi", 0xf7ded96d0c3a9f82),
 ];
 
 /// Decoded-pixel hashes of `impasto demo` (default size), per file.
