@@ -69,8 +69,11 @@ fn peak_rss_is_steady_over_500_frames() {
         *lo >= 200,
         "the scene should paint a few hundred strokes, got {lo}"
     );
+    // 5 %, or 1 MiB where that is more: where the allocator's per-thread arenas land
+    // moves the peak by a few hundred KiB from run to run (seen once at +5.1 %, 716
+    // KiB), while a leak of 2.3 KiB a frame already passes 1 MiB over these 450.
     assert!(
-        p500 as f64 <= p50 as f64 * 1.05,
+        p500 as f64 <= (p50 as f64 * 1.05).max(p50 as f64 + 1024.0),
         "peak RSS grew from {p50} KiB (frame 50) to {p500} KiB (frame 500)"
     );
 }
