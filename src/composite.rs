@@ -229,7 +229,7 @@ fn paint_into(
         stream.height,
         opts.tile_size,
     );
-    let mut frame = frame_canvas(stream, grain, spare);
+    let mut frame = frame_canvas(stream, grain, spare)?;
     // Tiles of finished bands are reused by later bands of this frame. The pool is the
     // frame's: kept across frames, its tiles would hold memory that the shading and the
     // encoders reuse otherwise, and a batch render's peak memory would creep up as the
@@ -255,8 +255,13 @@ fn paint_into(
 /// The canvas `stream`'s frame is painted into, its grain set to `grain`. `spare`'s
 /// memory is reused when there is one: its values need not be cleared, because the tiles
 /// write every pixel of every field but the grain, which is copied in here. Without one,
-/// a new frame starts as (lazily mapped) zeros.
-fn frame_canvas(stream: &StrokeStream, grain: &Array2<f32>, spare: Option<Canvas>) -> Canvas {
+/// a new frame starts as (lazily mapped) zeros, each field reserved first
+/// ([`crate::memory::reserve`]), so a frame that does not fit is an error, not an abort.
+fn frame_canvas(
+    stream: &StrokeStream,
+    grain: &Array2<f32>,
+    spare: Option<Canvas>,
+) -> Result<Canvas> {
     let (wu, hu) = (stream.width as usize, stream.height as usize);
     match spare {
         Some(mut c) => {
@@ -275,23 +280,35 @@ fn frame_canvas(stream: &StrokeStream, grain: &Array2<f32>, spare: Option<Canvas
                     _ => c.grain.assign(grain),
                 }
             } else {
+                crate::memory::reserve::<f32>("frame canvas grain", grain.len())?;
                 c.grain = grain.clone();
             }
-            c
+            Ok(c)
         }
-        None => Canvas {
-            x0: 0,
-            y0: 0,
-            full_width: stream.width,
-            full_height: stream.height,
-            pigment: Array3::zeros((hu, wu, BANDS)),
-            volume: Array2::zeros((hu, wu)),
-            wetness: Array2::zeros((hu, wu)),
-            height: Array2::zeros((hu, wu)),
-            grain: grain.clone(),
-            coverage: Array2::zeros((hu, wu)),
-            depth: Array2::zeros((hu, wu)),
-        },
+        None => {
+            let field = |what: &'static str| -> Result<Array2<f32>> {
+                crate::memory::reserve::<f32>(what, hu * wu)?;
+                Ok(Array2::zeros((hu, wu)))
+            };
+            crate::memory::reserve::<f32>("frame canvas pigment", hu * wu * BANDS)?;
+            let pigment = Array3::zeros((hu, wu, BANDS));
+            Ok(Canvas {
+                x0: 0,
+                y0: 0,
+                full_width: stream.width,
+                full_height: stream.height,
+                pigment,
+                volume: field("frame canvas volume")?,
+                wetness: field("frame canvas wetness")?,
+                height: field("frame canvas height")?,
+                grain: {
+                    crate::memory::reserve::<f32>("frame canvas grain", grain.len())?;
+                    grain.clone()
+                },
+                coverage: field("frame canvas coverage")?,
+                depth: field("frame canvas depth")?,
+            })
+        }
     }
 }
 

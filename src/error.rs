@@ -21,6 +21,9 @@ pub enum Error {
     /// Invalid input described by a message that names its source.
     #[error("{0}")]
     Invalid(String),
+    /// A frame-sized field could not be allocated (see [`crate::memory`]).
+    #[error(transparent)]
+    Memory(#[from] crate::memory::MemoryError),
     /// An I/O failure on a named path.
     #[error("{path}: {source}")]
     Io {

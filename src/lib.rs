@@ -44,6 +44,7 @@ pub mod error;
 pub mod frames;
 pub mod gallery;
 pub mod math;
+pub mod memory;
 pub mod mesh;
 pub mod output;
 pub mod painter;

@@ -305,6 +305,21 @@ fn cases() -> Vec<Case> {
             "max-memory below the estimate",
             option("", &["--max-memory", "100K"], "over the memory limit of 100 KiB (--max-memory)"),
         ),
+        // A budget set above what the process may map: the frame canvas's reservation
+        // fails and says so (exit 2, nothing written) instead of aborting.
+        budget(
+            "max-memory above the address space",
+            Case {
+                args: vec!["--max-memory", "100G"],
+                ..refuse(
+                    "",
+                    scene(CAM, "", "")
+                        .replace("width = 64\n", "width = 6000\n")
+                        .replace("height = 48\n", "height = 6000\n"),
+                    "cannot allocate the frame canvas pigment (1.1 GiB): out of memory",
+                )
+            },
+        ),
         budget(
             "address-space limit",
             refuse("", scene(CAM, "", "").replace("density = 20", "density = 2e7"), "(the address-space limit (ulimit -v))"),

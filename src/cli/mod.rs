@@ -116,7 +116,24 @@ pub fn main() -> i32 {
         Ok(()) => 0,
         Err(f) => {
             eprintln!("error: {}", error_text(&f.error));
-            f.code
+            // A field that does not fit is a size the user asked for, like a budget
+            // refusal: bad input, not a failure of the render.
+            let memory = f.error.chain().any(|c| {
+                c.is::<crate::memory::MemoryError>()
+                    || matches!(
+                        c.downcast_ref::<crate::Error>(),
+                        Some(crate::Error::Memory(_))
+                    )
+                    || matches!(
+                        c.downcast_ref::<crate::shade::ShadeError>(),
+                        Some(crate::shade::ShadeError::Memory(_))
+                    )
+            });
+            if memory {
+                2
+            } else {
+                f.code
+            }
         }
     }
 }

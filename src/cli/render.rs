@@ -182,7 +182,9 @@ pub fn run_render(a: RenderArgs) -> CmdResult {
                 }
             }
             Err(e) => {
-                result = Err(Failure::runtime(anyhow!("frame {frame} failed: {e:#}")));
+                // As context, so the library's error (a field that did not fit, say)
+                // is still in the chain for the exit code.
+                result = Err(Failure::runtime(e.context(format!("frame {frame} failed"))));
                 break;
             }
         }

@@ -65,6 +65,8 @@ impl FramePasses {
             if dst.dim() == src.dim() {
                 dst.assign(src);
             } else {
+                *dst = Array2::zeros((0, 0));
+                crate::memory::reserve::<f32>("frame pass", src.len())?;
                 *dst = src.clone();
             }
         }

@@ -101,6 +101,9 @@ impl Default for ShadeConfig {
 /// A bad `[impasto]` setting.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShadeError {
+    /// A shading pass could not be allocated.
+    #[error(transparent)]
+    Memory(#[from] crate::memory::MemoryError),
     /// A field holds a value outside its range.
     #[error("impasto.{key} = {value}: expected {expected}")]
     Invalid {

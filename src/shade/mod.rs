@@ -106,6 +106,8 @@ pub fn shade_into(canvas: &Canvas, cfg: &ShadeConfig, out: &mut Shaded) -> Resul
     let (h, w) = (canvas.height_px(), canvas.width());
     for a in [&mut out.rgb, &mut out.normal] {
         if a.dim() != (h, w, 3) || !a.is_standard_layout() {
+            *a = Array3::zeros((0, 0, 3));
+            crate::memory::reserve::<f32>("shading pass", h * w * 3)?;
             *a = Array3::zeros((h, w, 3));
         }
     }

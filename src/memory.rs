@@ -1,0 +1,71 @@
+//! Fallible reservation of the large per-frame fields.
+//!
+//! The render's budget check (`impasto render`'s preflight) refuses a frame whose
+//! estimated bytes exceed the memory limit before anything is allocated. This module is
+//! the second line: just before a frame-sized field is allocated, [`reserve`] asks the
+//! allocator for the same number of bytes, fallibly, and gives the space back. Where
+//! that fails (an address-space or RAM limit the estimate did not foresee, or
+//! `--max-memory` set above what the machine has) the caller gets
+//! a [`MemoryError`], which names the field and its size, instead of the abort
+//! an infallible allocation gives. The fields themselves are then allocated as zeroed
+//! (lazily mapped) memory as before, so a fresh frame costs no page it does not touch.
+//!
+//! It must not hold memory: a reservation is released before it returns.
+
+/// A frame-sized field that could not be allocated.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "cannot allocate the {what} ({}): out of memory; lower the canvas size, or the memory \
+     budget (`--max-memory`) so that it is refused before rendering",
+    human(*bytes)
+)]
+pub struct MemoryError {
+    /// The field.
+    pub what: &'static str,
+    /// Its size in bytes.
+    pub bytes: u64,
+}
+
+/// Checks that `count` values of `T` for `what` can be allocated now; the space is
+/// released again before this returns.
+pub fn reserve<T>(what: &'static str, count: usize) -> Result<(), MemoryError> {
+    let bytes = (count as u128) * std::mem::size_of::<T>() as u128;
+    let mut probe: Vec<T> = Vec::new();
+    probe.try_reserve_exact(count).map_err(|_| MemoryError {
+        what,
+        bytes: bytes.min(u64::MAX as u128) as u64,
+    })
+}
+
+/// `bytes` as KiB, MiB or GiB, for messages.
+pub fn human(bytes: u64) -> String {
+    let v = bytes as f64;
+    if v >= 1024.0 * 1024.0 * 1024.0 {
+        format!("{:.1} GiB", v / (1024.0 * 1024.0 * 1024.0))
+    } else if v >= 1024.0 * 1024.0 {
+        format!("{:.0} MiB", v / (1024.0 * 1024.0))
+    } else {
+        format!("{:.0} KiB", v / 1024.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_reservations_pass_and_impossible_ones_are_errors() {
+        reserve::<f32>("a test field", 1 << 20).unwrap();
+        let e = reserve::<f32>("an impossible field", usize::MAX / 2).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("an impossible field"), "{msg}");
+        assert!(msg.contains("out of memory"), "{msg}");
+    }
+
+    #[test]
+    fn sizes_read_as_people_write_them() {
+        assert_eq!(human(512 * 1024), "512 KiB");
+        assert_eq!(human(3 * 1024 * 1024), "3 MiB");
+        assert_eq!(human(3_872_000_000), "3.6 GiB");
+    }
+}
