@@ -128,6 +128,10 @@ pub fn main() -> i32 {
                         c.downcast_ref::<crate::shade::ShadeError>(),
                         Some(crate::shade::ShadeError::Memory(_))
                     )
+                    || matches!(
+                        c.downcast_ref::<crate::output::OutputError>(),
+                        Some(crate::output::OutputError::Memory(_))
+                    )
             });
             if memory {
                 2

@@ -5,6 +5,9 @@ use std::path::{Path, PathBuf};
 /// A frame could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// The encoder's buffers for a frame could not be allocated.
+    #[error(transparent)]
+    Memory(#[from] crate::memory::MemoryError),
     /// The frame or the request is inconsistent (bad pass shapes, bad shading settings,
     /// a path whose extension contradicts `--format`).
     #[error("{}: {message}", path.display())]

@@ -119,6 +119,8 @@ pub fn encode_exr<W: Write + Seek>(
 ) -> std::result::Result<(), OutputError> {
     passes.check(path)?;
     let (h, w) = passes.alpha.dim();
+    // The channels' copies (at most twelve of 32 bits) before they are made.
+    crate::memory::reserve::<f32>("EXR encoder's channel copies", 12 * w * h)?;
     let list: SmallVec<[AnyChannel<FlatSamples>; 4]> = channels(passes, opts)
         .into_iter()
         .map(|(name, s)| AnyChannel::new(name, s))

@@ -108,6 +108,14 @@ pub fn encode_png<W: Write>(
     });
     enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     enc.set_compression(png::Compression::Fast);
+    // The samples, and the encoder's compressed copy of them (at most about as large
+    // with fast compression), before either is allocated.
+    let channels = if opts.png_alpha { 4 } else { 3 };
+    let depth = match opts.png_depth {
+        PngDepth::Eight => 1,
+        PngDepth::Sixteen => 2,
+    };
+    crate::memory::reserve::<u8>("PNG encoder's buffers", 2 * w * h * channels * depth)?;
     let mut writer = enc.write_header().map_err(|e| png_err(path, e))?;
     writer
         .write_image_data(&png_samples(passes, opts))
