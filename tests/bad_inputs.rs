@@ -320,6 +320,21 @@ fn cases() -> Vec<Case> {
                 )
             },
         ),
+        // The preview's raster is reserved the same way.
+        budget(
+            "preview raster above the address space",
+            Case {
+                command: vec!["preview", "scene.toml"],
+                args: vec!["-o", "out/p.png"],
+                ..refuse(
+                    "",
+                    scene(CAM, "", "")
+                        .replace("width = 64\n", "width = 6000\n")
+                        .replace("height = 48\n", "height = 6000\n"),
+                    "cannot allocate the preview raster",
+                )
+            },
+        ),
         budget(
             "address-space limit",
             refuse("", scene(CAM, "", "").replace("density = 20", "density = 2e7"), "(the address-space limit (ulimit -v))"),

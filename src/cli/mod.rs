@@ -132,6 +132,12 @@ pub fn main() -> i32 {
                         c.downcast_ref::<crate::output::OutputError>(),
                         Some(crate::output::OutputError::Memory(_))
                     )
+                    || matches!(
+                        c.downcast_ref::<crate::preview::PreviewError>(),
+                        Some(crate::preview::PreviewError::Render(crate::Error::Memory(
+                            _
+                        )))
+                    )
             });
             if memory {
                 2

@@ -219,7 +219,7 @@ impl Preview {
     /// production canvas shaded with the scene's impasto settings.
     pub fn passes(&self) -> Result<FramePasses, PreviewError> {
         if self.fast {
-            return Ok(self.raster.passes());
+            return self.raster.passes();
         }
         let canvas = self.painter.to_canvas();
         let shade = &self.renderer.scene.file.impasto;

@@ -380,15 +380,24 @@ impl StampRaster {
         self.height
     }
 
-    /// Lays out tiles for the stream's raster size (kept if it did not change).
-    fn layout(&mut self, stream: &StrokeStream) {
+    /// Lays out tiles for the stream's raster size (kept if it did not change). The
+    /// tiles' fields and the window pixels are reserved first
+    /// ([`crate::memory::reserve`]): a raster that does not fit is an error, not an
+    /// abort when the tiles fill in.
+    fn layout(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
         let rgb = rgb_of_ks(Pigment::from_linear_rgb(stream.canvas.ground).ks());
         self.ground = Ground { ks: ks3(rgb), rgb };
         if self.width == stream.width && self.height == stream.height && !self.tiles.is_empty() {
-            return;
+            return Ok(());
         }
         let (w, h, ts) = (stream.width as i32, stream.height as i32, self.tile as i32);
         let (tx, ty) = ((w + ts - 1) / ts, (h + ts - 1) / ts);
+        let (wu, hu) = (w.max(0) as usize, h.max(0) as usize);
+        // Per tile row: the fields over the tile's width plus a lane chunk; then the
+        // packed words, the scratch rows and the window pixels, a value a pixel each.
+        let values = FIELDS * (wu + tx.max(0) as usize * LANES) * hu + 3 * wu * hu;
+        self.tiles = Vec::new();
+        crate::memory::reserve::<f32>("preview raster", values).map_err(crate::Error::from)?;
         self.tiles = (0..tx * ty)
             .map(|t| {
                 let (x0, y0) = ((t % tx) * ts, (t / tx) * ts);
@@ -405,12 +414,13 @@ impl StampRaster {
         self.tiles_x = tx as usize;
         self.width = stream.width;
         self.height = stream.height;
+        Ok(())
     }
 
     /// Paints `stream` (in its order) over bare ground. Every brush's parameters are
     /// used, but every stroke is painted with the stamp footprint whatever its model.
     pub fn paint(&mut self, stream: &StrokeStream) -> Result<(), PreviewError> {
-        self.layout(stream);
+        self.layout(stream)?;
         // The strokes of the last frame are made over into this frame's, so that their
         // memory is reused; any more are new.
         let strokes = &mut self.strokes;
@@ -519,9 +529,12 @@ impl StampRaster {
     }
 
     /// The picture as output passes for writing a file: the unshaded colour, opaque,
-    /// flat (no height, so no relief), with no depth.
-    pub fn passes(&self) -> FramePasses {
+    /// flat (no height, so no relief), with no depth. Reserved first (twelve values a
+    /// pixel, with the linear copy), so a picture too large for memory is an error.
+    pub fn passes(&self) -> Result<FramePasses, PreviewError> {
         let (w, h) = (self.width.max(1) as usize, self.height.max(1) as usize);
+        crate::memory::reserve::<f32>("preview output passes", 12 * w * h)
+            .map_err(crate::Error::from)?;
         let rgb = self.to_linear_rgb();
         let mut flat = Array3::zeros((h, w, 3));
         for (i, px) in rgb.iter().enumerate() {
@@ -531,7 +544,7 @@ impl StampRaster {
         }
         let mut normal = Array3::zeros((h, w, 3));
         normal.slice_mut(ndarray::s![.., .., 2]).fill(1.0);
-        FramePasses {
+        Ok(FramePasses {
             x0: 0,
             y0: 0,
             full_width: w as u32,
@@ -542,6 +555,6 @@ impl StampRaster {
             height: Array2::zeros((h, w)),
             normal,
             motion: None,
-        }
+        })
     }
 }
