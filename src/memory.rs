@@ -15,8 +15,9 @@
 /// A frame-sized field that could not be allocated.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "cannot allocate the {what} ({}): out of memory; lower the canvas size (with \
-     `render`, or its memory budget `--max-memory`, so that it is refused before rendering)",
+    "cannot allocate the {what} ({}): out of memory; lower the canvas size, or (for \
+     `render`) the memory budget `--max-memory`, so that such a frame is refused before \
+     rendering",
     human(*bytes)
 )]
 pub struct MemoryError {
