@@ -198,9 +198,6 @@ impl CanvasFields<'_> {
         let under: [f32; BANDS] = self.pigment[i * BANDS..i * BANDS + BANDS]
             .try_into()
             .expect("BANDS values per pixel");
-        // Mixed on copies, so that the compiler sees no aliasing between the brush's
-        // load and the cell and mixes the bands as one vector; the same operations per
-        // band.
         // What of the pixel's paint the brush's paint takes on before it is laid: the
         // wet paint it picks up and, below a full `tint`, the rest.
         let pk = if l.tint < 1.0 {
@@ -208,6 +205,9 @@ impl CanvasFields<'_> {
         } else {
             pk
         };
+        // Mixed on copies, so that the compiler sees no aliasing between the brush's
+        // load and the cell and mixes the bands as one vector; the same operations per
+        // band.
         let load = *l.ks;
         let mut mix = under;
         if pk == 0.0 {

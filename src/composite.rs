@@ -70,14 +70,7 @@ pub fn prepare(stream: &StrokeStream) -> Result<Vec<Box<dyn PreparedStroke>>> {
         .strokes
         .par_iter()
         .map(|s| {
-            let model = models.get(s.brush).ok_or_else(|| {
-                Error::Invalid(format!(
-                    "stroke {} names brush #{} of {}",
-                    s.id,
-                    s.brush,
-                    stream.brushes.len()
-                ))
-            })?;
+            let model = models.get(s.brush).ok_or_else(|| stream.unknown_brush(s))?;
             Ok(model.prepare(s, &stream.brushes[s.brush].params))
         })
         .collect()
@@ -114,14 +107,7 @@ pub fn bin_strokes(
 pub fn paint_reference(stream: &StrokeStream) -> Result<Canvas> {
     let mut canvas = Canvas::new(&stream.canvas, stream.width, stream.height);
     for s in &stream.strokes {
-        let preset = stream.brushes.get(s.brush).ok_or_else(|| {
-            Error::Invalid(format!(
-                "stroke {} names brush #{} of {}",
-                s.id,
-                s.brush,
-                stream.brushes.len()
-            ))
-        })?;
+        let preset = stream.preset_of(s)?;
         let model = model_by_name(&preset.model).ok_or_else(|| {
             Error::Invalid(format!(
                 "brush preset `{}` names unknown model `{}`",

@@ -22,7 +22,7 @@ pub enum Error {
     #[error("{0}")]
     Invalid(String),
     /// A frame-sized field could not be allocated (see [`crate::memory`]).
-    #[error(transparent)]
+    #[error("{0}")]
     Memory(#[from] crate::memory::MemoryError),
     /// An I/O failure on a named path.
     #[error("{path}: {source}")]

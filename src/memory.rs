@@ -18,7 +18,7 @@
     "cannot allocate the {what} ({}): out of memory; lower the canvas size, or (for \
      `render`) the memory budget `--max-memory`, so that such a frame is refused before \
      rendering",
-    human(*bytes)
+    bytes_text(*bytes as f64)
 )]
 pub struct MemoryError {
     /// The field.
@@ -38,13 +38,16 @@ pub fn reserve<T>(what: &'static str, count: usize) -> Result<(), MemoryError> {
     })
 }
 
-/// `bytes` as KiB, MiB or GiB, for messages.
-pub fn human(bytes: u64) -> String {
-    let v = bytes as f64;
-    if v >= 1024.0 * 1024.0 * 1024.0 {
-        format!("{:.1} GiB", v / (1024.0 * 1024.0 * 1024.0))
-    } else if v >= 1024.0 * 1024.0 {
-        format!("{:.0} MiB", v / (1024.0 * 1024.0))
+/// Bytes as KiB, MiB or GiB, for messages ("unbounded memory" when infinite).
+pub fn bytes_text(v: f64) -> String {
+    if !v.is_finite() {
+        return "unbounded memory".into();
+    }
+    let gib = v / (1u64 << 30) as f64;
+    if gib >= 1.0 {
+        format!("{gib:.1} GiB")
+    } else if v >= (1u64 << 20) as f64 {
+        format!("{:.0} MiB", v / (1u64 << 20) as f64)
     } else {
         format!("{:.0} KiB", v / 1024.0)
     }
@@ -65,8 +68,8 @@ mod tests {
 
     #[test]
     fn sizes_read_as_people_write_them() {
-        assert_eq!(human(512 * 1024), "512 KiB");
-        assert_eq!(human(3 * 1024 * 1024), "3 MiB");
-        assert_eq!(human(3_872_000_000), "3.6 GiB");
+        assert_eq!(bytes_text((512 * 1024) as f64), "512 KiB");
+        assert_eq!(bytes_text((3 * 1024 * 1024) as f64), "3 MiB");
+        assert_eq!(bytes_text(3_872_000_000.0), "3.6 GiB");
     }
 }

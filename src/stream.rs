@@ -35,3 +35,22 @@ pub struct StrokeStream {
     /// Strokes in painting order (far to near).
     pub strokes: Vec<Stroke>,
 }
+
+impl StrokeStream {
+    /// The preset stroke `s` names, or an error saying it names none of the table's.
+    pub fn preset_of(&self, s: &Stroke) -> crate::Result<&BrushPreset> {
+        self.brushes
+            .get(s.brush)
+            .ok_or_else(|| self.unknown_brush(s))
+    }
+
+    /// The error for a stroke whose brush index lies outside the brush table.
+    pub fn unknown_brush(&self, s: &Stroke) -> crate::Error {
+        crate::Error::Invalid(format!(
+            "stroke {} names brush #{} of {}",
+            s.id,
+            s.brush,
+            self.brushes.len()
+        ))
+    }
+}

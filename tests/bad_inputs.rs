@@ -65,6 +65,14 @@ fn scene(camera: &str, object: &str, extra: &str) -> String {
 
 const CAM: &str = "position = [0, 0, 4]";
 
+/// [`scene`] on a 6000×6000 canvas: within the pixel limit, but its frame canvas (1.1
+/// GiB of pigment alone) and preview raster do not fit under [`BUDGET_MEMORY_BOUND`].
+fn big_canvas() -> String {
+    scene(CAM, "", "")
+        .replace("width = 64\n", "width = 6000\n")
+        .replace("height = 48\n", "height = 6000\n")
+}
+
 /// A refusal: exit 2, nothing written.
 fn refuse(name: &'static str, scene: String, phrase: &'static str) -> Case {
     Case {
@@ -313,9 +321,7 @@ fn cases() -> Vec<Case> {
                 args: vec!["--max-memory", "100G"],
                 ..refuse(
                     "",
-                    scene(CAM, "", "")
-                        .replace("width = 64\n", "width = 6000\n")
-                        .replace("height = 48\n", "height = 6000\n"),
+                    big_canvas(),
                     "cannot allocate the frame canvas pigment (1.1 GiB): out of memory",
                 )
             },
@@ -328,9 +334,7 @@ fn cases() -> Vec<Case> {
                 args: vec!["-o", "out/p.png"],
                 ..refuse(
                     "",
-                    scene(CAM, "", "")
-                        .replace("width = 64\n", "width = 6000\n")
-                        .replace("height = 48\n", "height = 6000\n"),
+                    big_canvas(),
                     "cannot allocate the preview raster",
                 )
             },

@@ -117,29 +117,12 @@ pub fn main() -> i32 {
         Err(f) => {
             eprintln!("error: {}", error_text(&f.error));
             // A field that does not fit is a size the user asked for, like a budget
-            // refusal: bad input, not a failure of the render.
-            let memory = f.error.chain().any(|c| {
-                c.is::<crate::memory::MemoryError>()
-                    || matches!(
-                        c.downcast_ref::<crate::Error>(),
-                        Some(crate::Error::Memory(_))
-                    )
-                    || matches!(
-                        c.downcast_ref::<crate::shade::ShadeError>(),
-                        Some(crate::shade::ShadeError::Memory(_))
-                    )
-                    || matches!(
-                        c.downcast_ref::<crate::output::OutputError>(),
-                        Some(crate::output::OutputError::Memory(_))
-                    )
-                    || matches!(
-                        c.downcast_ref::<crate::preview::PreviewError>(),
-                        Some(crate::preview::PreviewError::Render(crate::Error::Memory(
-                            _
-                        )))
-                    )
-            });
-            if memory {
+            // refusal: bad input, not a failure of the render. Every error enum keeps a
+            // `MemoryError` as its source, so it is in the chain.
+            if f.error
+                .chain()
+                .any(|c| c.is::<crate::memory::MemoryError>())
+            {
                 2
             } else {
                 f.code

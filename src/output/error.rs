@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
     /// The encoder's buffers for a frame could not be allocated.
-    #[error(transparent)]
+    #[error("{0}")]
     Memory(#[from] crate::memory::MemoryError),
     /// The frame or the request is inconsistent (bad pass shapes, bad shading settings,
     /// a path whose extension contradicts `--format`).

@@ -43,7 +43,6 @@
 use ndarray::{Array2, Array3};
 use rayon::prelude::*;
 
-use crate::brush::BrushParams;
 use crate::output::FramePasses;
 use crate::pigment::{ks_of_reflectance, reflectance_of_ks, rgb_of_ks, Pigment, R_MIN};
 use crate::stream::StrokeStream;
@@ -317,19 +316,6 @@ impl Kernel for PaintBin<'_> {
     }
 }
 
-/// The parameters of the brush `s` names.
-fn params_of<'a>(stream: &'a StrokeStream, s: &Stroke) -> Result<&'a BrushParams, crate::Error> {
-    let preset = stream.brushes.get(s.brush).ok_or_else(|| {
-        crate::Error::Invalid(format!(
-            "stroke {} names brush #{} of {}",
-            s.id,
-            s.brush,
-            stream.brushes.len()
-        ))
-    })?;
-    Ok(&preset.params)
-}
-
 /// Per-channel `K/S` of a stroke's paint as the canvas would show it.
 fn stroke_ks(s: &Stroke) -> [f32; 3] {
     ks3(rgb_of_ks(Pigment::from_linear_rgb(s.color).ks()))
@@ -430,7 +416,7 @@ impl StampRaster {
             .par_iter_mut()
             .zip(stream.strokes[..kept].par_iter())
             .try_for_each_init(RibbonScratch::default, |scratch, (f, s)| {
-                f.shape.renew_in(s, params_of(stream, s)?, scratch);
+                f.shape.renew_in(s, &stream.preset_of(s)?.params, scratch);
                 f.ks = stroke_ks(s);
                 Ok::<_, crate::Error>(())
             })?;
@@ -438,7 +424,7 @@ impl StampRaster {
             .par_iter()
             .map_init(RibbonScratch::default, |scratch, s| {
                 Ok(FastStroke {
-                    shape: Ribbon::new_in(s, params_of(stream, s)?, scratch),
+                    shape: Ribbon::new_in(s, &stream.preset_of(s)?.params, scratch),
                     ks: stroke_ks(s),
                 })
             })

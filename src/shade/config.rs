@@ -102,7 +102,7 @@ impl Default for ShadeConfig {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShadeError {
     /// A shading pass could not be allocated.
-    #[error(transparent)]
+    #[error("{0}")]
     Memory(#[from] crate::memory::MemoryError),
     /// A field holds a value outside its range.
     #[error("impasto.{key} = {value}: expected {expected}")]

@@ -297,12 +297,7 @@ impl FootBlock {
                 continue;
             }
             for (n, f) in near.iter_mut().zip(&foot) {
-                let better = f.d2.lt(n.d2);
-                *n = Near {
-                    d2: better.select(f.d2, n.d2),
-                    s: better.select(f.s, n.s),
-                    pressure: better.select(f.pressure, n.pressure),
-                };
+                *n = f.select_over(f.d2.lt(n.d2), n);
             }
         }
         near
@@ -329,6 +324,16 @@ impl<F: F32x8> Near<F> {
             d2: s.splat(f32::INFINITY),
             s: s.splat(0.0),
             pressure: s.splat(0.0),
+        }
+    }
+
+    /// These lanes where `mask` is set, `other`'s elsewhere.
+    #[inline(always)]
+    fn select_over(&self, mask: F, other: &Near<F>) -> Near<F> {
+        Near {
+            d2: mask.select(self.d2, other.d2),
+            s: mask.select(self.s, other.s),
+            pressure: mask.select(self.pressure, other.pressure),
         }
     }
 }
@@ -406,12 +411,7 @@ impl FootLane {
         for (g, (n, f)) in near.iter_mut().zip(&foot).enumerate() {
             let x = s.splat_i(xa + (ROW_CHUNK * g) as i32) + s.iota();
             let held = s.splat_i(self.b).gt(x) & x.gt(s.splat_i(self.a - 1));
-            let better = held & f.d2.lt(n.d2);
-            *n = Near {
-                d2: better.select(f.d2, n.d2),
-                s: better.select(f.s, n.s),
-                pressure: better.select(f.pressure, n.pressure),
-            };
+            *n = f.select_over(held & f.d2.lt(n.d2), n);
         }
     }
 }

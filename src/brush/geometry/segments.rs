@@ -125,9 +125,9 @@ pub(super) fn clip_rows<S: Simd>(s: S, g: &Segment, yc: S::F, reach: f32) -> (S:
 
 /// The chord of the row `y = yc` through the `reach`-capsule of the segment from `a` to
 /// `b` (direction `dir`, its per-component inverse `inv_dir` as [`Segment`] keeps it,
-/// length `len`), for eight segments or rows at once (each lane its own segment and row),
-/// branch-free: `(lo, hi, meets)`, before the rounding pad. A capsule is convex, so its chord is one interval: the hull of the
-/// chords of its two end disks and of its body (the points whose foot lies on the
+/// length `len`), for eight segments or rows at once (each lane its own segment and
+/// row), branch-free: `(lo, hi, meets)`, before the rounding pad. A capsule is convex,
+/// so its chord is one interval: the hull of the chords of its two end disks and of its body (the points whose foot lies on the
 /// segment and whose lateral distance is at most `reach`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]

@@ -227,20 +227,7 @@ fn si(v: f64) -> String {
     format!("{:.1}{u}", v / d)
 }
 
-/// Bytes as KiB, MiB or GiB.
-pub fn bytes_text(v: f64) -> String {
-    if !v.is_finite() {
-        return "unbounded memory".into();
-    }
-    let gib = v / (1u64 << 30) as f64;
-    if gib >= 1.0 {
-        format!("{gib:.1} GiB")
-    } else if v >= (1u64 << 20) as f64 {
-        format!("{:.0} MiB", v / (1u64 << 20) as f64)
-    } else {
-        format!("{:.0} KiB", v / 1024.0)
-    }
-}
+pub use crate::memory::bytes_text;
 
 /// Parses a byte count with an optional `K`, `M`, `G` or `T` suffix (binary units,
 /// an optional `iB`/`B`), for `--max-memory`.
