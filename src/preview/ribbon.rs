@@ -217,7 +217,7 @@ impl Ribbon {
         let p_max = points.iter().map(|p| p.pressure).fold(0.0f32, f32::max);
         let w_max = half_width * (1.0 - spread + spread * p_max).max(1.0 - spread);
         let reach = w_max + 0.5 * feather + 0.01;
-        self.frame.rebuild(points);
+        self.frame.rebuild_segments(points);
         self.taper = Taper::new(self.frame.length, params.taper);
         self.bounds = point_bounds(points, reach);
         (self.reach, self.reach2) = (reach, reach * reach);
@@ -268,9 +268,9 @@ impl Ribbon {
     }
 
     /// Measures row `y` of the block last cut into `row` ([`Ribbon::clip_rows`]),
-    /// columns `[x0, x1)`: the columns `[rx0, rx1)` within them, from the first to the
-    /// last that the row's cuts hold, or `None` if they hold none. Coverage of the other
-    /// columns is exactly 0; [`Ribbon::chunk_with`] gives it for these.
+    /// columns `[x0, x1)`: the columns `[rx0, rx1)` within them and within the hull of
+    /// the row's cuts ([`FootBlock::row`]), or `None` if there are none. Coverage of the
+    /// other columns is exactly 0; [`Ribbon::chunk_with`] gives it for these.
     #[inline(always)]
     pub fn row_with(&self, y: i32, x0: i32, x1: i32, row: &mut RibbonRow) -> Option<(i32, i32)> {
         let j = y.wrapping_sub(row.block.y0()) as u32 as usize;

@@ -33,13 +33,18 @@ pub struct FootRow {
 #[derive(Clone, Debug, Default)]
 pub struct FootBlock {
     y0: i32,
-    /// The segments that meet some row of the block, in segment order.
+    /// The segments that meet some row of the block, in segment order: the first `n`
+    /// (the rest is room kept from earlier blocks, written in place).
     chords: Vec<BlockChord>,
+    n: usize,
+    /// Per row, the hull `[lo, hi)` of its spans' pixels (empty, `lo > hi`, if none).
+    lo: [i32; ROW_BLOCK],
+    hi: [i32; ROW_BLOCK],
 }
 
 /// One segment's spans on the rows of a block: lane `j` for row `y0 + j`, meaningful
 /// where bit `j` of `keep` is set.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct BlockChord {
     /// The segment's constants (its row terms and pixels are the lanes below).
     lane: FootLane,
@@ -57,7 +62,7 @@ impl FootBlock {
     /// `x0..x1`, for the tests.
     pub(super) fn row_lanes(&self, j: usize, x0: i32, x1: i32) -> Vec<FootLane> {
         let mut out = Vec::new();
-        for c in &self.chords {
+        for c in self.chords() {
             let (a, b) = (c.a[j].max(x0), c.b[j].min(x1));
             if c.keep & (1 << j) != 0 && a < b {
                 out.push(FootLane {
@@ -93,7 +98,7 @@ impl BlockChord {
 
 /// One span's segment constants on one row and the pixels `[a, b)` (absolute x) it
 /// holds.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct FootLane {
     dx: f32,
     dy: f32,
@@ -159,14 +164,20 @@ impl PathFrame {
     #[inline(always)]
     pub fn foot_block<S: Simd>(&self, s: S, y0: i32, reach: f32, out: &mut FootBlock) {
         out.y0 = y0;
-        out.chords.clear();
+        out.n = 0;
+        (out.lo, out.hi) = ([i32::MAX; ROW_BLOCK], [i32::MIN; ROW_BLOCK]);
         if !(reach >= 0.0) {
             return;
+        }
+        if out.chords.len() < self.segs.len() {
+            out.chords.resize(self.segs.len(), BlockChord::default());
         }
         let yc = (s.splat_i(y0) + s.iota()).to_f32() + s.splat(0.5);
         let first = y0 as f32 + 0.5;
         let last = (y0 + ROW_BLOCK as i32 - 1) as f32 + 0.5;
         let (sign, half, one) = (s.splat(-0.0), s.splat(0.5), s.splat(1.0));
+        // The rows' hulls, as whole numbers below 2³¹ in magnitude.
+        let (mut hull_lo, mut hull_hi) = (s.splat(1.0e9), s.splat(-1.0e9));
         for g in &self.segs {
             // The capsule's own row test, for the block's first and last rows: where
             // this skips a segment, every lane would have missed it.
@@ -185,16 +196,21 @@ impl PathFrame {
             // `foot_row`'s pixels: `-floor(0.5 - lo)` to `floor(hi - 0.5) + 1`.
             let a = floor(s, half - lo) ^ sign;
             let b = floor(s, hi - half) + one;
+            let holds = meets & a.lt(b);
+            hull_lo = holds.select(a.min(hull_lo), hull_lo);
+            hull_hi = holds.select(b.max(hull_hi), hull_hi);
             let ry = yc - s.splat(g.a.y);
-            out.chords.push(BlockChord {
-                lane: FootLane::of(g),
-                al_c: (ry * s.splat(g.dir.y)).to_array(),
-                pp_c: (s.splat(g.dir.x) * ry).to_array(),
-                a: a.trunc().to_array(),
-                b: b.trunc().to_array(),
-                keep,
-            });
+            // Written in place: a chord is too large to build and then copy in.
+            let c = &mut out.chords[out.n];
+            out.n += 1;
+            c.lane = FootLane::of(g);
+            (ry * s.splat(g.dir.y)).store(&mut c.al_c);
+            (s.splat(g.dir.x) * ry).store(&mut c.pp_c);
+            c.a = a.trunc().to_array();
+            c.b = b.trunc().to_array();
+            c.keep = keep;
         }
+        (out.lo, out.hi) = (hull_lo.trunc().to_array(), hull_hi.trunc().to_array());
     }
 
     /// The foot pass over a whole row, stored: for pixels `x0..x1` of the row whose
@@ -249,18 +265,22 @@ impl FootBlock {
         self.y0
     }
 
-    /// The pixels `[a, b)` of `x0..x1`, from the first to the last, that some span of
-    /// row `y0 + j` (`j < ROW_BLOCK`) holds, or `None` if none does: every other pixel
-    /// of the row is farther than the reach from the path.
+    /// The chords of the block last prepared.
+    #[inline(always)]
+    fn chords(&self) -> &[BlockChord] {
+        &self.chords[..self.n]
+    }
+
+    /// The pixels `[a, b)` of `x0..x1` within the hull of the pixels that the spans of
+    /// row `y0 + j` (`j < ROW_BLOCK`) hold, or `None` if that is empty: every other
+    /// pixel of the row is farther than the reach from the path. It is the first to
+    /// the last pixel that the spans hold within `x0..x1` when the columns hold every
+    /// span of the row (as [`PathFrame::foot_row`] gives them), and may be wider
+    /// otherwise: a span wholly outside the columns still widens the hull. The pixels it
+    /// adds are beyond the reach, where a coverage cut at the reach gives exactly 0.
     #[inline(always)]
     pub fn row(&self, j: usize, x0: i32, x1: i32) -> Option<(i32, i32)> {
-        let (mut lo, mut hi) = (x1, x0);
-        for c in &self.chords {
-            let (a, b) = (c.a[j].max(x0), c.b[j].min(x1));
-            if c.keep & (1 << j) != 0 && a < b {
-                (lo, hi) = (lo.min(a), hi.max(b));
-            }
-        }
+        let (lo, hi) = (self.lo[j].max(x0), self.hi[j].min(x1));
         (lo < hi).then_some((lo, hi))
     }
 
@@ -278,7 +298,7 @@ impl FootBlock {
     pub fn nearest<S: Simd, const N: usize>(&self, s: S, j: usize, xa: i32) -> [Near<S::F>; N] {
         let end = xa + (ROW_CHUNK * N) as i32;
         let mut near = [Near::none(s); N];
-        if let [c] = &self.chords[..] {
+        if let [c] = self.chords() {
             // A path of one segment (most strokes of a preview): its foot as it is, with
             // no loop and no blend.
             if c.meets(j, xa, end) {
@@ -287,7 +307,7 @@ impl FootBlock {
             return near;
         }
         let mut first = true;
-        for c in &self.chords {
+        for c in self.chords() {
             if !c.meets(j, xa, end) {
                 continue;
             }

@@ -61,6 +61,16 @@ impl PathFrame {
     /// memory it holds: a caller that prepares many strokes one after another (a
     /// preview frame after frame) allocates nothing once its frames are large enough.
     pub fn rebuild(&mut self, points: &[StrokePoint]) {
+        self.rebuild_segments(points);
+        self.octets.extend(self.segs.chunks(OCTET).map(Octet::new));
+    }
+
+    /// [`PathFrame::rebuild`] without the eight-segment packs that
+    /// [`PathFrame::row_spans`] clips: the frame of a consumer that cuts its rows with
+    /// [`PathFrame::foot_block`] (and [`PathFrame::rows_near_columns`]) only, as the
+    /// preview ribbon does, spared the packing of every stroke. `row_spans` on such a
+    /// frame panics.
+    pub fn rebuild_segments(&mut self, points: &[StrokePoint]) {
         let segs = &mut self.segs;
         segs.clear();
         let mut s = 0.0;
@@ -102,7 +112,6 @@ impl PathFrame {
             });
         }
         self.octets.clear();
-        self.octets.extend(segs.chunks(OCTET).map(Octet::new));
         self.length = s;
     }
 

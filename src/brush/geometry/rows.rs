@@ -29,6 +29,11 @@ impl PathFrame {
         if !(reach >= 0.0) {
             return;
         }
+        assert_eq!(
+            self.octets.len(),
+            self.segs.len().div_ceil(OCTET),
+            "row_spans on a frame rebuilt without its packs"
+        );
         let mut base = 0;
         for oc in &self.octets {
             let (lo, hi, keep) = oc.clip(s, yc, reach);
@@ -54,17 +59,11 @@ impl PathFrame {
             return None;
         }
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for (k, oc) in self.octets.iter().enumerate() {
-            let (mut lo8, mut hi8) = ([0.0f32; OCTET], [0.0f32; OCTET]);
-            let mut near = [false; OCTET];
-            for l in 0..OCTET {
-                (lo8[l], hi8[l], near[l]) = oc.rows_near(l, x0, x1, reach);
-            }
-            for l in 0..(self.segs.len() - k * OCTET).min(OCTET) {
-                if near[l] {
-                    lo = lo.min(lo8[l]);
-                    hi = hi.max(hi8[l]);
-                }
+        for g in &self.segs {
+            let (ylo, yhi, near) = g.rows_near(x0, x1, reach);
+            if near {
+                lo = lo.min(ylo);
+                hi = hi.max(yhi);
             }
         }
         (lo <= hi).then_some((lo, hi))

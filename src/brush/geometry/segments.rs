@@ -75,20 +75,6 @@ impl Octet {
         o
     }
 
-    /// Lane `l`'s part of [`super::PathFrame::rows_near_columns`]: the y range `(lo, hi, near)`
-    /// of its segment widened by `reach` and the margin, and whether its x extent comes
-    /// that near the columns `[x0, x1]`.
-    #[inline(always)]
-    pub(super) fn rows_near(&self, l: usize, x0: f32, x1: f32, reach: f32) -> (f32, f32, bool) {
-        let (ax, bx) = (self.ax[l].min(self.bx[l]), self.ax[l].max(self.bx[l]));
-        let (ay, by) = (self.ay[l].min(self.by[l]), self.ay[l].max(self.by[l]));
-        // Row spans are exact up to a pad of `1e-3 + 1e-6 · |coordinate|`; this margin is
-        // ten times that, at least.
-        let m = 1.0e-2 + 1.0e-5 * (ax.abs().max(bx.abs()).max(ay.abs()).max(by.abs()) + reach);
-        let r = reach + m;
-        (ay - r, by + r, bx + r >= x0 && ax - r <= x1)
-    }
-
     /// The eight lanes' [`capsule_chord`]s at row `yc`: `(lo, hi, meets)`, `meets` as a
     /// mask.
     #[inline(always)]
@@ -103,6 +89,22 @@ impl Octet {
             s.splat(yc),
             reach,
         )
+    }
+}
+
+impl Segment {
+    /// This segment's part of [`super::PathFrame::rows_near_columns`]: its y range
+    /// `(lo, hi, near)` widened by `reach` and the margin, and whether its x extent
+    /// comes that near the columns `[x0, x1]`.
+    #[inline(always)]
+    pub(super) fn rows_near(&self, x0: f32, x1: f32, reach: f32) -> (f32, f32, bool) {
+        let (ax, bx) = (self.a.x.min(self.b.x), self.a.x.max(self.b.x));
+        let (ay, by) = (self.a.y.min(self.b.y), self.a.y.max(self.b.y));
+        // Row spans are exact up to a pad of `1e-3 + 1e-6 · |coordinate|`; this margin is
+        // ten times that, at least.
+        let m = 1.0e-2 + 1.0e-5 * (ax.abs().max(bx.abs()).max(ay.abs()).max(by.abs()) + reach);
+        let r = reach + m;
+        (ay - r, by + r, bx + r >= x0 && ax - r <= x1)
     }
 }
 

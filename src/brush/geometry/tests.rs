@@ -177,8 +177,22 @@ fn check_block<S: Simd>(s: S, f: &PathFrame, y0: i32, reach: f32, x0: i32, x1: i
     for j in 0..ROW_BLOCK {
         let yc = (y0 + j as i32) as f32 + 0.5;
         f.row_spans(Portable, yc, reach, &mut spans);
+        // The block's range is the hull of the row's spans, clamped to the columns: the
+        // first to the last pixel the spans hold within them, or wider.
+        let hull = f.foot_row(Portable, yc, &spans, -(1 << 24), 1 << 24, &mut row);
+        let clamped = hull.and_then(|(a, b)| {
+            let (a, b) = (a.max(x0), b.min(x1));
+            (a < b).then_some((a, b))
+        });
         let want = f.foot_row(Portable, yc, &spans, x0, x1, &mut row);
-        assert_eq!(block.row(j, x0, x1), want, "row {j}: pixel range");
+        assert_eq!(block.row(j, x0, x1), clamped, "row {j}: pixel range");
+        if let Some((a, b)) = want {
+            let (ca, cb) = clamped.expect("the hull holds the row's pixels");
+            assert!(
+                ca <= a && b <= cb,
+                "row {j}: {clamped:?} does not hold {want:?}"
+            );
+        }
         assert_eq!(block.row_lanes(j, x0, x1), row.lanes, "row {j}: spans");
         // Within the reach (less the rounding of the distance), the same nearest; the
         // columns' pixels only (the block is not cut to them).
