@@ -186,11 +186,11 @@ impl CanvasFields<'_> {
         // mixing, in `K/S`); the film then covers the pixel by its coverage `a`, an
         // optical blend in CIELAB terms, so thin paint moves along the line between the
         // two colours and never swings to a third hue.
-        // Only the wet paint a brush stroke's own film can reach mixes (at most twice
-        // the new volume), and only as much as the film is opaque: a thin, broken film
-        // (coverage `a` < 1) covers rather than mixes, so its edge does not turn the
-        // paint under it a third hue.
-        let reach = (vol * wet).min(2.0 * v);
+        // Only the wet paint a brush stroke's own film can reach mixes (at most as much
+        // as the new volume), and only as much as the film is opaque: a thin, broken
+        // film (coverage `a` < 1) covers rather than mixes, so its edge does not turn
+        // the paint under it a third hue.
+        let reach = (vol * wet).min(v);
         let share = 1.0 - (1.0 - (v + MIX_FILM) / (v + reach + MIX_FILM)) * a;
         let lifted = vol * l.lift.clamp(0.0, 1.0) * pk * a;
         self.volume[i] = (vol - lifted).max(0.0) + v;
@@ -470,7 +470,7 @@ impl Canvas {
     ///    `k = pickup · wetness`, or `1 - (1 - pickup · wetness) · tint` below a full
     ///    `tint`;
     /// 2. mix: the brush's paint mixes into the wet paint there by volume, in `K/S`,
-    ///    with share `1 - (1 - (v + F) / (v + min(V·W, 2v) + F)) · a` (`v` new volume,
+    ///    with share `1 - (1 - (v + F) / (v + min(V·W, v) + F)) · a` (`v` new volume,
     ///    `V·W` wet volume there, `F` a thin-film constant, `a` the coverage): only the
     ///    wet paint the film can reach mixes, and a thin film covers rather than mixes;
     ///    then the film covers the pixel by its coverage `a` with an optical blend

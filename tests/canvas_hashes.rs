@@ -32,41 +32,41 @@ use impasto::composite::{paint, CompositeOptions};
 
 /// Canvas hashes of the 20,000-stroke workload, per preset.
 const PRESETS: &[(&str, u64)] = &[
-    ("blender", 0xd22fe05831508970),
-    ("dry-brush", 0xf1f0b45101dae54e),
-    ("flat-oil", 0xc0616eb5f749511d),
-    ("impasto", 0x5ba3baa5af92dacf),
-    ("round-oil", 0x5549be8d7abb2003),
-    ("stamp", 0x7bd9851e9f8a07a1),
-    ("sumi", 0xf7ded96d0c3a9f82),
+    ("blender", 0x0ce4132e3968345d),
+    ("dry-brush", 0x2a3d24e13d491eac),
+    ("flat-oil", 0x7440cb0b5d04fe63),
+    ("impasto", 0x0cfc63a12ed66a18),
+    ("round-oil", 0x6fb4a1022ee5a34c),
+    ("stamp", 0xd7b61b72d73c60d0),
+    ("sumi", 0xc0738e93f61e4536),
 ];
 
 /// Decoded-pixel hashes of `impasto demo` (default size), per file.
 const DEMO: &[(&str, u64)] = &[
     ("apple_skin.png", 0x5e9abd5a0f06a845),
-    ("frames/apple.0001.png", 0x0553b9ca83194325),
-    ("frames/apple.0002.png", 0xac279da64e37942f),
-    ("frames/apple.0003.png", 0x655088bbbdaa295e),
-    ("frames/apple.0004.png", 0xc15d405423e0f2de),
-    ("frames/apple.0005.png", 0xe9e51e1750f5b63c),
-    ("frames/apple.0006.png", 0x610615d39f3f0d4a),
-    ("frames/apple.0007.png", 0x601ab2bd2c38b86e),
-    ("frames/apple.0008.png", 0xacfbcc14068d5026),
-    ("frames/apple.0009.png", 0xe9931de2f3138359),
-    ("frames/apple.0010.png", 0xac5df9b70cef4441),
-    ("frames/apple.0011.png", 0x9dcb007061ca8b8d),
-    ("frames/apple.0012.png", 0x15663e3c0acbb458),
+    ("frames/apple.0001.png", 0x8e514cbdda6ae67d),
+    ("frames/apple.0002.png", 0x8bcff8879841ace8),
+    ("frames/apple.0003.png", 0x03e2acc4a44b8b0c),
+    ("frames/apple.0004.png", 0x5a21f0228d342baa),
+    ("frames/apple.0005.png", 0x429f89ddf31f6d4c),
+    ("frames/apple.0006.png", 0x42b89554ae99ec56),
+    ("frames/apple.0007.png", 0x10a8540272c20c38),
+    ("frames/apple.0008.png", 0xdb2a0d53e755d317),
+    ("frames/apple.0009.png", 0x4c31958b46c6f87c),
+    ("frames/apple.0010.png", 0x8d76459ec17490c6),
+    ("frames/apple.0011.png", 0x40714c8f46cbce6a),
+    ("frames/apple.0012.png", 0x114cc82d3dab52cd),
 ];
 
 /// Decoded-pixel hash of `impasto preview` of the demo scene, frame 4.
-const PREVIEW: u64 = 0xbbbe4243cb8a84f6;
+const PREVIEW: u64 = 0x5844b1846808cdbd;
 
 /// Decoded-channel hashes of the coherence shots' first frames, per file.
 const COHERENCE: &[(&str, u64)] = &[
-    ("spot.0001.exr", 0xeb59add1f5566e7b),
-    ("spot.0002.exr", 0x4849c697dc667cfe),
-    ("walk.0001.exr", 0xdfa61add5f510d99),
-    ("walk.0002.exr", 0xe3b6016001c9c02a),
+    ("spot.0001.exr", 0x8b68c745600d4bc8),
+    ("spot.0002.exr", 0xab5d77659fb0f65f),
+    ("walk.0001.exr", 0x8fbe2b917e9e33bd),
+    ("walk.0002.exr", 0x6b261ced4508c097),
 ];
 
 /// 64-bit FNV-1a, fed 32-bit words little-endian: stable on every machine.

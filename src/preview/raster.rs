@@ -271,7 +271,7 @@ fn lay<S: Simd>(s: S, cov: [S::F; HALVES], film: &Film, px: Px) {
         // paint the film reaches. The film's coverage then weighs the mix itself (in
         // `K/S`, as before the optical blend): production blends a thin film along the
         // CIELAB line instead, which costs the preview more than its budget.
-        let reach = (v0 * w0).min(s.splat(2.0) * v);
+        let reach = (v0 * w0).min(v);
         // Below a full tint, the paint already there stands in for the rest of the
         // brush's own colour (`× 1` leaves every other brush's share as it is).
         let share = a * (v + f) / (v + reach + f) * s.splat(film.tint);
