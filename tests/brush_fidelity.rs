@@ -124,9 +124,12 @@ fn single_strokes_meet_the_fidelity_thresholds() {
             num(m, "sumi_end_ratio")
         ));
     }
-    // The blender's own pigment is reported, not asserted: holding it to 10% would
-    // leave the real Blender Bristle recording unpainted (docs/brushes.md, Media).
-    assert!(num(m, "blender_new_pigment").is_finite(), "{m}");
+    if !(num(m, "blender_new_pigment") <= 0.1) {
+        bad.push(format!(
+            "blender: core {:.1}% of the way from the ground to its own colour (want <= 10%)",
+            100.0 * num(m, "blender_new_pigment")
+        ));
+    }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 

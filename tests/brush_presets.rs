@@ -24,6 +24,7 @@ fn the_six_looks_are_there() {
         "dry-brush",
         "impasto",
         "blender",
+        "oil-blender",
         "sumi",
         "stamp",
     ] {

@@ -32,10 +32,11 @@ use impasto::composite::{paint, CompositeOptions};
 
 /// Canvas hashes of the 20,000-stroke workload, per preset.
 const PRESETS: &[(&str, u64)] = &[
-    ("blender", 0x0ce4132e3968345d),
+    ("blender", 0x9e5fb87fe0e3b6bf),
     ("dry-brush", 0x2a3d24e13d491eac),
     ("flat-oil", 0x7440cb0b5d04fe63),
     ("impasto", 0x0cfc63a12ed66a18),
+    ("oil-blender", 0x0ce4132e3968345d),
     ("round-oil", 0x6fb4a1022ee5a34c),
     ("stamp", 0xd7b61b72d73c60d0),
     ("sumi", 0xc0738e93f61e4536),

@@ -169,6 +169,10 @@ const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../brushes/impasto.toml"),
     ),
     (
+        "brushes/oil-blender.toml",
+        include_str!("../../brushes/oil-blender.toml"),
+    ),
+    (
         "brushes/round-oil.toml",
         include_str!("../../brushes/round-oil.toml"),
     ),

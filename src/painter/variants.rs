@@ -230,6 +230,10 @@ mod tests {
         assert!(r.1.contains("[[painter]]"));
         assert_eq!(
             m.choose(&lib, "Artists\u{2019} Oils", "Blender Bristle").0,
+            "oil-blender"
+        );
+        assert_eq!(
+            m.choose(&lib, "Blenders", "Soft Blender Stump").0,
             "blender"
         );
         assert_eq!(m.choose(&lib, "F-X", "Big Wet Luscious").0, "impasto");
