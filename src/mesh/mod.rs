@@ -1,4 +1,7 @@
-//! Meshes: OBJ loading, per-frame sequences and topology checks.
+//! Meshes: OBJ loading, per-frame sequences, glTF nodes and topology checks.
+//!
+//! glTF files (`.gltf`, `.glb`) are read by [`gltf`] into the same [`Mesh`], one node at
+//! one time; see that module for skinning, morphing and animation.
 //!
 //! Meshes load through `tobj`, with polygons triangulated and positions, normals and UVs
 //! unified to one index per vertex. Missing normals are computed (area-weighted). Every
@@ -10,9 +13,11 @@
 //! every frame. [`check_topology`] enforces that. Zero-area faces stay in the mesh (they
 //! are part of its topology) but never receive particles and never rasterise.
 
+pub mod gltf;
 mod obj;
 mod texture;
 
+pub use gltf::{GltfAsset, GltfError};
 pub use obj::{load_obj, MeshError};
 pub use texture::Texture;
 

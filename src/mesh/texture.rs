@@ -21,13 +21,37 @@ impl Texture {
     pub fn load(path: &Path) -> Result<Texture, String> {
         let img = image::open(path)
             .map_err(|e| format!("{}: cannot read texture: {e}", path.display()))?;
+        Ok(Texture::from_image(&img))
+    }
+
+    /// Decodes an image held in memory (PNG, JPEG or TIFF, sRGB-encoded), such as one
+    /// embedded in a GLB file.
+    pub fn decode(bytes: &[u8]) -> Result<Texture, String> {
+        let img =
+            image::load_from_memory(bytes).map_err(|e| format!("cannot decode image: {e}"))?;
+        Ok(Texture::from_image(&img))
+    }
+
+    fn from_image(img: &image::DynamicImage) -> Texture {
         let rgb = img.to_rgb8();
         let lut: Vec<f32> = (0..256).map(|c| srgb_to_linear(c as f32 / 255.0)).collect();
-        Ok(Texture {
+        Texture {
             width: rgb.width(),
             height: rgb.height(),
             texels: rgb.pixels().map(|p| p.0.map(|c| lut[c as usize])).collect(),
-        })
+        }
+    }
+
+    /// A copy with every texel multiplied by `factor` (a glTF `baseColorFactor`).
+    pub fn tinted(&self, factor: [f32; 3]) -> Texture {
+        Texture {
+            texels: self
+                .texels
+                .iter()
+                .map(|t| std::array::from_fn(|k| t[k] * factor[k]))
+                .collect(),
+            ..self.clone()
+        }
     }
 
     /// A texture from linear texels, row-major from the top row.
