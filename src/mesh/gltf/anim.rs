@@ -101,7 +101,8 @@ impl Channel {
         match self.interp {
             Interp::Step => out.extend_from_slice(value(k0)),
             Interp::Linear if self.path == Path::Rotation => {
-                let (a, b) = (quat(value(k0)), quat(value(k1)));
+                // Keys written with few digits (0.707) are not quite unit; slerp needs unit.
+                let (a, b) = (quat(value(k0)).normalize(), quat(value(k1)).normalize());
                 let b = if a.dot(b) < 0.0 { -b } else { b };
                 out.extend_from_slice(&a.slerp(b, s).normalize().to_array());
             }

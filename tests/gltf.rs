@@ -1,0 +1,629 @@
+//! glTF input: the Khronos samples' known facts, sampling known answers, skinning and
+//! morphing, cameras and lights, and errors that name the file and the JSON path.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use glam::{Quat, Vec3};
+use impasto::mesh::gltf::{GltfAsset, GltfError, NodeKind};
+
+/// `../shared/data/gltf/<rel>`, or `None` outside CI when the data is missing.
+fn sample(rel: &str) -> Option<PathBuf> {
+    Some(common::shared_data()?.join("gltf").join(rel))
+}
+
+fn load(rel: &str) -> Option<GltfAsset> {
+    let p = sample(rel)?;
+    Some(GltfAsset::load(&p).unwrap_or_else(|e| panic!("{rel}: {e}")))
+}
+
+/// The only mesh node's mesh under the first animation at file time `t`.
+fn mesh_at(a: &GltfAsset, t: f32) -> impasto::mesh::Mesh {
+    let node = a.find_node(None, NodeKind::Mesh).unwrap();
+    let anim = a.find_animation(None).unwrap();
+    a.mesh_at(node, anim, t).unwrap()
+}
+
+fn close(a: Vec3, b: Vec3, tol: f32) -> bool {
+    (a - b).length() <= tol
+}
+
+#[test]
+fn sample_counts_match_sources() {
+    // (file, vertices, triangles) from SOURCES.md.
+    for (rel, v, t) in [
+        ("CesiumMan/CesiumMan.glb", 3273, 4672),
+        ("CesiumMan/glTF/CesiumMan.gltf", 3273, 4672),
+        ("BoxTextured/BoxTextured.glb", 24, 12),
+        ("AnimatedMorphCube/AnimatedMorphCube.gltf", 24, 12),
+        ("SimpleMorph/SimpleMorph.gltf", 3, 1),
+        ("AnimatedTriangle/AnimatedTriangle.gltf", 3, 1),
+        ("Fox/Fox.glb", 1728, 576),
+    ] {
+        let Some(a) = load(rel) else { return };
+        let m = mesh_at(&a, 0.0);
+        assert_eq!((m.positions.len(), m.triangles.len()), (v, t), "{rel}");
+        assert_eq!(m.normals.len(), v, "{rel}");
+        assert!(m.positions.iter().all(|p| p.is_finite()), "{rel}");
+    }
+    let Some(a) = load("BoxAnimated/BoxAnimated.glb") else {
+        return;
+    };
+    let total: usize = a
+        .nodes_with(NodeKind::Mesh)
+        .iter()
+        .map(|&n| a.mesh_at(n, Some(0), 0.0).unwrap().triangles.len())
+        .sum();
+    assert_eq!(total, 254);
+    let Some(a) = load("blender/test.glb") else {
+        return;
+    };
+    let total: usize = a
+        .nodes_with(NodeKind::Mesh)
+        .iter()
+        .map(|&n| a.mesh_at(n, Some(0), 0.0).unwrap().triangles.len())
+        .sum();
+    assert_eq!(total, 972);
+}
+
+#[test]
+fn animation_spans_match_sources() {
+    let Some(a) = load("CesiumMan/CesiumMan.glb") else {
+        return;
+    };
+    assert_eq!(a.animations().len(), 1);
+    assert!((a.animations()[0].start - 1.0 / 24.0).abs() < 1e-3);
+    assert!((a.animations()[0].end - 2.0).abs() < 1e-3);
+    let Some(f) = load("Fox/Fox.glb") else { return };
+    let names: Vec<(&str, f32)> = f
+        .animations()
+        .iter()
+        .map(|a| (a.name.as_str(), a.end - a.start))
+        .collect();
+    assert_eq!(names.len(), 3);
+    for (want, len) in [("Survey", 3.42), ("Walk", 0.71), ("Run", 1.16)] {
+        let i = f.find_animation(Some(want)).unwrap().unwrap();
+        assert!((names[i].1 - len).abs() < 0.02, "{want}: {:?}", names[i]);
+    }
+    assert!(f
+        .find_animation(Some("Dance"))
+        .unwrap_err()
+        .to_string()
+        .contains("Survey"));
+    let Some(m) = load("AnimatedMorphCube/AnimatedMorphCube.gltf") else {
+        return;
+    };
+    assert!((m.animations()[0].end - m.animations()[0].start - 4.2).abs() < 0.05);
+}
+
+#[test]
+fn animated_triangle_rotation_known_answers() {
+    let Some(a) = load("AnimatedTriangle/AnimatedTriangle.gltf") else {
+        return;
+    };
+    let rest = a.mesh_at(0, None, 0.0).unwrap();
+    let rot = |t: f32, q: Quat| {
+        let m = mesh_at(&a, t);
+        for (p, r) in m.positions.iter().zip(&rest.positions) {
+            assert!(close(*p, q * *r, 1e-5), "t={t}: {p} vs {}", q * *r);
+        }
+    };
+    let z = |deg: f32| Quat::from_rotation_z(deg.to_radians());
+    rot(0.0, Quat::IDENTITY);
+    rot(0.25, z(90.0));
+    rot(0.5, z(180.0));
+    rot(0.125, z(45.0)); // halfway between keys
+    rot(0.375, z(135.0));
+    // 0.75 → 1.0: keys in opposite hemispheres (270° and 360°); the short way passes 315°.
+    rot(0.875, z(315.0));
+    rot(5.0, Quat::IDENTITY); // held after the last key
+}
+
+#[test]
+fn box_animated_parent_and_child_channels() {
+    let Some(a) = load("BoxAnimated/BoxAnimated.glb") else {
+        return;
+    };
+    // nodes[0] (translated) → nodes[1] → nodes[2] (rotated, mesh 0).
+    let node = a
+        .nodes_with(NodeKind::Mesh)
+        .into_iter()
+        .find(|&n| a.pose(Some(0), 0.0).world.len() > n && n == 2)
+        .expect("nodes[2] holds a mesh");
+    let c = |t: f32| {
+        let (lo, hi) = a.mesh_at(node, Some(0), t).unwrap().bounds();
+        (lo + hi) * 0.5
+    };
+    // The parent's translation moves the child's mesh between 0 and 3.7 s.
+    assert!((c(0.0) - c(1.25)).length() > 1e-3 || (c(1.25) - c(3.7)).length() > 1e-3);
+    let p0 = a.pose(Some(0), 0.0).world[0];
+    let p1 = a.pose(Some(0), 1.0).world[0];
+    assert_ne!(p0, p1, "nodes[0] translation is animated");
+    // The child's rotation only runs from 1.25 to 2.5 s: before it, only the parent moves.
+    let r = |t: f32| {
+        let w = a.pose(Some(0), t).world;
+        (w[0].inverse() * w[2]).to_scale_rotation_translation().1
+    };
+    assert!(r(0.0).angle_between(r(1.2)) < 1e-5);
+    assert!(r(1.25).angle_between(r(2.5)) > 0.1);
+}
+
+#[test]
+fn simple_morph_known_weights() {
+    let Some(a) = load("SimpleMorph/SimpleMorph.gltf") else {
+        return;
+    };
+    // SimpleMorph.gltf: vertex 2 rests at (0.5, 0.5, 0); target 0 moves it by (-1, 1, 0),
+    // target 1 by (1, 1, 0). Default weights (0.5, 0.5); keys at t = 0..4 s with weights
+    // (0,0) (0,1) (1,1) (1,0) (0,0).
+    let v2 = |anim: Option<usize>, t: f32| a.mesh_at(0, anim, t).unwrap().positions[2];
+    assert!(close(v2(None, 0.0), Vec3::new(0.5, 1.5, 0.0), 1e-6));
+    let anim = a.find_animation(None).unwrap();
+    assert!(close(v2(anim, 0.0), Vec3::new(0.5, 0.5, 0.0), 1e-6));
+    assert!(close(v2(anim, 0.5), Vec3::new(1.0, 1.0, 0.0), 1e-6)); // (0, 0.5)
+    assert!(close(v2(anim, 2.0), Vec3::new(0.5, 2.5, 0.0), 1e-6)); // (1, 1)
+    assert!(close(v2(anim, 2.5), Vec3::new(0.0, 2.0, 0.0), 1e-6)); // (1, 0.5)
+                                                                   // Vertices without offsets stay put.
+    assert!(close(
+        a.mesh_at(0, anim, 2.5).unwrap().positions[1],
+        Vec3::X,
+        1e-6
+    ));
+}
+
+#[test]
+fn morph_cube_moves_and_keeps_topology() {
+    let Some(a) = load("AnimatedMorphCube/AnimatedMorphCube.gltf") else {
+        return;
+    };
+    let m0 = mesh_at(&a, a.animations()[0].start);
+    let m1 = mesh_at(&a, a.animations()[0].start + 1.0);
+    assert_eq!(m0.triangles, m1.triangles);
+    assert_ne!(m0.positions, m1.positions);
+    assert!(m1.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-4));
+}
+
+#[test]
+fn cesium_man_skinned_bounds() {
+    let Some(a) = load("CesiumMan/CesiumMan.glb") else {
+        return;
+    };
+    let start = a.animations()[0].start;
+    let m0 = mesh_at(&a, start);
+    let m1 = mesh_at(&a, start + 1.0);
+    for m in [&m0, &m1] {
+        let (lo, hi) = m.bounds();
+        let size = hi - lo;
+        // Y up, about 1.45 m tall, feet near y = 0 (the OBJ bake's facts).
+        assert!((size.y - 1.45).abs() < 0.15, "height {size}");
+        assert!(lo.y.abs() < 0.1, "feet at {lo}");
+        assert!(size.x < 1.0 && size.z < 1.2, "{size}");
+    }
+    let moved = m0
+        .positions
+        .iter()
+        .zip(&m1.positions)
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0, f32::max);
+    assert!(moved > 0.05, "the walk moves the limbs: {moved}");
+    assert_eq!(m0.triangles, m1.triangles);
+    assert!(
+        m0.materials.iter().any(|m| m.texture.is_some()),
+        "GLB-embedded JPEG"
+    );
+    assert!(m0.uvs.is_some());
+}
+
+#[test]
+fn cesium_man_matches_its_obj_bake() {
+    // The bake evaluated the skin at t = (k+1)/24 for file k (cesium-man-walk SOURCES).
+    let Some(a) = load("CesiumMan/CesiumMan.glb") else {
+        return;
+    };
+    let dir = common::shared_data()
+        .unwrap()
+        .join("meshes/cesium-man-walk");
+    let mut cache = Default::default();
+    for k in [0usize, 11, 30] {
+        let obj = impasto::mesh::load_obj(
+            &dir.join(format!("cesium_man_{k:03}.obj")),
+            false,
+            &mut cache,
+        )
+        .unwrap();
+        let m = mesh_at(&a, (k + 1) as f32 / 24.0);
+        assert_eq!(m.positions.len(), obj.positions.len());
+        let worst = m
+            .positions
+            .iter()
+            .zip(&obj.positions)
+            .map(|(a, b)| (*a - *b).length())
+            .fold(0.0, f32::max);
+        // The OBJ holds 5 decimals; vertex order is the glTF's.
+        assert!(worst < 1e-4, "frame {k}: worst vertex differs by {worst}");
+        let uv_worst = m
+            .uvs
+            .as_ref()
+            .unwrap()
+            .iter()
+            .zip(obj.uvs.as_ref().unwrap())
+            .map(|(a, b)| (*a - *b).length())
+            .fold(0.0, f32::max);
+        assert!(uv_worst < 1e-4, "uv differs by {uv_worst}");
+    }
+}
+
+#[test]
+fn fox_is_large_and_animations_differ() {
+    let Some(a) = load("Fox/Fox.glb") else { return };
+    let node = a.find_node(None, NodeKind::Mesh).unwrap();
+    let (lo, hi) = a.mesh_at(node, Some(0), 0.0).unwrap().bounds();
+    assert!((hi - lo).max_element() > 50.0, "about 100 units: {lo} {hi}");
+    let walk = a.find_animation(Some("Walk")).unwrap();
+    let run = a.find_animation(Some("Run")).unwrap();
+    let w = a.mesh_at(node, walk, 0.3).unwrap();
+    let r = a.mesh_at(node, run, 0.3).unwrap();
+    assert_ne!(w.positions, r.positions);
+}
+
+#[test]
+fn box_textured_material() {
+    let Some(a) = load("BoxTextured/BoxTextured.glb") else {
+        return;
+    };
+    let m = mesh_at(&a, 0.0);
+    let tex = m.materials[m.tri_material[0] as usize]
+        .texture
+        .as_ref()
+        .expect("baseColorTexture");
+    assert_eq!((tex.width, tex.height), (211, 211));
+    assert!(m.uvs.is_some());
+}
+
+#[test]
+fn blender_scene_materials_camera_light() {
+    let Some(a) = load("blender/test.glb") else {
+        return;
+    };
+    let red = a.find_node(Some("Sphere"), NodeKind::Mesh).unwrap();
+    let m = a.mesh_at(red, Some(0), 0.0).unwrap();
+    let kd = m.materials[m.tri_material[0] as usize].kd;
+    assert!(
+        (kd[0] - 0.8).abs() < 1e-3 && (kd[1] - 0.1).abs() < 1e-3,
+        "{kd:?}"
+    );
+    let cam = a.find_node(None, NodeKind::Camera).unwrap();
+    let p = a.camera(cam).unwrap();
+    assert!((p.yfov - 0.7363).abs() < 1e-3);
+    assert!((p.aspect.unwrap() - 1.3333).abs() < 1e-3);
+    let pose0 = a.camera_pose(cam, &a.pose(Some(0), 0.0));
+    let pose1 = a.camera_pose(cam, &a.pose(Some(0), 23.0 / 24.0));
+    assert!(
+        close(pose0.eye, Vec3::new(0.0, 3.0, 8.0), 1e-3),
+        "{:?}",
+        pose0.eye
+    );
+    assert!(
+        close(pose1.eye, Vec3::new(4.0, 3.0, 7.0), 1e-3),
+        "{:?}",
+        pose1.eye
+    );
+    let lights = a.lights_in_pose(&a.pose(Some(0), 0.0));
+    assert_eq!(lights.len(), 1);
+    assert_eq!(
+        lights[0].0.kind,
+        impasto::mesh::gltf::LightKind::Directional
+    );
+    assert!((lights[0].0.intensity - 2049.0).abs() < 1.0);
+    // The cube turns 15° per frame about +Y.
+    let cube = a.find_node(Some("Cube"), NodeKind::Mesh).unwrap();
+    let r = |t: f32| {
+        a.pose(Some(0), t).world[cube]
+            .to_scale_rotation_translation()
+            .1
+    };
+    let turn = r(0.0).angle_between(r(1.0 / 24.0)).to_degrees();
+    assert!((turn - 15.0).abs() < 0.1, "{turn}");
+}
+
+#[test]
+fn cameras_sample() {
+    let Some(a) = load("Cameras/Cameras.gltf") else {
+        return;
+    };
+    let cams = a.nodes_with(NodeKind::Camera);
+    assert_eq!(cams.len(), 2);
+    let mut persp = 0;
+    for n in cams {
+        match a.camera(n) {
+            Ok(p) => {
+                persp += 1;
+                assert!((p.yfov - 0.7).abs() < 1e-6 && (p.znear - 0.01).abs() < 1e-6);
+                let pose = a.camera_pose(n, &a.pose(None, 0.0));
+                assert!(close(pose.eye, Vec3::new(0.5, 0.5, 3.0), 1e-5));
+                assert!(close(pose.forward, Vec3::NEG_Z, 1e-5));
+            }
+            Err(e @ GltfError::Unsupported(_)) => {
+                let m = e.to_string();
+                assert!(
+                    m.contains("Cameras.gltf")
+                        && m.contains("cameras[1]")
+                        && m.contains("orthographic"),
+                    "{m}"
+                );
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+    assert_eq!(persp, 1);
+}
+
+// ---- hand-written files: sampling modes, data URIs, errors ----
+
+/// A base64 encoder for the test's data URIs.
+fn b64(bytes: &[u8]) -> String {
+    const A: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::new();
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
+        for k in 0..4 {
+            if k <= c.len() {
+                s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                s.push('=');
+            }
+        }
+    }
+    s
+}
+
+fn f32s(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
+
+/// A one-triangle glTF whose node has a translation channel with `interp` over keys at
+/// t = 0 and 1 (x from 0 to 2; cubic tangents 0 except out-tangent of key 0 = 6), plus a
+/// rotation channel from `q0` to `q1`. `extra` is spliced into the top-level object,
+/// `mode` is the primitive mode. The buffer is a data URI unless `bin_file` is given.
+fn hand_gltf(
+    interp: &str,
+    q0: Quat,
+    q1: Quat,
+    mode: u32,
+    extra: &str,
+    bin_file: Option<&str>,
+) -> (String, Vec<u8>) {
+    let pos = f32s(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let times = f32s(&[0.0, 1.0]);
+    let trans = if interp == "CUBICSPLINE" {
+        // (in, value, out) per key.
+        f32s(&[
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 6.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0,
+            0.0,
+        ])
+    } else {
+        f32s(&[0.0, 0.0, 0.0, 2.0, 0.0, 0.0])
+    };
+    let rot = f32s(&[q0.x, q0.y, q0.z, q0.w, q1.x, q1.y, q1.z, q1.w]);
+    let mut buf = Vec::new();
+    let mut views = Vec::new();
+    for part in [&pos, &times, &trans, &rot] {
+        views.push(format!(
+            "{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{}}}",
+            buf.len(),
+            part.len()
+        ));
+        buf.extend_from_slice(part);
+    }
+    let n_trans = if interp == "CUBICSPLINE" { 6 } else { 2 };
+    let uri = match bin_file {
+        Some(f) => f.to_string(),
+        None => format!("data:application/octet-stream;base64,{}", b64(&buf)),
+    };
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},{extra}"scene":0,"scenes":[{{"nodes":[0]}}],
+"nodes":[{{"name":"Tri","mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"mode":{mode}}}]}}],
+"accessors":[
+ {{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+ {{"bufferView":1,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[1]}},
+ {{"bufferView":2,"componentType":5126,"count":{n_trans},"type":"VEC3"}},
+ {{"bufferView":3,"componentType":5126,"count":2,"type":"VEC4"}}],
+"bufferViews":[{}],
+"buffers":[{{"byteLength":{},"uri":"{uri}"}}],
+"animations":[{{"channels":[{{"sampler":0,"target":{{"node":0,"path":"translation"}}}},{{"sampler":1,"target":{{"node":0,"path":"rotation"}}}}],
+ "samplers":[{{"input":1,"output":2,"interpolation":"{interp}"}},{{"input":1,"output":3,"interpolation":"LINEAR"}}]}}]}}"#,
+        views.join(","),
+        buf.len()
+    );
+    (json, buf)
+}
+
+fn write_gltf(dir: &Path, name: &str, json: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, json).unwrap();
+    p
+}
+
+fn x_at(a: &GltfAsset, t: f32) -> f32 {
+    a.pose(Some(0), t).world[0].w_axis.x
+}
+
+#[test]
+fn step_linear_cubic_sampling() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let load = |interp: &str| {
+        let (json, _) = hand_gltf(interp, id, id, 4, "", None);
+        GltfAsset::load(&write_gltf(dir.path(), &format!("{interp}.gltf"), &json)).unwrap()
+    };
+    let step = load("STEP");
+    assert_eq!(x_at(&step, 0.5), 0.0);
+    assert_eq!(x_at(&step, 0.999), 0.0);
+    assert_eq!(x_at(&step, 1.0), 2.0);
+    let lin = load("LINEAR");
+    assert!((x_at(&lin, 0.25) - 0.5).abs() < 1e-6);
+    assert!((x_at(&lin, 0.5) - 1.0).abs() < 1e-6);
+    let cub = load("CUBICSPLINE");
+    // Hermite: h01(s)·2 + h10(s)·1·6; at s = 0.5: 0.5·2 + 0.125·6 = 1.75.
+    assert!((x_at(&cub, 0.5) - 1.75).abs() < 1e-5, "{}", x_at(&cub, 0.5));
+    // s = 0.25: h01 = 0.15625, h10 = 0.140625 → 0.3125 + 0.84375 = 1.15625.
+    assert!((x_at(&cub, 0.25) - 1.15625).abs() < 1e-5);
+    assert_eq!(x_at(&cub, 1.0), 2.0);
+    assert_eq!(x_at(&cub, -1.0), 0.0);
+    // Data URI buffer: the mesh itself.
+    let m = lin.mesh_at(0, Some(0), 0.5).unwrap();
+    assert!(close(m.positions[1], Vec3::new(2.0, 0.0, 0.0), 1e-6));
+}
+
+#[test]
+fn opposite_hemisphere_keys_take_the_short_way() {
+    let dir = tempfile::tempdir().unwrap();
+    let q0 = Quat::from_rotation_y(170f32.to_radians());
+    // 190° written as the negated quaternion of −170°: dot(q0, q1) < 0.
+    let q1 = Quat::from_rotation_y(-170f32.to_radians());
+    assert!(q0.dot(q1) < 0.0);
+    let (json, _) = hand_gltf("LINEAR", q0, q1, 4, "", None);
+    let a = GltfAsset::load(&write_gltf(dir.path(), "hemi.gltf", &json)).unwrap();
+    let r = a.pose(Some(0), 0.5).world[0]
+        .to_scale_rotation_translation()
+        .1;
+    let off = r
+        .angle_between(Quat::from_rotation_y(std::f32::consts::PI))
+        .to_degrees();
+    assert!(off < 0.01, "halfway is 180°, not 0°: {off}° away");
+}
+
+fn load_err(dir: &Path, name: &str, json: &str) -> String {
+    match GltfAsset::load(&write_gltf(dir, name, json)) {
+        Ok(_) => panic!("{name} loaded"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn missing_buffer_file_names_file_and_buffer() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let (json, _) = hand_gltf("LINEAR", id, id, 4, "", Some("gone.bin"));
+    let e = load_err(dir.path(), "shot.gltf", &json);
+    assert!(
+        e.contains("shot.gltf") && e.contains("buffers[0]") && e.contains("gone.bin"),
+        "{e}"
+    );
+}
+
+#[test]
+fn external_buffer_file_loads() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let (json, buf) = hand_gltf("LINEAR", id, id, 4, "", Some("my%20data.bin"));
+    std::fs::write(dir.path().join("my data.bin"), buf).unwrap();
+    let a = GltfAsset::load(&write_gltf(dir.path(), "shot.gltf", &json)).unwrap();
+    assert_eq!(a.mesh_at(0, None, 0.0).unwrap().triangles.len(), 1);
+}
+
+#[test]
+fn required_unknown_extension_is_unsupported() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let ext = r#""extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],"#;
+    let (json, _) = hand_gltf("LINEAR", id, id, 4, ext, None);
+    let e = GltfAsset::load(&write_gltf(dir.path(), "draco.gltf", &json)).unwrap_err();
+    assert!(matches!(e, GltfError::Unsupported(_)));
+    let e = e.to_string();
+    assert!(
+        e.contains("draco.gltf")
+            && e.contains("extensionsRequired[0]")
+            && e.contains("KHR_draco_mesh_compression"),
+        "{e}"
+    );
+    // KHR_lights_punctual is supported, even when required.
+    let ok =
+        r#""extensionsUsed":["KHR_lights_punctual"],"extensionsRequired":["KHR_lights_punctual"],"#;
+    let (json, _) = hand_gltf("LINEAR", id, id, 4, ok, None);
+    GltfAsset::load(&write_gltf(dir.path(), "lights.gltf", &json)).unwrap();
+}
+
+#[test]
+fn lines_primitive_is_unsupported() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let (json, _) = hand_gltf("LINEAR", id, id, 1, "", None);
+    let e = load_err(dir.path(), "lines.gltf", &json);
+    assert!(
+        e.contains("lines.gltf") && e.contains("meshes[0].primitives[0]") && e.contains("Lines"),
+        "{e}"
+    );
+}
+
+#[test]
+fn node_not_found_lists_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let (json, _) = hand_gltf("LINEAR", id, id, 4, "", None);
+    let a = GltfAsset::load(&write_gltf(dir.path(), "one.gltf", &json)).unwrap();
+    let e = a
+        .find_node(Some("Hero"), NodeKind::Mesh)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("one.gltf") && e.contains("`Hero`") && e.contains("`Tri`"),
+        "{e}"
+    );
+    assert_eq!(a.find_node(Some("nodes[0]"), NodeKind::Mesh).unwrap(), 0);
+    let e = a.find_node(None, NodeKind::Camera).unwrap_err().to_string();
+    assert!(e.contains("no camera nodes"), "{e}");
+}
+
+#[test]
+fn nan_values_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let id = Quat::IDENTITY;
+    let (json, _) = hand_gltf("LINEAR", id, id, 4, "", None);
+    let bad = json.replace(
+        r#""name":"Tri","mesh":0"#,
+        r#""name":"Tri","mesh":0,"translation":[0,1e39,0]"#,
+    );
+    // 1e39 overflows f32 to infinity.
+    let e = load_err(dir.path(), "nan.gltf", &bad);
+    assert!(e.contains("nan.gltf") && e.contains("nodes[0]"), "{e}");
+    // NaN in the position data, through a data URI.
+    let mut q = Quat::IDENTITY;
+    q.x = f32::NAN;
+    let (json, _) = hand_gltf("LINEAR", q, id, 4, "", None);
+    let e = load_err(dir.path(), "nanrot.gltf", &json);
+    assert!(
+        e.contains("nanrot.gltf")
+            && e.contains("animations[0].samplers[1]")
+            && e.contains("non-finite"),
+        "{e}"
+    );
+}
+
+#[test]
+fn garbage_is_an_error_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, bytes) in [
+        ("empty.glb", &b""[..]),
+        ("junk.glb", b"glTF\x02\0\0\0\xff\xff\xff\xff"),
+        (
+            "junk.gltf",
+            b"{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"children\":[0]}]}",
+        ),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let e = GltfAsset::load(&p).unwrap_err().to_string();
+        assert!(e.contains(name), "{e}");
+    }
+    let id = Quat::IDENTITY;
+    let (json, _) = hand_gltf("LINEAR", id, id, 4, "", None);
+    // An accessor that runs past its buffer view.
+    let bad = json.replacen("\"count\":3", "\"count\":30", 1);
+    let e = load_err(dir.path(), "short.gltf", &bad);
+    assert!(e.contains("short.gltf") && e.contains("POSITION"), "{e}");
+}
