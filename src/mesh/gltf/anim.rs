@@ -321,12 +321,12 @@ mod tests {
 
     #[test]
     fn cubic_hits_keys_and_follows_tangents() {
-        // Scalar weights: keys (in, value, out) = (0, 0, 1) at t=0 and (1, 1, 0) at t=1.
+        // Scalar weights: keys (in, value, out) = (0, 0, 1) at t=0 and (0, 1, 0) at t=1.
         let c = ch(
             Path::Weights,
             Interp::CubicSpline,
             &[0.0, 1.0],
-            &[0.0, 0.0, 1.0, 1.0, 1.0, 0.0],
+            &[0.0, 0.0, 1.0, 0.0, 1.0, 0.0],
             1,
         );
         assert_eq!(at(&c, 0.0), vec![0.0]);
