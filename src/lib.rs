@@ -12,7 +12,8 @@
 //! | stage | module | owns |
 //! |---|---|---|
 //! | scene | [`scene`] | the TOML scene file, its validation and its paths |
-//! | mesh | [`mesh`] | OBJ loading through tobj, per-frame sequences, topology checks |
+//! | mesh | [`mesh`] | OBJ loading through tobj, per-frame sequences, glTF nodes, topology checks |
+//! | sources | [`sources`] | which file and time an object's mesh and the camera come from |
 //! | particles | [`particles`] | stroke particles created once on the init frame |
 //! | camera | [`camera`] | the animated pinhole camera and projection |
 //! | visibility | [`visibility`] | the depth buffer that culls hidden particles |
@@ -56,6 +57,7 @@ pub mod scene;
 pub mod shade;
 pub mod sheet;
 pub mod simd;
+pub mod sources;
 pub mod stream;
 pub mod strokes;
 pub mod visibility;

@@ -28,6 +28,7 @@ use crate::error::{Error, Result};
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{scatter, Particle};
 use crate::scene::{ObjectSpec, Scene};
+use crate::sources::{gltf_object, GltfCamera, GltfNode, Sources};
 use crate::stream::StrokeStream;
 use crate::strokes::{motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
 use crate::visibility::DepthBuffer;
@@ -83,6 +84,8 @@ pub struct RenderOptions {
 
 struct ObjectState {
     spec: ObjectSpec,
+    /// The glTF node of a `gltf` object.
+    gltf: Option<GltfNode>,
     /// The init-frame mesh in object space (topology reference).
     reference: Arc<Mesh>,
     particles: Vec<Particle>,
@@ -96,6 +99,8 @@ pub struct Renderer {
     objects: Vec<ObjectState>,
     brushes: Vec<BrushPreset>,
     scene_diagonal: f32,
+    /// The camera of `[camera] gltf = …`.
+    gltf_camera: Option<GltfCamera>,
     /// The compositor, with the canvas memory handed back by [`Renderer::recycle`].
     compositor: std::sync::Mutex<crate::composite::Compositor>,
 }
@@ -104,17 +109,21 @@ impl Renderer {
     /// Loads every object's init-frame mesh and scatters its particles.
     pub fn new(scene: Scene) -> Result<Renderer> {
         let mut cache = HashMap::new();
+        let mut sources = Sources::default();
         let mut brushes: Vec<BrushPreset> = Vec::new();
         let mut objects = Vec::new();
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let start = scene.file.frames.start;
         for spec in &scene.file.objects {
             let init = spec.init_frame(start);
-            let path = mesh_path(&scene, spec, init);
-            let mesh = Arc::new(
-                load_obj(&path, true, &mut cache)
+            let gltf = gltf_object(&scene, spec, &mut sources).map_err(Error::Invalid)?;
+            let mesh = Arc::new(match &gltf {
+                Some(g) => g
+                    .mesh(init)
                     .map_err(|e| Error::Invalid(format!("object `{}`: {e}", spec.name)))?,
-            );
+                None => load_obj(&mesh_path(&scene, spec, init), true, &mut cache)
+                    .map_err(|e| Error::Invalid(format!("object `{}`: {e}", spec.name)))?,
+            });
             let world = mesh.transformed(&spec.matrix(init));
             let (a, b) = world.bounds();
             lo = lo.min(a);
@@ -130,17 +139,20 @@ impl Renderer {
             };
             objects.push(ObjectState {
                 spec: spec.clone(),
+                gltf,
                 reference: mesh,
                 particles,
                 brush,
             });
         }
         let scene_diagonal = (hi - lo).length().max(1e-6);
+        let gltf_camera = GltfCamera::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
         Ok(Renderer {
             scene,
             objects,
             brushes,
             scene_diagonal,
+            gltf_camera,
             compositor: Default::default(),
         })
     }
@@ -159,7 +171,14 @@ impl Renderer {
     ) -> Result<Mesh> {
         let o = &self.objects[i];
         let init = o.spec.init_frame(self.scene.file.frames.start);
-        let local = if o.spec.sequence.is_some() && frame != init {
+        let local = if let (Some(g), true) = (&o.gltf, frame != init) {
+            let m = g.mesh(frame).map_err(|e| {
+                Error::Invalid(format!("object `{}`, frame {frame}: {e}", o.spec.name))
+            })?;
+            check_topology(&o.spec.name, frame, &o.reference, &m)
+                .map_err(|e| Error::Invalid(e.to_string()))?;
+            m
+        } else if o.spec.sequence.is_some() && frame != init {
             let m =
                 load_obj(&mesh_path(&self.scene, &o.spec, frame), false, cache).map_err(|e| {
                     Error::Invalid(format!("object `{}`, frame {frame}: {e}", o.spec.name))
@@ -185,7 +204,7 @@ impl Renderer {
         let mut errs = Vec::new();
         let mut cache = HashMap::new();
         for (i, o) in self.objects.iter().enumerate() {
-            if o.spec.sequence.is_none() {
+            if o.spec.sequence.is_none() && o.gltf.is_none() {
                 continue;
             }
             for &f in frames {
@@ -200,6 +219,9 @@ impl Renderer {
     /// The camera at `frame`.
     pub fn camera(&self, frame: i64) -> Camera {
         let f = &self.scene.file;
+        if let Some(c) = &self.gltf_camera {
+            return c.at(frame, f.canvas.width, f.canvas.height);
+        }
         Camera::for_frame(
             &f.camera,
             frame as f32,
@@ -428,16 +450,7 @@ impl Renderer {
     }
 }
 
-/// The path of object `spec`'s mesh at `frame`.
-pub fn mesh_path(scene: &Scene, spec: &ObjectSpec, frame: i64) -> PathBuf {
-    match (&spec.mesh, &spec.sequence) {
-        (Some(m), _) => scene.resolve(m),
-        (None, Some(p)) => {
-            scene.resolve(&crate::frames::expand_pattern(p, frame + spec.frame_offset))
-        }
-        (None, None) => PathBuf::new(),
-    }
-}
+pub use crate::sources::mesh_path;
 
 /// Loads a scene file and prepares it (convenience for the CLI and tools).
 pub fn load(path: &std::path::Path) -> Result<Renderer> {

@@ -627,3 +627,269 @@ fn garbage_is_an_error_not_a_panic() {
     let e = load_err(dir.path(), "short.gltf", &bad);
     assert!(e.contains("short.gltf") && e.contains("POSITION"), "{e}");
 }
+
+// ---- scenes: glTF objects and cameras ----
+
+/// A Cesium Man scene; `source` is the object's source keys.
+fn cesium_scene(source: &str, camera: &str) -> String {
+    format!(
+        "seed = 5\n[canvas]\nwidth = 240\nheight = 320\n[frames]\nstart = 1\nend = 48\nfps = 24\n{camera}\n[[lights]]\nkind = \"directional\"\ndirection = [-1, -1, -1]\n[render]\nstroke_anchor = 0.5\n[[objects]]\nname = \"man\"\n{source}\nbrush = \"stamp\"\ndensity = 12000\ncolor_source = \"texture\"\nwidth = {{ mean = 0.02, std = 0.002, min = 0.008, max = 0.03 }}\nlength = {{ mean = 0.03, std = 0.005, min = 0.01, max = 0.05 }}\n"
+    )
+}
+
+const CESIUM_CAMERA: &str =
+    "[camera]\nposition = [2.6, 0.9, 2.6]\nlook_at = [0, 0.75, 0]\nfov = 40";
+
+#[test]
+fn cesium_man_scene_matches_the_obj_bake() {
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let glb = data.join("gltf/CesiumMan/CesiumMan.glb");
+    let seq = data.join("meshes/cesium-man-walk/cesium_man_{frame:03}.obj");
+    // Frames start at 1; file k of the bake is t = (k+1)/24 s, the glTF's first key is at
+    // 1/24 s. So scene frame N is bake file N − 1 (frame_offset = −1) and glTF time
+    // 1/24 + (N − 1)/24: the same instant with time_offset = 0.
+    let g = common::write(
+        dir.path(),
+        "gltf.toml",
+        &cesium_scene(&format!("gltf = \"{}\"", glb.display()), CESIUM_CAMERA),
+    );
+    let o = common::write(
+        dir.path(),
+        "obj.toml",
+        &cesium_scene(
+            &format!("sequence = \"{}\"\nframe_offset = -1", seq.display()),
+            CESIUM_CAMERA,
+        ),
+    );
+    // The same particles: the glTF's vertex order is the bake's.
+    let rg = impasto::render::load(&g).unwrap();
+    let ro = impasto::render::load(&o).unwrap();
+    // The bake's positions are rounded to 5 decimals, so a few faces' areas differ in the
+    // last bits, and a face whose expected count sits at a rounding edge can get one
+    // particle more or less; every later particle then draws from a shifted stream.
+    let (pg, po) = (rg.particles(0), ro.particles(0));
+    let prefix = pg
+        .iter()
+        .zip(po)
+        .take_while(|(a, b)| a.face == b.face && a.bary == b.bary)
+        .count();
+    let per_face = |p: &[impasto::particles::Particle]| {
+        let mut n = vec![0u32; 4672];
+        for x in p {
+            n[x.face as usize] += 1;
+        }
+        n
+    };
+    let (ng, no) = (per_face(pg), per_face(po));
+    let faces_differ = ng.iter().zip(&no).filter(|(a, b)| a != b).count();
+    println!(
+        "particles: glTF {}, OBJ {}; identical prefix {prefix}; faces with other counts {faces_differ}",
+        pg.len(),
+        po.len()
+    );
+    assert!(faces_differ <= 5, "{faces_differ} faces differ in count");
+    for (scene, name) in [(&g, "g"), (&o, "o")] {
+        let out = dir.path().join(format!("{name}.####.png"));
+        let (code, _, err) = common::impasto(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--frames",
+            "1,25",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    for f in ["0001", "0025"] {
+        let a = dir.path().join(format!("o.{f}.png"));
+        let b = dir.path().join(format!("g.{f}.png"));
+        let (code, out, err) =
+            common::impasto(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
+        assert!(code == 0 || code == 1, "{err}");
+        println!("frame {f}: OBJ bake vs glTF\n{out}");
+        let psnr: f32 = out
+            .lines()
+            .find_map(|l| l.strip_prefix("PSNR"))
+            .and_then(|v| v.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f32::INFINITY);
+        assert!(psnr > 30.0, "frame {f}: PSNR {psnr} dB\n{out}");
+    }
+    // The walk moves: frames 1 and 25 of the glTF render differ.
+    let a = dir.path().join("g.0001.png");
+    let b = dir.path().join("g.0025.png");
+    let (_, out, _) = common::impasto(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert!(!out.contains("PSNR             inf"), "{out}");
+}
+
+fn scene_error(dir: &Path, toml: &str) -> String {
+    let p = common::write(dir, "bad.toml", toml);
+    let out = dir.join("o.####.png");
+    let (code, _, err) = common::impasto(&[
+        "render",
+        p.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    err
+}
+
+#[test]
+fn scene_errors_exit_2_and_name_the_problem() {
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let glb = data.join("gltf/CesiumMan/CesiumMan.glb");
+    let src = format!("gltf = \"{}\"", glb.display());
+    // Both `mesh` and `gltf`.
+    let e = scene_error(
+        dir.path(),
+        &cesium_scene(&format!("{src}\nmesh = \"x.obj\""), CESIUM_CAMERA),
+    );
+    assert!(
+        e.contains("objects[0] (man)") && e.contains("`mesh` and `gltf`"),
+        "{e}"
+    );
+    // A node that is not there.
+    let e = scene_error(
+        dir.path(),
+        &cesium_scene(&format!("{src}\nnode = \"Hero\""), CESIUM_CAMERA),
+    );
+    assert!(
+        e.contains("CesiumMan.glb") && e.contains("`Hero`") && e.contains("`Cesium_Man`"),
+        "{e}"
+    );
+    // `node` without `gltf`.
+    let e = scene_error(
+        dir.path(),
+        &cesium_scene("mesh = \"x.obj\"\nnode = \"Hero\"", CESIUM_CAMERA),
+    );
+    assert!(e.contains("objects[0] (man).node"), "{e}");
+    // An unknown animation.
+    let e = scene_error(
+        dir.path(),
+        &cesium_scene(&format!("{src}\nanimation = \"Dance\""), CESIUM_CAMERA),
+    );
+    assert!(e.contains("no animation `Dance`"), "{e}");
+    // A camera from a file without cameras; an orthographic camera.
+    let cam = format!("[camera]\ngltf = \"{}\"", glb.display());
+    let e = scene_error(dir.path(), &cesium_scene(&src, &cam));
+    assert!(
+        e.contains("camera:") && e.contains("no camera nodes"),
+        "{e}"
+    );
+    let cams = data.join("gltf/Cameras/Cameras.gltf");
+    let nodes = GltfAsset::load(&cams).unwrap().nodes_with(NodeKind::Camera);
+    let cam = format!(
+        "[camera]\ngltf = \"{}\"\nnode = \"nodes[{}]\"",
+        cams.display(),
+        nodes[1]
+    );
+    let e = scene_error(dir.path(), &cesium_scene(&src, &cam));
+    assert!(
+        e.contains("Cameras.gltf") && e.contains("orthographic"),
+        "{e}"
+    );
+    // A missing file.
+    let e = scene_error(
+        dir.path(),
+        &cesium_scene("gltf = \"nope.glb\"", CESIUM_CAMERA),
+    );
+    assert!(e.contains("nope.glb") && e.contains("object `man`"), "{e}");
+}
+
+#[test]
+fn blender_camera_moves_the_view() {
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let glb = data.join("gltf/blender/test.glb");
+    let toml = format!(
+        "seed = 3\n[canvas]\nwidth = 160\nheight = 120\n[frames]\nstart = 0\nend = 23\n[camera]\ngltf = \"{g}\"\n[[objects]]\nname = \"cube\"\ngltf = \"{g}\"\nnode = \"Cube\"\nbrush = \"stamp\"\ndensity = 200\nwidth = {{ mean = 0.1 }}\nlength = {{ mean = 0.2 }}\n",
+        g = glb.display()
+    );
+    let p = common::write(dir.path(), "b.toml", &toml);
+    let r = impasto::render::load(&p).unwrap();
+    let (c0, c23) = (r.camera(0), r.camera(23));
+    assert!(
+        (c0.eye - Vec3::new(0.0, 3.0, 8.0)).length() < 1e-3,
+        "{}",
+        c0.eye
+    );
+    assert!(
+        (c23.eye - Vec3::new(4.0, 3.0, 7.0)).length() < 1e-3,
+        "{}",
+        c23.eye
+    );
+    assert!((c0.fov_y - 0.7363).abs() < 1e-3);
+    // The cube turns 15° per frame: frame 1 shows t = 1/24 s.
+    let m0 = r.mesh_at(0, 0, &mut Default::default()).unwrap();
+    let m1 = r.mesh_at(0, 1, &mut Default::default()).unwrap();
+    assert_eq!(m0.triangles, m1.triangles);
+    assert_ne!(m0.positions, m1.positions);
+}
+
+#[test]
+fn time_offset_and_animation_pick_the_pose() {
+    let Some(data) = common::shared_data() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let fox = data.join("gltf/Fox/Fox.glb");
+    let scene = |extra: &str| {
+        let toml = format!(
+            "[canvas]\nwidth = 64\nheight = 64\n[frames]\nstart = 10\nend = 40\nfps = 30\n[camera]\nposition = [0, 50, 300]\nlook_at = [0, 50, 0]\n[[objects]]\nname = \"fox\"\ngltf = \"{}\"\n{extra}\nbrush = \"stamp\"\ndensity = 0.001\nwidth = {{ mean = 1 }}\nlength = {{ mean = 2 }}\n",
+            fox.display()
+        );
+        impasto::render::load(&common::write(dir.path(), "fox.toml", &toml)).unwrap()
+    };
+    let asset = GltfAsset::load(&fox).unwrap();
+    let node = asset.find_node(None, NodeKind::Mesh).unwrap();
+    let run = asset.find_animation(Some("Run")).unwrap();
+    let start = asset.animations()[run.unwrap()].start;
+    // Frame 25 at 30 fps from start 10 is 0.5 s, plus 0.25 s offset.
+    let r = scene("animation = \"Run\"\ntime_offset = 0.25");
+    let m = r.mesh_at(0, 25, &mut Default::default()).unwrap();
+    let want = asset.mesh_at(node, run, start + 0.75).unwrap();
+    assert_eq!(m.positions, want.positions);
+    // The default is the first animation (Survey).
+    let r = scene("");
+    let m = r.mesh_at(0, 10, &mut Default::default()).unwrap();
+    let s0 = asset.animations()[0].start;
+    assert_eq!(
+        m.positions,
+        asset.mesh_at(node, Some(0), s0).unwrap().positions
+    );
+}
+
+#[test]
+fn cesium_man_evaluation_time() {
+    // Printed with --nocapture; no timing assertion.
+    let Some(a) = load("CesiumMan/CesiumMan.glb") else {
+        return;
+    };
+    let node = a.find_node(None, NodeKind::Mesh).unwrap();
+    let n = 200;
+    let t0 = std::time::Instant::now();
+    let mut v = 0.0;
+    for i in 0..n {
+        v += a
+            .mesh_at(node, Some(0), i as f32 / 100.0)
+            .unwrap()
+            .positions[0]
+            .x;
+    }
+    let per = t0.elapsed().as_secs_f64() / n as f64;
+    println!(
+        "CesiumMan (3273 vertices): {:.3} ms per frame evaluation ({v})",
+        per * 1e3
+    );
+}

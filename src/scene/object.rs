@@ -261,7 +261,8 @@ impl TransformSpec {
 pub struct ObjectSpec {
     /// Unique object name; seeds the object's particles, so renaming reseeds them. Required.
     pub name: String,
-    /// A static OBJ file, relative to the scene. One of `mesh` or `sequence` is required.
+    /// A static OBJ file, relative to the scene. Exactly one of `mesh`, `sequence` or
+    /// `gltf` is required.
     #[serde(default)]
     pub mesh: Option<String>,
     /// A per-frame OBJ pattern such as `walk/cesium_man_{frame:03}.obj` (or `####`).
@@ -270,6 +271,22 @@ pub struct ObjectSpec {
     /// Added to the scene frame to get the sequence's file number. Default 0.
     #[serde(default)]
     pub frame_offset: i64,
+    /// A glTF 2.0 file (`.gltf` or `.glb`), relative to the scene: the object is one of
+    /// its mesh nodes in world space, with its node animation, skinning and morph
+    /// targets. Scene frame N shows the animation `(N − frames.start) / frames.fps +
+    /// time_offset` seconds after its first key (see docs/gltf.md).
+    #[serde(default)]
+    pub gltf: Option<String>,
+    /// With `gltf`: the mesh node, by name (or `nodes[i]`). Default: the file's only mesh
+    /// node (an error if it has several).
+    #[serde(default)]
+    pub node: Option<String>,
+    /// With `gltf`: the animation to play, by name or index. Default: the first, if any.
+    #[serde(default)]
+    pub animation: Option<String>,
+    /// With `gltf`: seconds added to the animation time. Default 0.
+    #[serde(default)]
+    pub time_offset: f32,
     /// Frame whose mesh the particles are scattered on. Default: `frames.start`.
     #[serde(default)]
     pub init_frame: Option<i64>,
@@ -347,15 +364,47 @@ impl ObjectSpec {
         if self.name.trim().is_empty() {
             errs.push(format!("{key}.name: must not be empty"));
         }
-        match (&self.mesh, &self.sequence) {
-            (None, None) => errs.push(format!(
-                "{key}: needs `mesh` (a static OBJ) or `sequence` (a per-frame pattern)"
+        let given: Vec<&str> = [
+            ("mesh", self.mesh.is_some()),
+            ("sequence", self.sequence.is_some()),
+            ("gltf", self.gltf.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(k, set)| set.then_some(k))
+        .collect();
+        match given.as_slice() {
+            [] => errs.push(format!(
+                "{key}: needs `mesh` (a static OBJ), `sequence` (a per-frame OBJ pattern) or `gltf` (a glTF file)"
             )),
-            (Some(_), Some(_)) => errs.push(format!("{key}: give `mesh` or `sequence`, not both")),
-            (None, Some(p)) if !crate::frames::pattern_has_frame(p) => errs.push(format!(
-                "{key}.sequence: `{p}` has no frame field (`####` or `{{frame:03}}`)"
+            [_] => {}
+            _ => errs.push(format!(
+                "{key}: give one of `mesh`, `sequence` or `gltf`, not {}",
+                given.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(" and ")
             )),
-            _ => {}
+        }
+        if let (None, Some(p)) = (&self.mesh, &self.sequence) {
+            if !crate::frames::pattern_has_frame(p) {
+                errs.push(format!(
+                    "{key}.sequence: `{p}` has no frame field (`####` or `{{frame:03}}`)"
+                ));
+            }
+        }
+        if self.gltf.is_none() {
+            for (k, set) in [
+                ("node", self.node.is_some()),
+                ("animation", self.animation.is_some()),
+                ("time_offset", self.time_offset != 0.0),
+            ] {
+                if set {
+                    errs.push(format!("{key}.{k}: only applies to a `gltf` object"));
+                }
+            }
+        }
+        if !self.time_offset.is_finite() {
+            errs.push(format!(
+                "{key}.time_offset: {} must be a finite number of seconds",
+                self.time_offset
+            ));
         }
         if !(self.density >= 0.0 && self.density.is_finite()) {
             errs.push(format!(

@@ -142,6 +142,21 @@ pub struct CameraSpec {
     /// Turntable shorthand: the camera circles `center`. Overrides `position` and `look_at`.
     #[serde(default)]
     pub orbit: Option<OrbitSpec>,
+    /// A glTF 2.0 file, relative to the scene, whose perspective camera (its `yfov`,
+    /// `znear` and animated node) replaces `position`, `look_at`, `up`, `fov` and `near`.
+    /// The canvas sets the aspect ratio. Orthographic glTF cameras are not supported.
+    #[serde(default)]
+    pub gltf: Option<String>,
+    /// With `gltf`: the camera node, by name (or `nodes[i]`). Default: the file's only
+    /// camera node.
+    #[serde(default)]
+    pub node: Option<String>,
+    /// With `gltf`: the animation to play, by name or index. Default: the first, if any.
+    #[serde(default)]
+    pub animation: Option<String>,
+    /// With `gltf`: seconds added to the animation time (the same clock as objects'). Default 0.
+    #[serde(default)]
+    pub time_offset: f32,
 }
 
 fn default_eye() -> [f32; 3] {
@@ -199,6 +214,28 @@ fn default_orbit_speed() -> f32 {
 
 impl CameraSpec {
     pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        if self.gltf.is_some() {
+            if !self.keys.is_empty() || self.orbit.is_some() {
+                errs.push(format!(
+                    "{key}.gltf: a glTF camera cannot also have `keys` or `orbit`"
+                ));
+            }
+        } else {
+            for (k, set) in [
+                ("node", self.node.is_some()),
+                ("animation", self.animation.is_some()),
+                ("time_offset", self.time_offset != 0.0),
+            ] {
+                if set {
+                    errs.push(format!("{key}.{k}: only applies with `{key}.gltf`"));
+                }
+            }
+        }
+        if !self.time_offset.is_finite() {
+            errs.push(format!(
+                "{key}.time_offset: must be a finite number of seconds"
+            ));
+        }
         let fov_ok = |f: f32| f > 0.0 && f < 179.0;
         if !fov_ok(self.fov) {
             errs.push(format!(

@@ -14,9 +14,8 @@
 
 use std::collections::HashMap;
 
-use crate::mesh::load_obj;
-use crate::render::mesh_path;
 use crate::scene::Scene;
+use crate::sources::{object_mesh, Sources};
 
 /// Fixed upper bound of the default memory limit, in bytes (16 GiB).
 pub const DEFAULT_MAX_MEMORY: u64 = 16 << 30;
@@ -129,6 +128,7 @@ fn cgroup_room() -> Option<u64> {
 /// particle is made). Objects whose mesh does not load count 0; preflight reports them.
 pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
     let mut cache = HashMap::new();
+    let mut sources = Sources::default();
     let start = scene.file.frames.start;
     scene
         .file
@@ -137,7 +137,7 @@ pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
         .map(|spec| {
             let init = spec.init_frame(start);
             let density = spec.density as f64 * spec.density_scale as f64;
-            let n = match load_obj(&mesh_path(scene, spec, init), false, &mut cache) {
+            let n = match object_mesh(scene, spec, init, false, &mut cache, &mut sources) {
                 Ok(mesh) => {
                     let world = mesh.transformed(&spec.matrix(init));
                     (0..world.triangles.len())

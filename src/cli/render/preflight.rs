@@ -3,8 +3,9 @@
 //! A farm task that fails on frame 37 of 40 because of a typo wastes a node-hour, so
 //! every input is checked up front and every problem found is reported at once (exit
 //! code 2): the options (`--threads`, `--tile-size`, `--brush-model`, `--frames`, the
-//! output pattern and format), the scene file, every object's init mesh, and every
-//! sequence mesh of the requested frames (loaded and topology-checked). Only when the
+//! output pattern and format), the scene file, every object's init mesh, every
+//! sequence mesh and glTF object of the requested frames (loaded or evaluated, and
+//! topology-checked), and a glTF camera. Only when the
 //! list is empty does rendering start.
 //!
 //! This file decides nothing about rendering itself; it must not write any file.
@@ -21,6 +22,7 @@ use crate::output::{targets, OutputOptions};
 use crate::render::{mesh_path, RenderOptions, Renderer};
 use crate::scene::Scene;
 use crate::shade::ShadeConfig;
+use crate::sources::{object_mesh, Sources};
 
 /// A checked render job, ready to run.
 pub struct Job {
@@ -166,11 +168,11 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
 fn mesh_problems(scene: &Scene, frames: &[i64]) -> Vec<String> {
     let mut out = Vec::new();
     let mut cache = HashMap::new();
+    let mut sources = Sources::default();
     for spec in &scene.file.objects {
         let init = spec.init_frame(scene.file.frames.start);
-        let path = mesh_path(scene, spec, init);
-        if let Err(e) = crate::mesh::load_obj(&path, true, &mut cache) {
-            out.push(format!("object `{}`: {e}", spec.name));
+        if let Err(e) = object_mesh(scene, spec, init, true, &mut cache, &mut sources) {
+            out.push(e);
         }
         if spec.sequence.is_some() {
             for &f in frames.iter().filter(|&&f| f != init) {
