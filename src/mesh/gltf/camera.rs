@@ -53,7 +53,7 @@ pub fn read(file: &str, doc: &gltf::Document, index: usize) -> Result<Perspectiv
                 zfar: p.zfar(),
             };
             let fov_ok = c.yfov > 0.0 && c.yfov.to_degrees() < 179.0;
-            if !fov_ok || !(c.znear > 0.0 && c.znear.is_finite()) {
+            if !(fov_ok && c.znear > 0.0 && c.znear.is_finite()) {
                 return Err(GltfError::Invalid(format!(
                     "{file}: cameras[{index}].perspective: yfov {} rad and znear {} must be in (0°, 179°) and > 0",
                     c.yfov, c.znear

@@ -285,7 +285,7 @@ where
         }
         None => (0..n as u32).collect(),
     };
-    if idx.len() % 3 != 0 {
+    if !idx.len().is_multiple_of(3) {
         return Err(GltfError::Invalid(format!(
             "{file}: {ik}: {} indices is not a whole number of triangles",
             idx.len()

@@ -4,7 +4,7 @@
 //! animations, materials, cameras and lights, every accessor checked and every value
 //! read into plain arrays. Evaluating a frame is then arithmetic on those arrays, with no
 //! file access: sample the animation ([`anim`]), compose the node hierarchy ([`pose`]),
-//! blend morph targets ([`morph`]) and skin ([`skin`]). The result is the crate's
+//! blend morph targets (`morph`) and skin (`skin`). The result is the crate's
 //! ordinary [`Mesh`], so particles, strokes and everything after them cannot tell a glTF
 //! object from an OBJ. Its vertices and triangles come in the same order on every frame,
 //! so particles keep their (face, barycentric) through skinning and morphing.
