@@ -892,4 +892,149 @@ fn cesium_man_evaluation_time() {
         "CesiumMan (3273 vertices): {:.3} ms per frame evaluation ({v})",
         per * 1e3
     );
+    // A frame with the settings of docs/examples/walk-sequence.toml (640×640, round-oil).
+    let dir = tempfile::tempdir().unwrap();
+    let toml = format!(
+        "seed = 7\n[canvas]\nwidth = 640\nheight = 640\n[frames]\nstart = 1\nend = 48\n[camera]\nposition = [2.4, 1.0, 2.4]\nlook_at = [0.0, 0.75, 0.0]\nfov = 38\n[[lights]]\nkind = \"directional\"\ndirection = [-1.0, -1.0, -0.7]\n[render]\nstroke_anchor = 0.5\n[[objects]]\nname = \"walker\"\ngltf = \"{}\"\nbrush = \"round-oil\"\ndensity = 9000\ncolor_source = \"texture\"\nwidth = {{ mean = 0.018, std = 0.003, min = 0.008, max = 0.03 }}\nlength = {{ mean = 0.035, std = 0.008, min = 0.01, max = 0.06 }}\n",
+        a.path.display()
+    );
+    let r = impasto::render::load(&common::write(dir.path(), "walk.toml", &toml)).unwrap();
+    let (_, _, st) = r.render(12, &Default::default()).unwrap();
+    let total = st.t_meshes + st.t_visibility + st.t_strokes + st.t_paint;
+    println!(
+        "CesiumMan frame 12 at 640x640, {} strokes: meshes {:.2} ms of {:.1} ms ({:.2} %)",
+        st.painted,
+        st.t_meshes * 1e3,
+        total * 1e3,
+        100.0 * st.t_meshes / total
+    );
+}
+
+/// Writes a skinned, morphed `side`×`side` grid (two joints, one morph target, both
+/// animated over 1 s) as `grid.gltf` + `grid.bin` in `dir`.
+fn write_skinned_grid(dir: &Path, side: usize) -> PathBuf {
+    let n = side * side;
+    let (mut pos, mut nrm, mut jnt, mut wgt, mut tgt) = (vec![], vec![], vec![], vec![], vec![]);
+    for j in 0..side {
+        for i in 0..side {
+            let (x, y) = (i as f32 / (side - 1) as f32, j as f32 / (side - 1) as f32);
+            pos.extend([x, y, 0.0]);
+            nrm.extend([0.0f32, 0.0, 1.0]);
+            jnt.extend([0u16, 1, 0, 0]);
+            wgt.extend([1.0 - x, x, 0.0, 0.0]);
+            tgt.extend([0.0, 0.0, 0.1 * (6.0 * x).sin()]);
+        }
+    }
+    let mut idx: Vec<u32> = Vec::new();
+    for j in 0..side - 1 {
+        for i in 0..side - 1 {
+            let a = (j * side + i) as u32;
+            let s = side as u32;
+            idx.extend([a, a + 1, a + s + 1, a, a + s + 1, a + s]);
+        }
+    }
+    let ibm: Vec<f32> = [
+        glam::Mat4::IDENTITY,
+        glam::Mat4::from_translation(Vec3::new(-0.5, 0.0, 0.0)),
+    ]
+    .iter()
+    .flat_map(|m| m.to_cols_array())
+    .collect();
+    let q = Quat::from_rotation_y(0.6);
+    let parts: Vec<Vec<u8>> = vec![
+        f32s(&pos),
+        f32s(&nrm),
+        jnt.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        f32s(&wgt),
+        idx.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        f32s(&tgt),
+        f32s(&ibm),
+        f32s(&[0.0, 1.0]),
+        f32s(&[0.0, 0.0, 0.0, 1.0, q.x, q.y, q.z, q.w]),
+        f32s(&[0.0, 1.0]),
+    ];
+    let mut buf = Vec::new();
+    let mut views = Vec::new();
+    for p in &parts {
+        views.push(format!(
+            "{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{}}}",
+            buf.len(),
+            p.len()
+        ));
+        buf.extend_from_slice(p);
+    }
+    std::fs::write(dir.join("grid.bin"), &buf).unwrap();
+    let acc = |v: usize, ct: u32, count: usize, ty: &str, extra: &str| {
+        format!("{{\"bufferView\":{v},\"componentType\":{ct},\"count\":{count},\"type\":\"{ty}\"{extra}}}")
+    };
+    let accessors = [
+        acc(0, 5126, n, "VEC3", ",\"min\":[0,0,0],\"max\":[1,1,0]"),
+        acc(1, 5126, n, "VEC3", ""),
+        acc(2, 5123, n, "VEC4", ""),
+        acc(3, 5126, n, "VEC4", ""),
+        acc(4, 5125, idx.len(), "SCALAR", ""),
+        acc(5, 5126, n, "VEC3", ",\"min\":[0,0,-0.1],\"max\":[0,0,0.1]"),
+        acc(6, 5126, 2, "MAT4", ""),
+        acc(7, 5126, 2, "SCALAR", ",\"min\":[0],\"max\":[1]"),
+        acc(8, 5126, 2, "VEC4", ""),
+        acc(9, 5126, 2, "SCALAR", ""),
+    ];
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0,1]}}],
+"nodes":[{{"name":"Grid","mesh":0,"skin":0}},{{"name":"root","children":[2]}},{{"name":"tip","translation":[0.5,0,0]}}],
+"skins":[{{"joints":[1,2],"inverseBindMatrices":6}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"JOINTS_0":2,"WEIGHTS_0":3}},"indices":4,"targets":[{{"POSITION":5}}]}}],"weights":[0]}}],
+"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{},"uri":"grid.bin"}}],
+"animations":[{{"channels":[{{"sampler":0,"target":{{"node":2,"path":"rotation"}}}},{{"sampler":1,"target":{{"node":0,"path":"weights"}}}}],
+ "samplers":[{{"input":7,"output":8}},{{"input":7,"output":9}}]}}]}}"#,
+        accessors.join(","),
+        views.join(","),
+        buf.len()
+    );
+    let p = dir.join("grid.gltf");
+    std::fs::write(&p, json).unwrap();
+    p
+}
+
+#[test]
+fn skinned_grid_deforms_and_reports_its_cost() {
+    // Timings are printed (--nocapture), never asserted.
+    let dir = tempfile::tempdir().unwrap();
+    let side = 224; // 50,176 vertices
+    let p = write_skinned_grid(dir.path(), side);
+    let a = GltfAsset::load(&p).unwrap();
+    let m0 = a.mesh_at(0, Some(0), 0.0).unwrap();
+    let m1 = a.mesh_at(0, Some(0), 1.0).unwrap();
+    assert_eq!(m0.positions.len(), side * side);
+    // At t = 0 the rest pose with no morph: the grid is flat.
+    assert!(m0.positions.iter().all(|p| p.z.abs() < 1e-6));
+    // At t = 1 the x = 1 edge (all weight on the tip joint) is turned 0.6 rad about the
+    // tip at x = 0.5, and the morph target is fully on.
+    let corner = m1.positions[side - 1];
+    let want = Vec3::new(0.5, 0.0, 0.0)
+        + Quat::from_rotation_y(0.6) * Vec3::new(0.5, 0.0, 0.1 * 6f32.sin());
+    assert!(close(corner, want, 1e-5), "{corner} vs {want}");
+    let reps = 20;
+    let t0 = std::time::Instant::now();
+    for i in 0..reps {
+        std::hint::black_box(a.mesh_at(0, Some(0), i as f32 / reps as f32).unwrap());
+    }
+    let eval = t0.elapsed().as_secs_f64() / reps as f64;
+    // A frame of the same object: 640×640, about 20k strokes.
+    let toml = format!(
+        "[canvas]\nwidth = 640\nheight = 640\n[frames]\nstart = 0\nend = 24\n[camera]\nposition = [0.5, 0.5, 2.2]\nlook_at = [0.5, 0.5, 0]\n[[lights]]\nkind = \"directional\"\n[[objects]]\nname = \"grid\"\ngltf = \"{}\"\nbrush = \"round-oil\"\ndensity = 20000\nwidth = {{ mean = 0.012 }}\nlength = {{ mean = 0.03 }}\n",
+        p.display()
+    );
+    let r = impasto::render::load(&common::write(dir.path(), "grid.toml", &toml)).unwrap();
+    let (_, _, st) = r.render(12, &Default::default()).unwrap();
+    let total = st.t_meshes + st.t_visibility + st.t_strokes + st.t_paint;
+    println!(
+        "skinned+morphed grid, {} vertices: evaluation {:.2} ms; frame 12 at 640x640, {} strokes: meshes {:.2} ms of {:.1} ms ({:.2} %)",
+        side * side,
+        eval * 1e3,
+        st.painted,
+        st.t_meshes * 1e3,
+        total * 1e3,
+        100.0 * st.t_meshes / total
+    );
 }
