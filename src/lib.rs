@@ -28,7 +28,8 @@
 //! [`painter`] is a second consumer of the same stroke stream: it writes and replays
 //! Corel Painter scripts. [`render`] ties the stages together for one frame. [`preview`]
 //! paints the same strokes fast for look development (file watcher, interactive window).
-//! [`gallery`] paints a swatch row per brush preset through the compositor.
+//! [`shot`] writes a starting scene for a glTF file. [`gallery`] paints a swatch row per
+//! brush preset through the compositor.
 
 pub mod anatomy;
 pub mod bench;
@@ -56,6 +57,7 @@ pub mod render;
 pub mod scene;
 pub mod shade;
 pub mod sheet;
+pub mod shot;
 pub mod simd;
 pub mod sources;
 pub mod stream;

@@ -1038,3 +1038,60 @@ fn skinned_grid_deforms_and_reports_its_cost() {
         100.0 * st.t_meshes / total
     );
 }
+
+#[test]
+fn scene_command_writes_a_scene_that_renders() {
+    let Some(glb) = sample("blender/test.glb") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    // Printed: absolute paths, loads from anywhere.
+    let (code, out, err) = common::impasto(&["scene", glb.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.matches("[[objects]]").count(), 2, "{out}");
+    assert!(
+        out.contains("node = \"Sphere\"") && out.contains("node = \"Cube\""),
+        "{out}"
+    );
+    assert!(
+        out.contains("[camera]\ngltf = ") && out.contains("node = \"Camera\""),
+        "{out}"
+    );
+    assert!(out.contains("kind = \"directional\""), "{out}");
+    let abs = std::fs::canonicalize(&glb).unwrap();
+    assert!(
+        out.contains(&format!("gltf = \"{}\"", abs.display())),
+        "{out}"
+    );
+    // The base colours, sRGB: 0.8 → 231, 0.1 → 89.
+    assert!(out.contains("mean = [231, 89, 89]"), "{out}");
+    // Written with -o: relative to the file's folder.
+    let sub = dir.path().join("shots/a");
+    std::fs::create_dir_all(&sub).unwrap();
+    let scene = sub.join("shot.toml");
+    let (code, _, err) = common::impasto(&[
+        "scene",
+        glb.to_str().unwrap(),
+        "-o",
+        scene.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    assert!(text.contains("gltf = \"../"), "{text}");
+    let frames = dir.path().join("f.####.png");
+    let (code, _, err) = common::impasto(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--out",
+        frames.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.path().join("f.0001.png").is_file());
+    // Bad input exits 2 and names the file.
+    let (code, _, err) = common::impasto(&["scene", "nope.glb"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nope.glb"), "{err}");
+}

@@ -13,6 +13,7 @@ pub mod compare;
 pub mod painter;
 pub mod preview;
 pub mod render;
+pub mod scene;
 
 /// Painterly rendering for animation.
 #[derive(Debug, Parser)]
@@ -52,6 +53,8 @@ pub enum Command {
     },
     /// Fast look-development preview: one frame, `--watch` for live reload, `--window`.
     Preview(preview::PreviewArgs),
+    /// Print an editable scene for a glTF file: one object per mesh node, its camera.
+    Scene(scene::SceneArgs),
 }
 
 /// An error with the exit code it maps to.
@@ -111,6 +114,7 @@ pub fn main() -> i32 {
             Ok(())
         }
         Command::Preview(a) => preview::run(a),
+        Command::Scene(a) => scene::run(a),
     };
     match result {
         Ok(()) => 0,
