@@ -1095,3 +1095,66 @@ fn scene_command_writes_a_scene_that_renders() {
     assert_eq!(code, 2);
     assert!(err.contains("nope.glb"), "{err}");
 }
+
+#[test]
+fn corrupted_files_are_errors_not_panics() {
+    use rand::{Rng, SeedableRng};
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(18);
+    let mut sources: Vec<(&str, Vec<u8>)> = Vec::new();
+    for rel in [
+        "BoxAnimated/BoxAnimated.glb",
+        "SimpleMorph/SimpleMorph.gltf",
+        "AnimatedTriangle/AnimatedTriangle.gltf",
+        "CesiumMan/CesiumMan.glb",
+    ] {
+        let Some(p) = sample(rel) else { return };
+        sources.push((rel, std::fs::read(p).unwrap()));
+    }
+    let id = Quat::IDENTITY;
+    sources.push((
+        "hand",
+        hand_gltf("CUBICSPLINE", id, id, 4, "", None).0.into_bytes(),
+    ));
+    let mut loaded = 0;
+    for (rel, bytes) in &sources {
+        // CesiumMan is large: corrupt its JSON chunk (the first 12 KB) only.
+        let span = bytes.len().min(12_000);
+        for case in 0..150 {
+            let mut b = bytes.clone();
+            for _ in 0..rng.random_range(1..4) {
+                let i = rng.random_range(0..span);
+                b[i] = if rng.random_bool(0.5) {
+                    rng.random()
+                } else {
+                    b"0123456789-.e[]{},\""[rng.random_range(0..19)]
+                };
+            }
+            let ext = if rel.ends_with(".glb") { "glb" } else { "gltf" };
+            let p = dir.path().join(format!("c.{ext}"));
+            std::fs::write(&p, &b).unwrap();
+            let r = std::panic::catch_unwind(|| {
+                let Ok(a) = GltfAsset::load(&p) else {
+                    return false;
+                };
+                for n in a.nodes_with(NodeKind::Mesh) {
+                    for t in [-1.0, 0.0, 0.3, 1.7, 100.0] {
+                        let _ = a.mesh_at(n, a.find_animation(None).ok().flatten(), t);
+                    }
+                }
+                for n in a.nodes_with(NodeKind::Camera) {
+                    let _ = a.camera(n);
+                }
+                true
+            });
+            match r {
+                Ok(ok) => loaded += ok as usize,
+                Err(_) => panic!("{rel}, case {case}: panicked"),
+            }
+        }
+    }
+    println!(
+        "{loaded} of {} corrupted files still loaded",
+        150 * sources.len()
+    );
+}

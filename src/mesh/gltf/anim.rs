@@ -147,6 +147,7 @@ pub fn read_all(
     doc: &gltf::Document,
     buffers: &[gltf::buffer::Data],
 ) -> Result<Vec<Animation>, GltfError> {
+    check_targets(file, doc)?;
     doc.animations()
         .map(|a| {
             let channels = a
@@ -171,6 +172,30 @@ pub fn read_all(
             })
         })
         .collect()
+}
+
+/// The crate validates animation samplers but not channel targets: a target node out of
+/// range or an unknown `path` would panic when read, so they are checked on the JSON.
+fn check_targets(file: &str, doc: &gltf::Document) -> Result<(), GltfError> {
+    use gltf::json::validation::Checked;
+    let json = doc.as_json();
+    for (a, anim) in json.animations.iter().enumerate() {
+        for (c, ch) in anim.channels.iter().enumerate() {
+            let at = format!("animations[{a}].channels[{c}].target");
+            if ch.target.node.value() >= json.nodes.len() {
+                return Err(GltfError::Invalid(format!(
+                    "{file}: {at}.node: nodes[{}] does not exist",
+                    ch.target.node.value()
+                )));
+            }
+            if !matches!(ch.target.path, Checked::Valid(_)) {
+                return Err(GltfError::Invalid(format!(
+                    "{file}: {at}.path: expected translation, rotation, scale or weights"
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn read_channel(

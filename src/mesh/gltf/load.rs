@@ -53,6 +53,7 @@ pub fn read(path: &Path) -> Result<Loaded, GltfError> {
             )));
         }
     }
+    check_position_indices(&file, &json)?;
     let doc = Document::from_json(json).map_err(|e| invalid_document(&file, e))?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut blob = blob;
@@ -77,6 +78,29 @@ pub fn read(path: &Path) -> Result<Loaded, GltfError> {
         buffers.push(data);
     }
     Ok(Loaded { doc, buffers })
+}
+
+/// The crate's validation indexes `accessors` with each primitive's POSITION before it
+/// checks the index, so an index out of range would panic there; it is checked first.
+fn check_position_indices(file: &str, json: &gltf::json::Root) -> Result<(), GltfError> {
+    use gltf::json::validation::Checked;
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            for (sem, acc) in &prim.attributes {
+                if acc.value() >= json.accessors.len() {
+                    let name = match sem {
+                        Checked::Valid(s) => s.to_string(),
+                        Checked::Invalid => "?".into(),
+                    };
+                    return Err(GltfError::Invalid(format!(
+                        "{file}: meshes[{m}].primitives[{p}].attributes.{name}: accessors[{}] does not exist",
+                        acc.value()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The validation report of an invalid document, as one message with JSON paths.

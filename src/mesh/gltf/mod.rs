@@ -66,7 +66,28 @@ pub enum NodeKind {
 
 impl GltfAsset {
     /// Reads `path` (`.gltf` or `.glb`) with its buffers and base-colour images.
+    ///
+    /// Every check impasto knows the `gltf` crate to need is made before the crate reads
+    /// a value. As a last guard, a panic inside the crate on a file those checks did not
+    /// foresee is caught and returned as [`GltfError::Invalid`].
     pub fn load(path: &Path) -> Result<GltfAsset, GltfError> {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            GltfAsset::load_checked(path)
+        }))
+        .unwrap_or_else(|p| {
+            let why = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(GltfError::Invalid(format!(
+                "{}: the glTF reader failed on this file ({why}); the file is not valid glTF 2.0",
+                load::name(path)
+            )))
+        })
+    }
+
+    fn load_checked(path: &Path) -> Result<GltfAsset, GltfError> {
         let file = load::name(path);
         let l = load::read(path)?;
         let materials = load::materials(path, &l)?;
