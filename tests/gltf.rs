@@ -1158,3 +1158,57 @@ fn corrupted_files_are_errors_not_panics() {
         150 * sources.len()
     );
 }
+
+#[test]
+fn joints_below_the_skinned_node_without_skeleton() {
+    // The skinned node is moved by 10 along x and is the joints' parent (no `skeleton`
+    // property). The joints carry that move; the node's own transform is ignored for
+    // skinning, so the mesh moves by 10, not 20.
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_skinned_grid(dir.path(), 8);
+    let json = std::fs::read_to_string(&p).unwrap();
+    let json = json
+        .replace(
+            r#"{"name":"Grid","mesh":0,"skin":0}"#,
+            r#"{"name":"Grid","mesh":0,"skin":0,"translation":[10,0,0],"children":[1]}"#,
+        )
+        .replace(
+            r#""scenes":[{"nodes":[0,1]}]"#,
+            r#""scenes":[{"nodes":[0]}]"#,
+        );
+    assert!(!json.contains("skeleton"));
+    std::fs::write(&p, json).unwrap();
+    let a = GltfAsset::load(&p).unwrap();
+    let m = a.mesh_at(0, Some(0), 0.0).unwrap();
+    assert!(
+        close(m.positions[0], Vec3::new(10.0, 0.0, 0.0), 1e-5),
+        "{}",
+        m.positions[0]
+    );
+    assert!(
+        close(m.positions[7], Vec3::new(11.0, 0.0, 0.0), 1e-5),
+        "{}",
+        m.positions[7]
+    );
+}
+
+#[test]
+fn external_image_and_buffer_resolve_next_to_the_gltf() {
+    let (Some(sep), Some(glb)) = (
+        load("CesiumMan/glTF/CesiumMan.gltf"),
+        load("CesiumMan/CesiumMan.glb"),
+    ) else {
+        return;
+    };
+    let (a, b) = (mesh_at(&sep, 1.0), mesh_at(&glb, 1.0));
+    assert_eq!(a.positions, b.positions);
+    let tex = |m: &impasto::mesh::Mesh| {
+        let t = m.materials[m.tri_material[0] as usize]
+            .texture
+            .clone()
+            .unwrap();
+        (t.width, t.height, t.sample(glam::Vec2::new(0.3, 0.6)))
+    };
+    assert_eq!(tex(&a), tex(&b));
+    assert_eq!((tex(&a).0, tex(&a).1), (1024, 1024));
+}
