@@ -42,8 +42,8 @@ impl WatchSet {
         s
     }
 
-    /// The scene file, its meshes at `frame` and at their init frames, and its preset
-    /// folders.
+    /// The scene file, its meshes (OBJ or glTF) at `frame` and at their init frames, a
+    /// glTF camera's file, and its preset folders.
     pub fn of(scene: &Scene, frame: i64) -> WatchSet {
         let mut s = WatchSet::scene_only(&scene.path);
         let start = scene.file.frames.start;
@@ -54,6 +54,9 @@ impl WatchSet {
                     s.files.insert(normalize(&p));
                 }
             }
+        }
+        if let Some(g) = &scene.file.camera.gltf {
+            s.files.insert(normalize(&scene.resolve(g)));
         }
         for d in &scene.file.brush_dirs {
             s.preset_dirs.insert(normalize_dir(&scene.resolve(d)));
