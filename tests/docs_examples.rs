@@ -57,6 +57,25 @@ fn walk_sequence_example_renders_its_first_frame() {
 }
 
 #[test]
+fn walk_gltf_example_renders_its_first_frame() {
+    let Some(_) = shared_data() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("walk.png");
+    let scene = docs().join("examples/walk-gltf.toml");
+    let (code, _, err) = impasto(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--frames",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.exists());
+}
+
+#[test]
 fn docs_link_to_files_that_exist() {
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
