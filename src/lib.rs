@@ -12,7 +12,8 @@
 //! | stage | module | owns |
 //! |---|---|---|
 //! | scene | [`scene`] | the TOML scene file, its validation and its paths |
-//! | mesh | [`mesh`] | OBJ loading through tobj, per-frame sequences, topology checks |
+//! | mesh | [`mesh`] | OBJ loading through tobj, per-frame sequences, glTF nodes, topology checks |
+//! | sources | [`sources`] | which file and time an object's mesh and the camera come from |
 //! | particles | [`particles`] | stroke particles created once on the init frame |
 //! | camera | [`camera`] | the animated pinhole camera and projection |
 //! | visibility | [`visibility`] | the depth buffer that culls hidden particles |
@@ -27,7 +28,8 @@
 //! [`painter`] is a second consumer of the same stroke stream: it writes and replays
 //! Corel Painter scripts. [`render`] ties the stages together for one frame. [`preview`]
 //! paints the same strokes fast for look development (file watcher, interactive window).
-//! [`gallery`] paints a swatch row per brush preset through the compositor.
+//! [`shot`] writes a starting scene for a glTF file. [`gallery`] paints a swatch row per
+//! brush preset through the compositor.
 
 pub mod anatomy;
 pub mod bench;
@@ -55,7 +57,9 @@ pub mod render;
 pub mod scene;
 pub mod shade;
 pub mod sheet;
+pub mod shot;
 pub mod simd;
+pub mod sources;
 pub mod stream;
 pub mod strokes;
 pub mod visibility;
