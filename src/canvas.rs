@@ -34,6 +34,11 @@ use crate::pigment::{blend_optical, rgb_of_ks, Pigment, BANDS};
 /// against wet paint, so that thin films still mix a little into wet paint.
 const MIX_FILM: f32 = 0.05;
 
+/// The [`Canvas::stroke`] value of a pixel no stroke has painted (a stroke's id, a
+/// [`crate::strokes::StrokeId`], is never this: it would be object and particle
+/// `u32::MAX`).
+pub const NO_STROKE: u64 = u64::MAX;
+
 /// Canvas appearance before any paint lands.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -90,6 +95,9 @@ pub struct Lay<'a> {
     pub tint: f32,
     /// Camera depth of the stroke.
     pub depth: f32,
+    /// The laying stroke's [`crate::strokes::StrokeId`], for the id passes;
+    /// [`NO_STROKE`] for paint of no stroke (a bare [`Deposit`]).
+    pub stroke: u64,
 }
 
 /// A laid film's colour before its optical blend (see [`CanvasFields::lay_film`]).
@@ -137,6 +145,8 @@ pub struct CanvasFields<'a> {
     pub coverage: &'a mut [f32],
     /// Depth.
     pub depth: &'a mut [f32],
+    /// Stroke ids.
+    pub stroke: &'a mut [u64],
 }
 
 impl CanvasFields<'_> {
@@ -228,6 +238,7 @@ impl CanvasFields<'_> {
         let depth = &mut self.depth[i];
         if (a >= 0.5 || *depth == f32::INFINITY) && l.depth.is_finite() {
             *depth = l.depth;
+            self.stroke[i] = l.stroke;
         }
         Some(Film {
             under,
@@ -272,6 +283,10 @@ pub struct Canvas {
     pub coverage: Array2<f32>,
     /// Camera depth of the last paint laid at each pixel; `f32::INFINITY` where bare.
     pub depth: Array2<f32>,
+    /// The [`crate::strokes::StrokeId`] of the stroke whose depth `depth` holds (the
+    /// last one to cover the pixel at least half, or the first to touch it);
+    /// [`NO_STROKE`] where bare or painted by no stroke.
+    pub stroke: Array2<u64>,
 }
 
 impl Canvas {
@@ -314,6 +329,7 @@ impl Canvas {
             grain,
             coverage: Array2::zeros((h, w)),
             depth: Array2::from_elem((h, w), f32::INFINITY),
+            stroke: Array2::from_elem((h, w), NO_STROKE),
         }
     }
 
@@ -331,6 +347,7 @@ impl Canvas {
             grain: Array2::zeros((0, 0)),
             coverage: Array2::zeros((0, 0)),
             depth: Array2::zeros((0, 0)),
+            stroke: Array2::zeros((0, 0)),
         }
     }
 
@@ -361,6 +378,7 @@ impl Canvas {
         self.height.fill(0.0);
         self.coverage.fill(0.0);
         self.depth.fill(f32::INFINITY);
+        self.stroke.fill(NO_STROKE);
         self.grain.assign(&grain);
         (self.x0, self.y0) = (x0, y0);
         (self.full_width, self.full_height) = (full_width, full_height);
@@ -379,6 +397,7 @@ impl Canvas {
             ]
             .iter()
             .all(|f| f.dim() == shape)
+            && self.stroke.dim() == shape
     }
 
     /// The whole frame canvas.
@@ -460,6 +479,7 @@ impl Canvas {
                 wetness: 1.0,
                 tint: 1.0,
                 depth: d.depth,
+                stroke: NO_STROKE,
             },
         );
     }
@@ -478,8 +498,8 @@ impl Canvas {
     /// 3. lift: the brush removes `lift · pickup · wetness · coverage` of the volume and
     ///    height there, then adds `v` to both;
     /// 4. wetness moves toward the new paint's wetness, coverage accumulates as
-    ///    `a + (1 - a) · coverage`, and depth is replaced where the new film is at
-    ///    least half opaque (or the pixel was bare).
+    ///    `a + (1 - a) · coverage`, and depth, with the stroke id, is replaced where
+    ///    the new film is at least half opaque (or the pixel was bare).
     #[inline]
     pub fn lay(&mut self, r: usize, c: usize, l: &Lay) {
         let i = r * self.width() + c;
@@ -499,6 +519,7 @@ impl Canvas {
             height: self.height.as_slice_mut().expect(flat),
             coverage: self.coverage.as_slice_mut().expect(flat),
             depth: self.depth.as_slice_mut().expect(flat),
+            stroke: self.stroke.as_slice_mut().expect(flat),
         }
     }
 
@@ -526,6 +547,7 @@ impl Canvas {
             .slice_mut(dst)
             .assign(&tile.coverage.slice(src));
         self.depth.slice_mut(dst).assign(&tile.depth.slice(src));
+        self.stroke.slice_mut(dst).assign(&tile.stroke.slice(src));
         let dst3 = s![
             (y0 - ay0) as usize..(y1 - ay0) as usize,
             (x0 - ax0) as usize..(x1 - ax0) as usize,
@@ -593,6 +615,7 @@ mod tests {
                     wetness: 1.0,
                     tint,
                     depth: 1.0,
+                    stroke: 7,
                 },
             );
         }
@@ -626,6 +649,7 @@ mod tests {
                     wetness: 1.0,
                     tint: 1.0,
                     depth: 1.0,
+                    stroke: 7,
                 },
             );
         }
@@ -643,6 +667,7 @@ mod tests {
                     wetness: 1.0,
                     tint: 1.0,
                     depth: 0.5,
+                    stroke: 7,
                 },
             );
         }
@@ -657,5 +682,6 @@ mod tests {
         );
         assert_eq!(cv.volume[[0, 0]], 1.0);
         assert_eq!(cv.depth[[0, 0]], 0.5);
+        assert_eq!(cv.stroke[[0, 0]], 7);
     }
 }

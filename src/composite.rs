@@ -136,8 +136,8 @@ pub struct Compositor {
     grain: Option<(GrainConfig, (usize, usize), Array2<f32>)>,
 }
 
-/// Tile canvases whose painting is done, kept for the next tiles. A tile is 56 bytes a
-/// pixel (229 KB at 64×64; its pigment array alone, 128 KiB, reaches glibc's default
+/// Tile canvases whose painting is done, kept for the next tiles. A tile is 64 bytes a
+/// pixel (262 KB at 64×64; its pigment array alone, 128 KiB, reaches glibc's default
 /// threshold for mapping fresh pages), so a tile allocated anew would cost page faults
 /// and zeroing in the kernel, more than resetting a kept one does. The pool holds at
 /// most the tiles that are alive at once (about one per thread) and lives for one frame.
@@ -293,26 +293,32 @@ fn frame_canvas(
                 },
                 coverage: field("frame canvas coverage")?,
                 depth: field("frame canvas depth")?,
+                stroke: {
+                    crate::memory::reserve::<u64>("frame canvas stroke ids", hu * wu)?;
+                    Array2::zeros((hu, wu))
+                },
             })
         }
     }
 }
 
-/// The six paint fields of a canvas or of a piece of one (all but the grain) as flat
-/// slices: pigment (`BANDS` values a pixel), volume, wetness, height, coverage, depth.
-type PaintFields<'a> = [&'a mut [f32]; 6];
+/// The seven paint fields of a canvas or of a piece of one (all but the grain) as flat
+/// slices: pigment (`BANDS` values a pixel), volume, wetness, height, coverage, depth,
+/// and the stroke ids.
+type PaintFields<'a> = ([&'a mut [f32]; 6], &'a mut [u64]);
 
 /// Cuts `fields` into consecutive pieces of `n` pixels each (the last may be shorter),
-/// the six fields in step.
+/// the seven fields in step.
 fn cut(fields: PaintFields<'_>, n: usize) -> impl Iterator<Item = PaintFields<'_>> {
-    let [p, v, wt, hg, c, d] = fields;
+    let ([p, v, wt, hg, c, d], id) = fields;
     p.chunks_mut(n * BANDS)
         .zip(v.chunks_mut(n))
         .zip(wt.chunks_mut(n))
         .zip(hg.chunks_mut(n))
         .zip(c.chunks_mut(n))
         .zip(d.chunks_mut(n))
-        .map(|(((((p, v), wt), hg), c), d)| [p, v, wt, hg, c, d])
+        .zip(id.chunks_mut(n))
+        .map(|((((((p, v), wt), hg), c), d), id)| ([p, v, wt, hg, c, d], id))
 }
 
 /// What every tile of one frame is painted from.
@@ -341,9 +347,12 @@ impl Tiling<'_> {
             return;
         }
         let f = frame.fields();
-        let fields = [
-            f.pigment, f.volume, f.wetness, f.height, f.coverage, f.depth,
-        ];
+        let fields = (
+            [
+                f.pigment, f.volume, f.wetness, f.height, f.coverage, f.depth,
+            ],
+            f.stroke,
+        );
         let bands = cut(fields, self.ts as usize * wu)
             .enumerate()
             .collect::<Vec<_>>();
@@ -359,7 +368,7 @@ impl Tiling<'_> {
         // Each tile's rows of the band, cut out before the tiles run, so that a tile
         // copies itself into the frame as soon as it is painted, while its fields are
         // still in cache, and its canvas goes straight back to the pool: per tile, per
-        // row, the six fields' pieces.
+        // row, the seven fields' pieces.
         let mut rows: Vec<Vec<PaintFields<'_>>> = (0..self.tx)
             .map(|_| Vec::with_capacity((y1 - y0) as usize))
             .collect();
@@ -395,7 +404,7 @@ impl Tiling<'_> {
         }
         let tw = tile.width();
         let t = tile.fields();
-        for (r, [p, v, wt, hg, c, d]) in rows.iter_mut().enumerate() {
+        for (r, ([p, v, wt, hg, c, d], id)) in rows.iter_mut().enumerate() {
             let o = r * tw;
             p.copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
             v.copy_from_slice(&t.volume[o..o + tw]);
@@ -403,6 +412,7 @@ impl Tiling<'_> {
             hg.copy_from_slice(&t.height[o..o + tw]);
             c.copy_from_slice(&t.coverage[o..o + tw]);
             d.copy_from_slice(&t.depth[o..o + tw]);
+            id.copy_from_slice(&t.stroke[o..o + tw]);
         }
         self.pool.give(tile);
     }

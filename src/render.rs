@@ -418,6 +418,33 @@ impl Renderer {
             .recycle(canvas);
     }
 
+    /// The scene's object names in scene order: object id `k + 1` is name `k`.
+    pub fn object_names(&self) -> Vec<String> {
+        self.objects.iter().map(|o| o.spec.name.clone()).collect()
+    }
+
+    /// Fills `out` with the object passes `opts` asks for ([`OutputOptions::ids`],
+    /// [`OutputOptions::mattes`]) from `canvas`, painted by [`Renderer::render`]; clears
+    /// it when none is asked for.
+    ///
+    /// [`OutputOptions::ids`]: crate::output::OutputOptions::ids
+    /// [`OutputOptions::mattes`]: crate::output::OutputOptions::mattes
+    pub fn object_passes(
+        &self,
+        canvas: &Canvas,
+        opts: &crate::output::OutputOptions,
+        out: &mut crate::output::ObjectPasses,
+    ) -> Result<()> {
+        out.clear();
+        if opts.ids {
+            out.set_ids(canvas)?;
+        }
+        if out.any() {
+            out.names = self.object_names();
+        }
+        Ok(())
+    }
+
     /// The depth buffer of `frame`'s meshes (the painted objects' silhouettes).
     pub fn depth_buffer(&self, frame: i64) -> Result<DepthBuffer> {
         let mut cache = HashMap::new();

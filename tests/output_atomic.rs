@@ -26,6 +26,7 @@ fn passes() -> FramePasses {
         height: Array2::from_shape_fn((h, w), |(r, c)| (r * c) as f32 * 0.01),
         normal: Array3::from_shape_fn((h, w, 3), |(_, _, k)| (k == 2) as u8 as f32),
         motion: None,
+        objects: Default::default(),
     }
 }
 

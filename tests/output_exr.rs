@@ -48,6 +48,7 @@ fn passes(with_motion: bool) -> FramePasses {
                 }
             })
         }),
+        objects: Default::default(),
     }
 }
 

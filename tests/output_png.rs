@@ -52,6 +52,7 @@ fn passes() -> FramePasses {
         height: Array2::zeros((2, w)),
         normal: Array3::from_shape_fn((2, w, 3), |(_, _, k)| (k == 2) as u8 as f32),
         motion: None,
+        objects: Default::default(),
     }
 }
 

@@ -150,6 +150,8 @@ struct PreparedStamp {
     shape: StampShape,
     ks: [f32; BANDS],
     depth: f32,
+    /// The stroke's id, for the canvas's id field.
+    stroke: u64,
 }
 
 impl BrushModel for Stamp {
@@ -166,6 +168,7 @@ impl BrushModel for Stamp {
             shape: StampShape::new(stroke, params),
             ks: *Pigment::from_linear_rgb(stroke.color).ks(),
             depth: finite_or(stroke.depth, f32::MAX),
+            stroke: stroke.id,
         })
     }
 }
@@ -213,6 +216,7 @@ impl Kernel for StampPaint<'_> {
             wetness: sh.wetness,
             tint: 1.0,
             depth: stamp.depth,
+            stroke: stamp.stroke,
         };
         let mut row = StampRow::default();
         for y in y0..y1 {

@@ -80,6 +80,15 @@ pub struct RenderArgs {
     /// PNG bit depth: 8 or 16 (sRGB either way).
     #[arg(long, default_value = "8")]
     pub png_depth: crate::output::PngDepth,
+    /// Write RGBA PNGs: the fourth sample is paint coverage as straight (unassociated)
+    /// alpha, the colour left unmultiplied, as PNG expects. Default: RGB PNGs.
+    #[arg(long)]
+    pub alpha: bool,
+    /// Extra EXR passes, comma-separated: `id` (`id.object`, `id.stroke`: uint ids of
+    /// each pixel's stroke, 0 where unpainted, with the object names in the header) and
+    /// `mattes` (`matte.<object>`: each object's share of the alpha). Default: none.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub passes: Vec<crate::output::Pass>,
     /// Compositor tile side in pixels. Output does not depend on it.
     #[arg(long, default_value_t = 64)]
     pub tile_size: u32,
@@ -131,6 +140,8 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         tile_size: 64,
         format: None,
         png_depth: crate::output::PngDepth::Eight,
+        alpha: false,
+        passes: Vec::new(),
         stats: None,
         resume: false,
         baseline: crate::render::Baseline::None,
@@ -220,6 +231,10 @@ fn render_frame(
     let t_shade = Instant::now();
     let mut passes = spare.take().unwrap_or_default();
     passes.refill(&canvas, &job.shade)?;
+    if files.iter().any(|(_, k)| *k == FileKind::Exr) {
+        job.renderer
+            .object_passes(&canvas, &job.out_opts, &mut passes.objects)?;
+    }
     let t_shade = t_shade.elapsed().as_secs_f64();
     let t_motion = Instant::now();
     if files.iter().any(|(_, k)| *k == FileKind::Exr) {

@@ -1,11 +1,15 @@
 //! OpenEXR encoding of every render pass, in scene-linear values.
 //!
 //! One scan-line part, no layer name, channels (sorted as OpenEXR stores them):
-//! `A, B, G, N.x, N.y, N.z, R, Z, height` and, when the frame has motion,
-//! `motion.x, motion.y`. The data window is the canvas rectangle at its absolute
-//! position; the display window is the full frame. Each pass is half or float as
-//! [`ExrPrecision`] says. The channel table and conventions are in `docs/output.md`.
-//! This file encodes into a writer; it does not pick names or write atomically.
+//! `A, B, G, N.x, N.y, N.z, R, Z, height`; when the frame has motion,
+//! `motion.x, motion.y`; when it has object passes ([`super::ids`]), the `uint`
+//! channels `id.object, id.stroke` and the mattes `matte.<name>`. Each float pass is
+//! half or float as [`ExrPrecision`] says (mattes as `A`). The data window is the canvas
+//! rectangle at its absolute position; the display window is the full frame. The header
+//! always carries `chromaticities` (Rec. 709 primaries, D65 white: impasto's linear RGB)
+//! and, with object passes, the object name table ([`super::ids::OBJECTS_ATTRIBUTE`]).
+//! The channel table and conventions are in `docs/output.md`. This file encodes into a
+//! writer; it does not pick names or write atomically.
 
 use std::io::{Seek, Write};
 use std::path::Path;
@@ -15,13 +19,38 @@ use exr::prelude::*;
 use rayon::prelude::*;
 
 use super::error::OutputError;
+use super::ids::{matte_channels, object_table, OBJECTS_ATTRIBUTE};
 use super::options::{ExrColor, ExrCompression, ExrPrecision, OutputOptions, Precision};
 use super::passes::FramePasses;
 
-/// Every channel name impasto can write, in the order [`channels`] lists them.
-pub const CHANNEL_NAMES: [&str; 11] = [
-    "R", "G", "B", "A", "Z", "height", "N.x", "N.y", "N.z", "motion.x", "motion.y",
+/// Every fixed channel name impasto can write, in the order [`channels`] lists them
+/// (the mattes, `matte.<name>`, come last, one per object).
+pub const CHANNEL_NAMES: [&str; 13] = [
+    "R",
+    "G",
+    "B",
+    "A",
+    "Z",
+    "height",
+    "N.x",
+    "N.y",
+    "N.z",
+    "motion.x",
+    "motion.y",
+    "id.object",
+    "id.stroke",
 ];
+
+/// The CIE xy chromaticities of impasto's linear RGB: the Rec. 709 / sRGB primaries and
+/// the D65 white point.
+pub fn rec709_chromaticities() -> exr::meta::attribute::Chromaticities {
+    exr::meta::attribute::Chromaticities {
+        red: Vec2(0.64, 0.33),
+        green: Vec2(0.30, 0.60),
+        blue: Vec2(0.15, 0.06),
+        white: Vec2(0.3127, 0.3290),
+    }
+}
 
 /// Channel `k` of an interleaved `stride`-channel buffer, mapped by `f(pixel, value)`
 /// and stored at precision `p`. Parallel, order-preserving (deterministic).
@@ -48,7 +77,7 @@ fn gather(
 /// The named channel values of `passes` (row-major, x fastest) with their precision,
 /// before OpenEXR sorting. `R,G,B` are premultiplied when `opts.exr_color` says so; bare
 /// pixels (non-finite depth) get `opts.bare_depth` in `Z`.
-pub fn channels(passes: &FramePasses, opts: &OutputOptions) -> Vec<(&'static str, FlatSamples)> {
+pub fn channels(passes: &FramePasses, opts: &OutputOptions) -> Vec<(String, FlatSamples)> {
     let pr: ExrPrecision = opts.exr_precision;
     let premul = opts.exr_color == ExrColor::Premultiplied;
     let rgb = passes.rgb.as_standard_layout();
@@ -72,12 +101,12 @@ pub fn channels(passes: &FramePasses, opts: &OutputOptions) -> Vec<(&'static str
             pr.color,
             |i, v| if premul { v * alpha[i] } else { v },
         );
-        out.push((name, c));
+        out.push((name.into(), c));
     }
-    out.push(("A", gather(alpha, 1, 0, pr.alpha, |_, v| v)));
+    out.push(("A".into(), gather(alpha, 1, 0, pr.alpha, |_, v| v)));
     let bare = opts.bare_depth;
     out.push((
-        "Z",
+        "Z".into(),
         gather(
             depth,
             1,
@@ -86,18 +115,38 @@ pub fn channels(passes: &FramePasses, opts: &OutputOptions) -> Vec<(&'static str
             |_, d| if d.is_finite() { d } else { bare },
         ),
     ));
-    out.push(("height", gather(height, 1, 0, pr.height, |_, v| v)));
+    out.push(("height".into(), gather(height, 1, 0, pr.height, |_, v| v)));
     for (k, name) in ["N.x", "N.y", "N.z"].into_iter().enumerate() {
-        out.push((name, gather(normal, 3, k, pr.normal, |_, v| v)));
+        out.push((name.into(), gather(normal, 3, k, pr.normal, |_, v| v)));
     }
     if let Some(m) = &passes.motion {
         let m = m.as_standard_layout();
         let m = m.as_slice().unwrap_or(&[]);
         for (k, name) in ["motion.x", "motion.y"].into_iter().enumerate() {
-            out.push((name, gather(m, 2, k, pr.motion, |_, v| v)));
+            out.push((name.into(), gather(m, 2, k, pr.motion, |_, v| v)));
         }
     }
+    object_channels(passes, pr.alpha, &mut out);
     out
+}
+
+/// Appends the object passes of `passes` (ids as `uint`, mattes at `matte`) to `out`.
+fn object_channels(passes: &FramePasses, matte: Precision, out: &mut Vec<(String, FlatSamples)>) {
+    let o = &passes.objects;
+    for (name, id) in [("id.object", &o.object_id), ("id.stroke", &o.stroke_id)] {
+        if let Some(a) = id {
+            let a = a.as_standard_layout();
+            out.push((name.into(), FlatSamples::U32(a.iter().copied().collect())));
+        }
+    }
+    if let Some(m) = &o.mattes {
+        let m = m.as_standard_layout();
+        let m = m.as_slice().unwrap_or(&[]);
+        let n = o.names.len();
+        for (k, name) in matte_channels(&o.names).into_iter().enumerate() {
+            out.push((name, gather(m, n, k, matte, |_, v| v)));
+        }
+    }
 }
 
 fn exr_err(path: &Path, e: exr::error::Error) -> OutputError {
@@ -119,11 +168,17 @@ pub fn encode_exr<W: Write + Seek>(
 ) -> std::result::Result<(), OutputError> {
     passes.check(path)?;
     let (h, w) = passes.alpha.dim();
-    // The channels' copies (at most twelve of 32 bits) before they are made.
-    crate::memory::reserve::<f32>("EXR encoder's channel copies", 12 * w * h)?;
+    // The channels' copies (at most thirteen of 32 bits and the mattes) before they are
+    // made.
+    let mattes = passes
+        .objects
+        .mattes
+        .as_ref()
+        .map_or(0, |_| passes.objects.names.len());
+    crate::memory::reserve::<f32>("EXR encoder's channel copies", (13 + mattes) * w * h)?;
     let list: SmallVec<[AnyChannel<FlatSamples>; 4]> = channels(passes, opts)
         .into_iter()
-        .map(|(name, s)| AnyChannel::new(name, s))
+        .map(|(name, s)| AnyChannel::new(name.as_str(), s))
         .collect();
     let compression = match opts.exr_compression {
         ExrCompression::None => Compression::Uncompressed,
@@ -141,8 +196,20 @@ pub fn encode_exr<W: Write + Seek>(
         ..LayerAttributes::default()
     };
     attrs.software_name = Some(Text::from("impasto"));
+    if passes.objects.any() {
+        // One attribute only: the crate writes custom attributes in hash-map order,
+        // which would make the bytes of a file with several vary from run to run.
+        let table = object_table(&passes.objects.names);
+        attrs.other.insert(
+            Text::from(OBJECTS_ATTRIBUTE),
+            exr::meta::attribute::AttributeValue::Text(Text::from_slice_unchecked(
+                table.as_bytes(),
+            )),
+        );
+    }
     let layer = Layer::new((w, h), attrs, encoding, AnyChannels::sort(list));
     let mut image = Image::from_layer(layer);
+    image.attributes.chromaticities = Some(rec709_chromaticities());
     let full = Vec2(passes.full_width as usize, passes.full_height as usize);
     if full.0 > 0 && full.1 > 0 {
         image.attributes.display_window = IntegerBounds::new(Vec2(0, 0), full);

@@ -12,6 +12,7 @@
 pub mod atomic;
 pub mod error;
 pub mod exr;
+pub mod ids;
 pub mod options;
 pub mod passes;
 pub mod png;
@@ -23,8 +24,9 @@ use crate::canvas::Canvas;
 use crate::shade::ShadeConfig;
 
 pub use error::OutputError;
+pub use ids::ObjectPasses;
 pub use options::{
-    ExrColor, ExrCompression, ExrPrecision, OutputFormat, OutputOptions, PngDepth, Precision,
+    ExrColor, ExrCompression, ExrPrecision, OutputFormat, OutputOptions, Pass, PngDepth, Precision,
 };
 pub use passes::FramePasses;
 pub use target::{targets, FileKind};

@@ -32,6 +32,17 @@ pub enum PngDepth {
     Sixteen,
 }
 
+/// An optional EXR pass group (`--passes id,mattes`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Pass {
+    /// `id.object` and `id.stroke` (`uint`): the 1-based object index and a stable
+    /// stroke hash of each pixel's stroke, 0 where no stroke painted.
+    Id,
+    /// `matte.<object>` per object: its share of the pixel's alpha.
+    Mattes,
+}
+
 /// Storage of one EXR pass.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -114,9 +125,15 @@ pub struct OutputOptions {
     pub format: Option<OutputFormat>,
     /// PNG sample depth. Default: 8 bits.
     pub png_depth: PngDepth,
-    /// Write an RGBA PNG (straight alpha = paint coverage) instead of RGB.
+    /// Write an RGBA PNG (straight alpha = paint coverage) instead of RGB (`--alpha`).
     /// Default: `false`.
     pub png_alpha: bool,
+    /// Ask for the id passes (`--passes id`): the renderer fills
+    /// [`FramePasses::objects`](super::FramePasses::objects)' ids for EXR files; the
+    /// encoder writes whatever passes a frame holds. Default: `false`.
+    pub ids: bool,
+    /// Ask for the per-object mattes (`--passes mattes`), as `ids` does. Default: `false`.
+    pub mattes: bool,
     /// Per-pass EXR precision. Default: see [`ExrPrecision`].
     pub exr_precision: ExrPrecision,
     /// What EXR `R,G,B` hold. Default: premultiplied.
@@ -138,6 +155,8 @@ impl Default for OutputOptions {
             format: None,
             png_depth: PngDepth::Eight,
             png_alpha: false,
+            ids: false,
+            mattes: false,
             exr_precision: ExrPrecision::default(),
             exr_color: ExrColor::Premultiplied,
             exr_compression: ExrCompression::Rle,

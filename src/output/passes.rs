@@ -9,6 +9,7 @@ use std::path::Path;
 use ndarray::{Array2, Array3};
 
 use super::error::OutputError;
+use super::ids::ObjectPasses;
 use crate::canvas::Canvas;
 use crate::shade::{self, ShadeConfig, ShadeError};
 
@@ -37,6 +38,9 @@ pub struct FramePasses {
     /// `(motion.x, motion.y)` with x to the right and y **down** (image rows, the
     /// convention `impasto coherence` reads).
     pub motion: Option<Array3<f32>>,
+    /// Optional object and stroke ids and per-object mattes (see [`ObjectPasses`]);
+    /// none by default.
+    pub objects: ObjectPasses,
 }
 
 impl FramePasses {
@@ -47,9 +51,9 @@ impl FramePasses {
         Ok(passes)
     }
 
-    /// Shades `canvas` and collects its passes (no motion) into this frame's buffers (a
-    /// finished frame's, in a batch render), reusing each whose shape fits instead of
-    /// allocating and page-faulting five full-frame arrays again.
+    /// Shades `canvas` and collects its passes (no motion, no object passes) into this
+    /// frame's buffers (a finished frame's, in a batch render), reusing each whose shape
+    /// fits instead of allocating and page-faulting five full-frame arrays again.
     pub fn refill(&mut self, canvas: &Canvas, cfg: &ShadeConfig) -> Result<(), ShadeError> {
         let mut shaded = shade::Shaded {
             rgb: std::mem::take(&mut self.rgb),
@@ -73,6 +77,7 @@ impl FramePasses {
         (self.x0, self.y0) = (canvas.x0, canvas.y0);
         (self.full_width, self.full_height) = (canvas.full_width, canvas.full_height);
         self.motion = None;
+        self.objects.clear();
         Ok(())
     }
 
@@ -105,6 +110,23 @@ impl FramePasses {
         if let Some(m) = &self.motion {
             if m.dim() != (h, w, 2) {
                 bad.push(format!("motion is {:?}", m.dim()));
+            }
+        }
+        let o = &self.objects;
+        for (name, id) in [("object id", &o.object_id), ("stroke id", &o.stroke_id)] {
+            if let Some(a) = id {
+                if a.dim() != (h, w) {
+                    bad.push(format!("{name} is {:?}", a.dim()));
+                }
+            }
+        }
+        if let Some(m) = &o.mattes {
+            if m.dim() != (h, w, o.names.len()) {
+                bad.push(format!(
+                    "mattes are {:?} for {} objects",
+                    m.dim(),
+                    o.names.len()
+                ));
             }
         }
         if !bad.is_empty() {

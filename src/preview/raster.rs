@@ -541,6 +541,7 @@ impl StampRaster {
             height: Array2::zeros((h, w)),
             normal,
             motion: None,
+            objects: Default::default(),
         })
     }
 }

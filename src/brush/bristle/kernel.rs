@@ -64,6 +64,7 @@ impl PreparedBristle {
             wetness: self.wetness,
             tint: self.tint,
             depth: self.depth,
+            stroke: self.stroke,
         };
         // Taken out of the thread-local rather than borrowed in a closure: a closure would
         // be compiled for the baseline CPU, not the kernel's instruction set.

@@ -245,6 +245,8 @@ struct PreparedBristle {
     tint: f32,
     wet_edge: f32,
     depth: f32,
+    /// The stroke's id, for the canvas's id field.
+    stroke: u64,
 }
 
 /// How far from its centre a bristle of radius share `r` reaches at footprint
@@ -304,6 +306,7 @@ mod tests {
         for f in [&c.volume, &c.wetness, &c.height, &c.coverage, &c.depth] {
             v.extend(f.iter().map(|x| x.to_bits()));
         }
+        v.extend(c.stroke.iter().map(|&x| x as u32));
         v
     }
 

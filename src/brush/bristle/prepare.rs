@@ -311,5 +311,6 @@ pub(super) fn prepare(stroke: &Stroke, params: &BrushParams) -> PreparedBristle 
         tint: params.tint,
         wet_edge: params.wet_edge,
         depth: finite_or(stroke.depth, f32::MAX),
+        stroke: stroke.id,
     }
 }

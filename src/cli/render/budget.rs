@@ -23,8 +23,8 @@ pub const DEFAULT_MAX_MEMORY: u64 = 16 << 30;
 pub const DEFAULT_MAX_PARTICLES: u64 = 100_000_000;
 
 /// Bytes the canvas holds per pixel: the pigment bands and six scalar fields (volume,
-/// wetness, height, grain, coverage, depth), `f32` each.
-const CANVAS_BYTES_PER_PIXEL: u64 = 4 * (crate::pigment::BANDS as u64 + 6);
+/// wetness, height, grain, coverage, depth), `f32` each, and the `u64` stroke id.
+const CANVAS_BYTES_PER_PIXEL: u64 = 4 * (crate::pigment::BANDS as u64 + 6) + 8;
 /// Bytes per pixel of the shaded and output passes written from a frame (colour,
 /// normals, depth and motion, `f32`, with the encoder's copy), an upper estimate.
 const PASS_BYTES_PER_PIXEL: u64 = 4 * 16;

@@ -3,7 +3,7 @@
 //! A farm task that fails on frame 37 of 40 because of a typo wastes a node-hour, so
 //! every input is checked up front and every problem found is reported at once (exit
 //! code 2): the options (`--threads`, `--tile-size`, `--brush-model`, `--frames`, the
-//! output pattern and format), the scene file, every object's init mesh, every
+//! output pattern and format, and `--alpha` and `--passes` against it), the scene file, every object's init mesh, every
 //! sequence mesh and glTF object of the requested frames (loaded or evaluated, and
 //! topology-checked), and a glTF camera. Only when the
 //! list is empty does rendering start.
@@ -18,7 +18,7 @@ use anyhow::anyhow;
 use super::RenderArgs;
 use crate::cli::Failure;
 use crate::frames::{expand_pattern, pattern_has_frame, FrameSpec};
-use crate::output::{targets, OutputOptions};
+use crate::output::{targets, FileKind, OutputOptions};
 use crate::render::{mesh_path, RenderOptions, Renderer};
 use crate::scene::Scene;
 use crate::shade::ShadeConfig;
@@ -106,8 +106,9 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
         ));
     }
     if let Some(&f) = frames.first() {
-        if let Err(e) = targets(&PathBuf::from(expand_pattern(&pattern, f)), a.format) {
-            problems.push(format!("output: {e}"));
+        match targets(&PathBuf::from(expand_pattern(&pattern, f)), a.format) {
+            Ok(files) => problems.extend(output_problems(a, &files)),
+            Err(e) => problems.push(format!("output: {e}")),
         }
     }
     problems.extend(camera_problems(&scene, &frames));
@@ -155,11 +156,32 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
             out_opts: OutputOptions {
                 format: a.format,
                 png_depth: a.png_depth,
+                png_alpha: a.alpha,
+                ids: a.passes.contains(&crate::output::Pass::Id),
+                mattes: a.passes.contains(&crate::output::Pass::Mattes),
                 ..Default::default()
             },
         }),
         _ => Err(report(problems)),
     }
+}
+
+/// `--alpha` without a PNG and `--passes` without an EXR among `files`: either would
+/// be silently dropped.
+fn output_problems(a: &RenderArgs, files: &[(PathBuf, FileKind)]) -> Vec<String> {
+    let has = |k: FileKind| files.iter().any(|(_, f)| *f == k);
+    let mut out = Vec::new();
+    if a.alpha && !has(FileKind::Png) {
+        out.push(
+            "--alpha: PNG alpha needs a PNG output, but the output is EXR only (EXR always has `A`); expected a .png pattern or --format png|both".into(),
+        );
+    }
+    if !a.passes.is_empty() && !has(FileKind::Exr) {
+        out.push(
+            "--passes: id and matte passes are EXR channels, but the output is PNG only; expected a .exr pattern or --format exr|both".into(),
+        );
+    }
+    out
 }
 
 /// Every object's init mesh and every sequence mesh of `frames` that fails to load,
