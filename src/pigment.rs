@@ -195,6 +195,22 @@ pub fn blend_optical(under: &[f32; BANDS], over: &[f32; BANDS], a: f32) -> [f32;
     Pigment::from_linear_rgb(from_perceptual(m)).ks
 }
 
+/// The inverse of [`blend_optical`] in linear RGB: the colour of the film that, laid with
+/// coverage `a` on `under`, shows `seen`. Exact for one film, and for several films
+/// over one ground (their optical blends compose into one of the total coverage);
+/// channels outside `[0, 1]` clip. `seen` itself when `a` is not in `(0, 1)`.
+pub fn unblend_optical(under: [f32; 3], seen: [f32; 3], a: f32) -> [f32; 3] {
+    if !(a > 0.0 && a < 1.0) {
+        return seen;
+    }
+    let (u, s) = (perceptual(under), perceptual(seen));
+    from_perceptual([
+        u[0] + (s[0] - u[0]) / a,
+        u[1] + (s[1] - u[1]) / a,
+        u[2] + (s[2] - u[2]) / a,
+    ])
+}
+
 /// Linear sRGB (D65) to CIE XYZ.
 const XYZ_OF_RGB: [[f32; 3]; 3] = [
     [0.412_456_4, 0.357_576_1, 0.180_437_5],

@@ -49,6 +49,7 @@ fn passes(with_motion: bool) -> FramePasses {
             })
         }),
         objects: Default::default(),
+        png_rgb: None,
     }
 }
 

@@ -53,6 +53,7 @@ fn passes() -> FramePasses {
         normal: Array3::from_shape_fn((2, w, 3), |(_, _, k)| (k == 2) as u8 as f32),
         motion: None,
         objects: Default::default(),
+        png_rgb: None,
     }
 }
 

@@ -235,6 +235,10 @@ fn render_frame(
         job.renderer
             .object_passes(&canvas, &job.out_opts, &mut passes.objects)?;
     }
+    if job.out_opts.png_alpha && files.iter().any(|(_, k)| *k == FileKind::Png) {
+        let ground = job.renderer.canvas_config().ground;
+        passes.set_straight(&canvas, &job.shade, ground)?;
+    }
     let t_shade = t_shade.elapsed().as_secs_f64();
     let t_motion = Instant::now();
     if files.iter().any(|(_, k)| *k == FileKind::Exr) {

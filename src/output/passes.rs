@@ -41,6 +41,10 @@ pub struct FramePasses {
     /// Optional object and stroke ids and per-object mattes (see [`ObjectPasses`]);
     /// none by default.
     pub objects: ObjectPasses,
+    /// The straight (un-associated) colour an RGBA PNG stores, `[h, w, 3]` (see
+    /// [`FramePasses::set_straight`]); when `None`, an RGBA PNG stores `rgb`, the canvas
+    /// as seen. Default: `None`.
+    pub png_rgb: Option<Array3<f32>>,
 }
 
 impl FramePasses {
@@ -78,6 +82,22 @@ impl FramePasses {
         (self.full_width, self.full_height) = (canvas.full_width, canvas.full_height);
         self.motion = None;
         self.objects.clear();
+        self.png_rgb = None;
+        Ok(())
+    }
+
+    /// Sets [`FramePasses::png_rgb`] to the straight colour of `canvas`, the canvas these
+    /// passes were shaded from with `cfg`, painted on a ground of linear RGB `ground`
+    /// (see [`shade::straight_rgb`]).
+    pub fn set_straight(
+        &mut self,
+        canvas: &Canvas,
+        cfg: &ShadeConfig,
+        ground: [f32; 3],
+    ) -> Result<(), ShadeError> {
+        let mut out = self.png_rgb.take().unwrap_or_default();
+        shade::straight_rgb(canvas, cfg, ground, (&self.rgb, &self.normal), &mut out)?;
+        self.png_rgb = Some(out);
         Ok(())
     }
 
@@ -110,6 +130,11 @@ impl FramePasses {
         if let Some(m) = &self.motion {
             if m.dim() != (h, w, 2) {
                 bad.push(format!("motion is {:?}", m.dim()));
+            }
+        }
+        if let Some(p) = &self.png_rgb {
+            if p.dim() != (h, w, 3) {
+                bad.push(format!("png_rgb is {:?}", p.dim()));
             }
         }
         let o = &self.objects;

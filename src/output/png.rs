@@ -4,7 +4,9 @@
 //! [`crate::color`]'s sRGB curve (values outside `[0, 1]` clip) and tagged with an
 //! `sRGB` chunk. 8 bits per sample by default, 16 on request (stored big-endian as PNG
 //! requires). With alpha on, a fourth sample holds paint coverage, linear and straight
-//! (unassociated), `round(coverage × max)`. This file encodes; it does not choose file
+//! (unassociated), `round(coverage × max)`, and the colour is the straight colour
+//! [`FramePasses::png_rgb`] when the frame has it (the paint's own colour, without the
+//! ground that shows through partly covered pixels), else the canvas as seen. This file encodes; it does not choose file
 //! names or write files atomically.
 
 use std::io::Write;
@@ -35,7 +37,11 @@ pub fn png_samples(passes: &FramePasses, opts: &OutputOptions) -> Vec<u8> {
         PngDepth::Eight => 1,
         PngDepth::Sixteen => 2,
     };
-    let rgb = passes.rgb.as_standard_layout();
+    let rgb = match (&passes.png_rgb, opts.png_alpha) {
+        (Some(straight), true) => straight,
+        _ => &passes.rgb,
+    };
+    let rgb = rgb.as_standard_layout();
     let rgb = rgb.as_slice().unwrap_or(&[]);
     let alpha = passes.alpha.as_standard_layout();
     let alpha = alpha.as_slice().unwrap_or(&[]);

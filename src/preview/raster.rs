@@ -542,6 +542,7 @@ impl StampRaster {
             normal,
             motion: None,
             objects: Default::default(),
+            png_rgb: None,
         })
     }
 }

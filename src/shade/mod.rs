@@ -15,6 +15,7 @@
 pub mod config;
 pub mod light;
 pub mod normals;
+pub mod straight;
 
 use ndarray::{Array2, Array3};
 use rayon::prelude::*;
@@ -25,6 +26,7 @@ use crate::pigment::{rgb_of_ks_row, BANDS};
 pub use config::{NormalKernel, ShadeConfig, ShadeError};
 pub use light::Light;
 pub use normals::normals_from_height;
+pub use straight::straight_rgb;
 
 /// The result of the shade pass, in the canvas rectangle's local `[row, col]` layout.
 #[derive(Clone, Debug, Default, PartialEq)]
