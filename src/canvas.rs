@@ -48,6 +48,11 @@ pub struct CanvasConfig {
     pub ground: [f32; 3],
     /// The canvas or paper grain. Default: a 4 px weave of strength 0.6.
     pub grain: GrainConfig,
+    /// Objects to keep a matte for ([`Canvas::mattes`]): strokes of object `k <
+    /// mattes` add to matte `k`. Set by the renderer for `--passes mattes`, never read
+    /// from a file. Default: 0 (no mattes, no memory).
+    #[serde(skip)]
+    pub mattes: usize,
 }
 
 impl Default for CanvasConfig {
@@ -55,6 +60,7 @@ impl Default for CanvasConfig {
         CanvasConfig {
             ground: [0.80, 0.76, 0.68],
             grain: GrainConfig::default(),
+            mattes: 0,
         }
     }
 }
@@ -147,6 +153,10 @@ pub struct CanvasFields<'a> {
     pub depth: &'a mut [f32],
     /// Stroke ids.
     pub stroke: &'a mut [u64],
+    /// Mattes, `objects` values per pixel.
+    pub mattes: &'a mut [f32],
+    /// Mattes per pixel (0: none kept).
+    pub objects: usize,
 }
 
 impl CanvasFields<'_> {
@@ -235,6 +245,17 @@ impl CanvasFields<'_> {
         }
         let cov = self.coverage[i];
         self.coverage[i] = cov + (1.0 - cov) * a;
+        if self.objects > 0 {
+            // Each object's share of the alpha: the film covers every share by `a` and
+            // adds `a` to its own object's, as coverage accumulates.
+            let m = &mut self.mattes[i * self.objects..(i + 1) * self.objects];
+            for v in m.iter_mut() {
+                *v *= 1.0 - a;
+            }
+            if let Some(v) = m.get_mut((l.stroke >> 32) as usize) {
+                *v += a;
+            }
+        }
         let depth = &mut self.depth[i];
         if (a >= 0.5 || *depth == f32::INFINITY) && l.depth.is_finite() {
             *depth = l.depth;
@@ -287,6 +308,11 @@ pub struct Canvas {
     /// last one to cover the pixel at least half, or the first to touch it);
     /// [`NO_STROKE`] where bare or painted by no stroke.
     pub stroke: Array2<u64>,
+    /// Per object `k` (of [`CanvasConfig::mattes`]), the share of `coverage` its
+    /// strokes' paint holds, shape `[h, w, mattes]`: a film of coverage `a` multiplies
+    /// every share by `1 - a` and adds `a` to its object's, so the shares add up to the
+    /// coverage. Paint of no stroke adds to none.
+    pub mattes: Array3<f32>,
 }
 
 impl Canvas {
@@ -330,6 +356,7 @@ impl Canvas {
             coverage: Array2::zeros((h, w)),
             depth: Array2::from_elem((h, w), f32::INFINITY),
             stroke: Array2::from_elem((h, w), NO_STROKE),
+            mattes: Array3::zeros((h, w, config.mattes)),
         }
     }
 
@@ -348,6 +375,7 @@ impl Canvas {
             coverage: Array2::zeros((0, 0)),
             depth: Array2::zeros((0, 0)),
             stroke: Array2::zeros((0, 0)),
+            mattes: Array3::zeros((0, 0, 0)),
         }
     }
 
@@ -363,7 +391,11 @@ impl Canvas {
         full_height: u32,
     ) {
         let shape = grain.dim();
-        if !(self.paint_has_shape(shape) && self.grain.dim() == shape) {
+        let mattes = (shape.0, shape.1, config.mattes);
+        if !(self.paint_has_shape(shape)
+            && self.grain.dim() == shape
+            && self.mattes.dim() == mattes)
+        {
             *self = Canvas::with_grain(config, (x0, y0), grain.to_owned(), full_width, full_height);
             return;
         }
@@ -379,6 +411,7 @@ impl Canvas {
         self.coverage.fill(0.0);
         self.depth.fill(f32::INFINITY);
         self.stroke.fill(NO_STROKE);
+        self.mattes.fill(0.0);
         self.grain.assign(&grain);
         (self.x0, self.y0) = (x0, y0);
         (self.full_width, self.full_height) = (full_width, full_height);
@@ -520,6 +553,8 @@ impl Canvas {
             coverage: self.coverage.as_slice_mut().expect(flat),
             depth: self.depth.as_slice_mut().expect(flat),
             stroke: self.stroke.as_slice_mut().expect(flat),
+            objects: self.mattes.dim().2,
+            mattes: self.mattes.as_slice_mut().expect(flat),
         }
     }
 
@@ -559,8 +594,11 @@ impl Canvas {
             ..
         ];
         self.pigment
-            .slice_mut(dst3)
-            .assign(&tile.pigment.slice(src3));
+            .slice_mut(dst3.clone())
+            .assign(&tile.pigment.slice(src3.clone()));
+        if self.mattes.dim().2 == tile.mattes.dim().2 {
+            self.mattes.slice_mut(dst3).assign(&tile.mattes.slice(src3));
+        }
     }
 
     /// The unshaded paint colour as an 8-bit sRGB image (a preview; impasto lighting

@@ -255,6 +255,10 @@ fn frame_canvas(
             c.y0 = 0;
             c.full_width = stream.width;
             c.full_height = stream.height;
+            if c.mattes.dim() != (hu, wu, stream.canvas.mattes) {
+                c.mattes = Array3::zeros((0, 0, 0));
+                c.mattes = mattes(stream)?;
+            }
             if c.grain.dim() == grain.dim() {
                 // Row by row on the pool, so that copying a whole frame's grain does not
                 // keep one thread busy while the others wait.
@@ -297,28 +301,49 @@ fn frame_canvas(
                     crate::memory::reserve::<u64>("frame canvas stroke ids", hu * wu)?;
                     Array2::zeros((hu, wu))
                 },
+                mattes: mattes(stream)?,
             })
         }
     }
 }
 
-/// The seven paint fields of a canvas or of a piece of one (all but the grain) as flat
-/// slices: pigment (`BANDS` values a pixel), volume, wetness, height, coverage, depth,
-/// and the stroke ids.
-type PaintFields<'a> = ([&'a mut [f32]; 6], &'a mut [u64]);
+/// A frame's mattes ([`Canvas::mattes`]), zero, reserved first.
+fn mattes(stream: &StrokeStream) -> Result<Array3<f32>> {
+    let (h, w, k) = (
+        stream.height as usize,
+        stream.width as usize,
+        stream.canvas.mattes,
+    );
+    crate::memory::reserve::<f32>("frame canvas mattes", h * w * k)?;
+    Ok(Array3::zeros((h, w, k)))
+}
 
-/// Cuts `fields` into consecutive pieces of `n` pixels each (the last may be shorter),
-/// the seven fields in step.
-fn cut(fields: PaintFields<'_>, n: usize) -> impl Iterator<Item = PaintFields<'_>> {
-    let ([p, v, wt, hg, c, d], id) = fields;
-    p.chunks_mut(n * BANDS)
-        .zip(v.chunks_mut(n))
-        .zip(wt.chunks_mut(n))
-        .zip(hg.chunks_mut(n))
-        .zip(c.chunks_mut(n))
-        .zip(d.chunks_mut(n))
-        .zip(id.chunks_mut(n))
-        .map(|((((((p, v), wt), hg), c), d), id)| ([p, v, wt, hg, c, d], id))
+/// The paint fields of a canvas or of a piece of one (all but the grain) as flat
+/// slices: pigment (`BANDS` values a pixel), volume, wetness, height, coverage, depth;
+/// the stroke ids; the mattes (`k` values a pixel, often none).
+type PaintFields<'a> = ([&'a mut [f32]; 6], &'a mut [u64], &'a mut [f32]);
+
+/// Cuts `fields` (with `k` mattes a pixel) into consecutive pieces of `n` pixels each
+/// (the last may be shorter), every field in step.
+fn cut(fields: PaintFields<'_>, n: usize, k: usize) -> impl Iterator<Item = PaintFields<'_>> {
+    let mut rest = Some(fields);
+    std::iter::from_fn(move || {
+        let (f, id, m) = rest.take()?;
+        let take = n.max(1).min(id.len());
+        if take == 0 {
+            return None;
+        }
+        let ([p, v, wt, hg, c, d], (id, id1), (m, m1)) =
+            (f, id.split_at_mut(take), m.split_at_mut(take * k));
+        let (p, p1) = p.split_at_mut(take * BANDS);
+        let (v, v1) = v.split_at_mut(take);
+        let (wt, wt1) = wt.split_at_mut(take);
+        let (hg, hg1) = hg.split_at_mut(take);
+        let (c, c1) = c.split_at_mut(take);
+        let (d, d1) = d.split_at_mut(take);
+        rest = Some(([p1, v1, wt1, hg1, c1, d1], id1, m1));
+        Some(([p, v, wt, hg, c, d], id, m))
+    })
 }
 
 /// What every tile of one frame is painted from.
@@ -347,13 +372,15 @@ impl Tiling<'_> {
             return;
         }
         let f = frame.fields();
+        let k = f.objects;
         let fields = (
             [
                 f.pigment, f.volume, f.wetness, f.height, f.coverage, f.depth,
             ],
             f.stroke,
+            f.mattes,
         );
-        let bands = cut(fields, self.ts as usize * wu)
+        let bands = cut(fields, self.ts as usize * wu, k)
             .enumerate()
             .collect::<Vec<_>>();
         bands
@@ -368,12 +395,13 @@ impl Tiling<'_> {
         // Each tile's rows of the band, cut out before the tiles run, so that a tile
         // copies itself into the frame as soon as it is painted, while its fields are
         // still in cache, and its canvas goes straight back to the pool: per tile, per
-        // row, the seven fields' pieces.
+        // row, the fields' pieces.
         let mut rows: Vec<Vec<PaintFields<'_>>> = (0..self.tx)
             .map(|_| Vec::with_capacity((y1 - y0) as usize))
             .collect();
-        for row in cut(band, self.stream.width as usize) {
-            for (k, piece) in cut(row, self.ts as usize).enumerate() {
+        let m = self.stream.canvas.mattes;
+        for row in cut(band, self.stream.width as usize, m) {
+            for (k, piece) in cut(row, self.ts as usize, m).enumerate() {
                 rows[k].push(piece);
             }
         }
@@ -404,7 +432,8 @@ impl Tiling<'_> {
         }
         let tw = tile.width();
         let t = tile.fields();
-        for (r, ([p, v, wt, hg, c, d], id)) in rows.iter_mut().enumerate() {
+        let m = t.objects;
+        for (r, ([p, v, wt, hg, c, d], id, mt)) in rows.iter_mut().enumerate() {
             let o = r * tw;
             p.copy_from_slice(&t.pigment[o * BANDS..(o + tw) * BANDS]);
             v.copy_from_slice(&t.volume[o..o + tw]);
@@ -413,6 +442,7 @@ impl Tiling<'_> {
             c.copy_from_slice(&t.coverage[o..o + tw]);
             d.copy_from_slice(&t.depth[o..o + tw]);
             id.copy_from_slice(&t.stroke[o..o + tw]);
+            mt.copy_from_slice(&t.mattes[o * m..(o + tw) * m]);
         }
         self.pool.give(tile);
     }

@@ -80,6 +80,9 @@ pub struct RenderOptions {
     pub brush_model: Option<String>,
     /// Tiled compositor settings.
     pub composite: crate::composite::CompositeOptions,
+    /// Keep a matte per object while painting ([`Canvas::mattes`], `--passes mattes`).
+    /// Default: `false`.
+    pub mattes: bool,
 }
 
 struct ObjectState {
@@ -296,7 +299,10 @@ impl Renderer {
             width: cam.width,
             height: cam.height,
             seed: file.seed,
-            canvas: self.canvas_config(),
+            canvas: CanvasConfig {
+                mattes: if opts.mattes { self.objects.len() } else { 0 },
+                ..self.canvas_config()
+            },
             brushes,
             strokes,
         };
@@ -378,11 +384,12 @@ impl Renderer {
         Ok(brushes)
     }
 
-    /// The canvas settings from the scene.
+    /// The canvas settings from the scene (no mattes).
     pub fn canvas_config(&self) -> CanvasConfig {
         CanvasConfig {
             ground: srgb8_to_linear(self.scene.file.canvas.ground),
             grain: self.scene.file.canvas.grain,
+            mattes: 0,
         }
     }
 
@@ -424,8 +431,8 @@ impl Renderer {
     }
 
     /// Fills `out` with the object passes `opts` asks for ([`OutputOptions::ids`],
-    /// [`OutputOptions::mattes`]) from `canvas`, painted by [`Renderer::render`]; clears
-    /// it when none is asked for.
+    /// [`OutputOptions::mattes`]) from `canvas`, painted by [`Renderer::render`] (with
+    /// [`RenderOptions::mattes`] for the mattes); clears it when none is asked for.
     ///
     /// [`OutputOptions::ids`]: crate::output::OutputOptions::ids
     /// [`OutputOptions::mattes`]: crate::output::OutputOptions::mattes
@@ -438,6 +445,9 @@ impl Renderer {
         out.clear();
         if opts.ids {
             out.set_ids(canvas)?;
+        }
+        if opts.mattes {
+            out.set_mattes(canvas)?;
         }
         if out.any() {
             out.names = self.object_names();

@@ -1,7 +1,8 @@
 //! The object passes of a frame: per-pixel object and stroke ids and per-object mattes.
 //!
 //! Both come from the painted canvas, which carries them exactly like depth (see
-//! [`Canvas::stroke`]), so they do not depend on tiles or threads. The ids are those of the stroke whose depth the `Z` pass holds: the last
+//! [`Canvas::stroke`] and [`Canvas::mattes`]), so they do not depend on tiles or
+//! threads. The ids are those of the stroke whose depth the `Z` pass holds: the last
 //! stroke to cover the pixel at least half, or the first to touch a bare pixel. They are
 //! 0 where no stroke painted. The object id is the 1-based scene index
 //! ([`pass_object_id`]); the stroke id a stable hash of (object, layer, particle)
@@ -66,6 +67,22 @@ impl ObjectPasses {
                     (pass_object_id(id), pass_stroke_id(id, 0))
                 };
             });
+        Ok(())
+    }
+
+    /// Sets `mattes` from `canvas`'s mattes (painted with as many as there are `names`,
+    /// or at least with [`crate::canvas::CanvasConfig::mattes`] set), reusing the
+    /// array's memory when its shape fits.
+    pub fn set_mattes(&mut self, canvas: &Canvas) -> Result<(), MemoryError> {
+        let dim = canvas.mattes.dim();
+        match &mut self.mattes {
+            Some(m) if m.dim() == dim => m.assign(&canvas.mattes),
+            _ => {
+                self.mattes = None;
+                crate::memory::reserve::<f32>("matte passes", dim.0 * dim.1 * dim.2)?;
+                self.mattes = Some(canvas.mattes.to_owned());
+            }
+        }
         Ok(())
     }
 

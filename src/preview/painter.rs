@@ -177,4 +177,5 @@ fn clear(t: &mut Canvas, ground: &[f32; BANDS]) {
     t.coverage.fill(0.0);
     t.depth.fill(f32::INFINITY);
     t.stroke.fill(crate::canvas::NO_STROKE);
+    t.mattes.fill(0.0);
 }

@@ -152,6 +152,7 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
                 composite: crate::composite::CompositeOptions {
                     tile_size: a.tile_size,
                 },
+                mattes: a.passes.contains(&crate::output::Pass::Mattes),
             },
             out_opts: OutputOptions {
                 format: a.format,
