@@ -80,8 +80,9 @@ pub struct RenderArgs {
     /// PNG bit depth: 8 or 16 (sRGB either way).
     #[arg(long, default_value = "8")]
     pub png_depth: crate::output::PngDepth,
-    /// Write RGBA PNGs: the fourth sample is paint coverage as straight (unassociated)
-    /// alpha, the colour left unmultiplied, as PNG expects. Default: RGB PNGs.
+    /// Write RGBA PNGs with straight (unassociated) alpha, as PNG expects: the fourth
+    /// sample is paint coverage, the colour the paint's own, neither multiplied by alpha
+    /// nor tinted by the ground under thin paint (see docs/output.md). Default: RGB.
     #[arg(long)]
     pub alpha: bool,
     /// Extra EXR passes, comma-separated: `id` (`id.object`, `id.stroke`: uint ids of
