@@ -594,8 +594,8 @@ impl Canvas {
             ..
         ];
         self.pigment
-            .slice_mut(dst3.clone())
-            .assign(&tile.pigment.slice(src3.clone()));
+            .slice_mut(dst3)
+            .assign(&tile.pigment.slice(src3));
         if self.mattes.dim().2 == tile.mattes.dim().2 {
             self.mattes.slice_mut(dst3).assign(&tile.mattes.slice(src3));
         }

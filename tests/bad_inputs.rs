@@ -351,7 +351,7 @@ fn cases() -> Vec<Case> {
                     b"variant \"Painter Brushes\" \"F-X\" \"Big Wet Luscious\"\nnew_3 \"a\" width 16384 height 16384\nstroke_start\npnt x 1 y 1\nstroke_end\n".to_vec(),
                 )],
                 command: vec!["replay", "rec.txt", "-o", "out/rec.png"],
-                ..refuse("", String::new(), "budget: the new_3 canvas 16384×16384 needs about 30.0 GiB")
+                ..refuse("", String::new(), "budget: the new_3 canvas 16384×16384 needs about 32.0 GiB")
             },
         ),
         // Messages.

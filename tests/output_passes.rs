@@ -16,12 +16,13 @@ use common::*;
 use exr::prelude::*;
 use impasto::canvas::{Canvas, CanvasConfig, Deposit, NO_STROKE};
 use impasto::composite::{paint, paint_reference, CompositeOptions};
+use impasto::output::ids::pass_stroke_id;
 use impasto::output::{FramePasses, ObjectPasses};
 use impasto::pigment::Pigment;
 use impasto::render::{RenderOptions, Renderer};
 use impasto::scene::Scene;
 use impasto::shade::{Light, ShadeConfig};
-use impasto::strokes::{pass_stroke_id, StrokeId};
+use impasto::strokes::StrokeId;
 
 /// Two squares side by side (`left`, `right`), the right one moving right on frame 2.
 fn scene(dir: &Path) -> std::path::PathBuf {
@@ -154,7 +155,7 @@ fn cli_id_passes_are_zero_off_paint_and_name_the_objects() {
     assert!(e.uints.is_empty(), "{:?}", e.uints.keys());
     assert!(!e.floats.keys().any(|k| k.starts_with("matte.")));
     assert!(e.chromaticities.is_some());
-    assert!(e.attrs.other.get(&Text::from("impasto/objects")).is_none());
+    assert!(!e.attrs.other.contains_key(&Text::from("impasto/objects")));
 }
 
 #[test]
