@@ -112,6 +112,13 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
             return Err(format!("object `{}`: color_source = \"texture\" but {} has no material with a map_Kd texture", spec.name, mesh.source.display()));
         }
     }
+    if spec.color_source == ColorSource::Material && mesh.materials.is_empty() {
+        return Err(format!(
+            "object `{}`: color_source = \"material\" but {} has no materials (no MTL file, or no usemtl)",
+            spec.name,
+            mesh.source.display()
+        ));
+    }
     let width = Distribution {
         min: spec.width.min.max(1e-6),
         ..spec.width
@@ -153,7 +160,7 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
             let bary = uniform_barycentric(rng.random(), rng.random());
             let base = match spec.color_source {
                 ColorSource::Constant => srgb8_to_linear(spec.color.mean),
-                ColorSource::Texture => texture_color(mesh, t, bary),
+                ColorSource::Texture | ColorSource::Material => texture_color(mesh, t, bary),
             };
             // Colour jitter is in sRGB 0–255 units around the base.
             let srgb = base.map(|c| crate::color::linear_to_srgb(c) * 255.0);
@@ -180,15 +187,18 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
     Ok(out)
 }
 
+/// The colour of face `t`'s material at barycentric `bary`: its texture at the point's
+/// UV where it has one and the mesh has UVs, else its diffuse colour; the first
+/// material's (or grey 0.8) for a face without one.
 fn texture_color(mesh: &Mesh, t: usize, bary: [f32; 3]) -> [f32; 3] {
     let mat = mesh
         .tri_material
         .get(t)
         .and_then(|&m| mesh.materials.get(m as usize));
-    let (Some(uvs), Some(mat)) = (&mesh.uvs, mat) else {
+    let Some(mat) = mat else {
         return mesh.materials.first().map_or([0.8; 3], |m| m.kd);
     };
-    let Some(tex) = &mat.texture else {
+    let (Some(uvs), Some(tex)) = (&mesh.uvs, &mat.texture) else {
         return mat.kd;
     };
     let [a, b, c] = mesh.triangles[t];

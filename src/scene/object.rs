@@ -144,6 +144,11 @@ pub enum ColorSource {
     Constant,
     /// The MTL `map_Kd` texture at the particle's UV (plus `color.std` jitter).
     Texture,
+    /// The colour of the particle's face's material (plus `color.std` jitter): its
+    /// texture at the particle's UV where it has one and the mesh has UVs, else its
+    /// diffuse colour (MTL `Kd`, glTF `baseColorFactor`; both linear). The mesh must
+    /// have materials.
+    Material,
 }
 
 /// The goal stroke direction.
@@ -305,7 +310,8 @@ pub struct ObjectSpec {
     /// Stroke base colour.
     #[serde(default)]
     pub color: RgbDistribution,
-    /// Where the base colour comes from: `constant` or `texture`. Default `constant`.
+    /// Where the base colour comes from: `constant`, `texture` or `material`. Default
+    /// `constant`.
     #[serde(default)]
     pub color_source: ColorSource,
     /// Goal orientation and jitter.
