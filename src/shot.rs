@@ -25,11 +25,77 @@ const FPS: f32 = 24.0;
 /// Strokes the default look aims for on each object.
 const STROKES_PER_OBJECT: f32 = 20000.0;
 
+/// Choices for a shot's scene.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShotOptions<'a> {
+    /// The file the scene will be written to: its paths are then relative to that
+    /// file's folder. Default: absolute paths.
+    pub out: Option<&'a Path>,
+    /// The camera: a camera node's name or `nodes[i]`, or a camera's name or
+    /// `cameras[i]`. Default: the file's first perspective camera, else an automatic
+    /// framing.
+    pub camera: Option<&'a str>,
+}
+
 /// The scene text for `gltf`; with `out`, paths are relative to `out`'s folder.
 pub fn scene_for(gltf: &Path, out: Option<&Path>) -> Result<String> {
+    scene_text(gltf, &ShotOptions { out, camera: None })
+}
+
+/// The scene text for `gltf` with `opts`.
+pub fn scene_text(gltf: &Path, opts: &ShotOptions) -> Result<String> {
+    Ok(build(gltf, opts)?.0)
+}
+
+/// Whether `path` names a glTF 2.0 file: `.gltf` or `.glb`, in any case.
+pub fn is_gltf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// The scene `impasto render shot.glb` renders, built in memory: the default look of
+/// [`scene_for`] with `camera` picked as in [`ShotOptions::camera`]. Its `output` is
+/// `out/<file stem>.####.png` in the working directory.
+pub fn shot_scene(gltf: &Path, camera: Option<&str>) -> Result<Scene> {
+    let (_, mut scene) = build(gltf, &ShotOptions { out: None, camera })?;
+    let stem = gltf
+        .file_stem()
+        .map_or("shot".into(), |s| s.to_string_lossy().into_owned());
+    scene.file.output = absolute(Path::new("out"))?
+        .join(format!("{stem}.####.png"))
+        .display()
+        .to_string();
+    scene.path = absolute(gltf)?;
+    Ok(scene)
+}
+
+/// What `impasto render PATH` renders: a glTF file's [`shot_scene`], or a TOML scene
+/// file. With a TOML scene, `camera` names the camera of its `[camera] gltf = …` file
+/// (it replaces `node`); a scene whose camera is not from a glTF file is an error.
+pub fn load_scene(path: &Path, camera: Option<&str>) -> Result<Scene> {
+    if is_gltf(path) {
+        return shot_scene(path, camera);
+    }
+    let mut scene = Scene::load(path)?;
+    if let Some(name) = camera {
+        if scene.file.camera.gltf.is_none() {
+            return Err(Error::Invalid(format!(
+                "{}: camera `{name}` was asked for, but the scene's [camera] does not come from a glTF file (`gltf = …`); a camera can only be picked by name from a glTF file",
+                path.display()
+            )));
+        }
+        scene.file.camera.node = Some(name.to_string());
+    }
+    Ok(scene)
+}
+
+/// The scene text for `gltf` and the scene it parses to.
+fn build(gltf: &Path, opts: &ShotOptions) -> Result<(String, Scene)> {
     let abs = absolute(gltf)?;
-    let asset = GltfAsset::load(&abs).map_err(|e| Error::Invalid(e.to_string()))?;
-    let base = match out {
+    let invalid = |e: crate::mesh::gltf::GltfError| Error::Invalid(e.to_string());
+    let asset = GltfAsset::load(&abs).map_err(invalid)?;
+    let base = match opts.out {
         Some(o) => Some(
             absolute(o)?
                 .parent()
@@ -42,9 +108,7 @@ pub fn scene_for(gltf: &Path, out: Option<&Path>) -> Result<String> {
         Some(b) => relative(&abs, b).display().to_string(),
         None => abs.display().to_string(),
     });
-    let anim = asset
-        .find_animation(None)
-        .map_err(|e| Error::Invalid(e.to_string()))?;
+    let anim = asset.find_animation(None).map_err(invalid)?;
     let span = anim.map_or(0.0, |a| {
         asset.animations()[a].end - asset.animations()[a].start
     });
@@ -60,8 +124,18 @@ pub fn scene_for(gltf: &Path, out: Option<&Path>) -> Result<String> {
         abs.display(),
         quote(&format!("out/{stem}.####.png"))
     );
-    let cams = asset.nodes_with(NodeKind::Camera);
-    let cam = cams.iter().copied().find(|&n| asset.camera(n).is_ok());
+    let cam = match opts.camera {
+        Some(name) => {
+            let at = |e: crate::mesh::gltf::GltfError| Error::Invalid(format!("camera `{name}`: {e}"));
+            let n = asset.find_node(Some(name), NodeKind::Camera).map_err(at)?;
+            asset.camera(n).map_err(at)?;
+            Some(n)
+        }
+        None => asset
+            .nodes_with(NodeKind::Camera)
+            .into_iter()
+            .find(|&n| asset.camera(n).is_ok()),
+    };
     let aspect = cam
         .and_then(|n| asset.camera(n).ok()?.aspect)
         .filter(|a| a.is_finite() && (0.2..=5.0).contains(a))
@@ -81,18 +155,26 @@ pub fn scene_for(gltf: &Path, out: Option<&Path>) -> Result<String> {
         );
     }
     let meshes = asset.nodes_with(NodeKind::Mesh);
+    if meshes.is_empty() {
+        return Err(Error::Invalid(format!(
+            "{}: the file has no mesh nodes, so there is nothing to paint",
+            abs.display()
+        )));
+    }
     let world: Vec<crate::mesh::Mesh> = meshes
         .iter()
         .map(|&n| asset.mesh_in_pose(n, &pose))
         .collect::<std::result::Result<_, _>>()
-        .map_err(|e| Error::Invalid(e.to_string()))?;
+        .map_err(invalid)?;
     camera(&mut s, &asset, cam, &file_key, &world);
     lights(&mut s, &asset, &pose);
     objects(&mut s, &asset, &meshes, &world, &file_key);
-    let anchor = out.map_or_else(|| abs.with_extension("toml"), Path::to_path_buf);
-    Scene::from_toml(&s, &anchor)
+    let anchor = opts
+        .out
+        .map_or_else(|| abs.with_extension("toml"), Path::to_path_buf);
+    let scene = Scene::from_toml(&s, &anchor)
         .map_err(|e| Error::Invalid(format!("the generated scene does not load: {e}")))?;
-    Ok(s)
+    Ok((s, scene))
 }
 
 /// `[camera]`: the file's camera, or a framing of every mesh from +Z.

@@ -58,16 +58,24 @@ pub struct DemoArgs {
 /// Arguments of `impasto render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The scene file (TOML).
+    /// The scene file (TOML), or a glTF 2.0 file (`.gltf`, `.glb`) rendered with the
+    /// default look of `impasto scene` (its camera, else an automatic framing; its lights,
+    /// else a key light; its base colours; the frames of its first animation at 24 fps).
     pub scene: PathBuf,
     /// Frames to render: `1-48`, `12`, or a list with steps such as `1-3,5,7-20:2`.
     /// Default: the scene's `[frames]` range.
     #[arg(long)]
     pub frames: Option<String>,
     /// Output path pattern; `####` or `{frame:04}` is the zero-padded frame number.
-    /// Default: the scene's `output`, relative to the scene file.
+    /// Default: the scene's `output`, relative to the scene file; for a glTF file,
+    /// `out/<file stem>.####.png` in the working directory.
     #[arg(long, short)]
     pub out: Option<String>,
+    /// The glTF camera to look through, by node name (or `nodes[i]`) or camera name (or
+    /// `cameras[i]`). Default: the file's first perspective camera. With a TOML scene,
+    /// picks the camera of its `[camera] gltf = …` file (replacing `node`).
+    #[arg(long, value_name = "NAME")]
+    pub camera: Option<String>,
     /// Worker threads (default: all cores). Output does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -126,6 +134,7 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
         scene,
         frames: a.frames,
         out: None,
+        camera: None,
         threads: a.threads,
         brush_model: None,
         tile_size: 64,
@@ -142,8 +151,12 @@ pub fn run_demo(a: DemoArgs) -> CmdResult {
 
 /// Runs `render`.
 pub fn run_render(a: RenderArgs) -> CmdResult {
+    // The pool first: preflight already evaluates meshes in parallel (glTF skinning,
+    // scattering). `--threads 0` is reported with the other problems.
+    if a.threads != Some(0) {
+        configure_threads_quiet(a.threads, a.quiet)?;
+    }
     let job = preflight::check(&a)?;
-    configure_threads_quiet(a.threads, a.quiet)?;
     let mut stats = match &a.stats {
         Some(p) => Some(
             create_parent(p)

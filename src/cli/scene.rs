@@ -15,11 +15,19 @@ pub struct SceneArgs {
     /// FILE's folder (otherwise absolute).
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// The camera to write, by node name (or `nodes[i]`) or camera name (or
+    /// `cameras[i]`). Default: the file's first perspective camera.
+    #[arg(long, value_name = "NAME")]
+    pub camera: Option<String>,
 }
 
 /// Runs `impasto scene`.
 pub fn run(a: SceneArgs) -> CmdResult {
-    let text = crate::shot::scene_for(&a.gltf, a.out.as_deref()).map_err(Failure::input)?;
+    let opts = crate::shot::ShotOptions {
+        out: a.out.as_deref(),
+        camera: a.camera.as_deref(),
+    };
+    let text = crate::shot::scene_text(&a.gltf, &opts).map_err(Failure::input)?;
     match &a.out {
         Some(p) => std::fs::write(p, text)
             .with_context(|| format!("{}: cannot write the scene", p.display()))

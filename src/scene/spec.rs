@@ -147,8 +147,8 @@ pub struct CameraSpec {
     /// The canvas sets the aspect ratio. Orthographic glTF cameras are not supported.
     #[serde(default)]
     pub gltf: Option<String>,
-    /// With `gltf`: the camera node, by name (or `nodes[i]`). Default: the file's only
-    /// camera node.
+    /// With `gltf`: the camera node, by name (or `nodes[i]`), or by its camera's name (or
+    /// `cameras[i]`). Default: the file's only camera node.
     #[serde(default)]
     pub node: Option<String>,
     /// With `gltf`: the animation to play, by name or index. Default: the first, if any.

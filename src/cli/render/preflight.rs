@@ -3,7 +3,8 @@
 //! A farm task that fails on frame 37 of 40 because of a typo wastes a node-hour, so
 //! every input is checked up front and every problem found is reported at once (exit
 //! code 2): the options (`--threads`, `--tile-size`, `--brush-model`, `--frames`, the
-//! output pattern and format), the scene file, every object's init mesh, every
+//! output pattern and format, `--camera`), the scene file (or the scene built from a
+//! glTF file), every object's init mesh, every
 //! sequence mesh and glTF object of the requested frames (loaded or evaluated, and
 //! topology-checked), and a glTF camera. Only when the
 //! list is empty does rendering start.
@@ -70,7 +71,7 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
             None
         });
     // The scene reader reports every problem it finds, one per line.
-    let scene = Scene::load(&a.scene)
+    let scene = crate::shot::load_scene(&a.scene, a.camera.as_deref())
         .map_err(|e| problems.extend(e.to_string().lines().map(String::from)))
         .ok();
     let Some(scene) = scene else {

@@ -52,6 +52,8 @@ pub struct GltfAsset {
     materials: Vec<Material>,
     /// Each camera, or its error (`true` when the error is `Unsupported`).
     cameras: Vec<Result<Perspective, (bool, String)>>,
+    /// Each camera's name, if it has one.
+    camera_names: Vec<Option<String>>,
     lights: Vec<Light>,
 }
 
@@ -106,6 +108,7 @@ impl GltfAsset {
                     .map_err(|e| (matches!(e, GltfError::Unsupported(_)), e.to_string()))
             })
             .collect();
+        let camera_names = l.doc.cameras().map(|c| c.name().map(String::from)).collect();
         let asset = GltfAsset {
             path: path.to_path_buf(),
             file,
@@ -116,6 +119,7 @@ impl GltfAsset {
             animations,
             materials,
             cameras,
+            camera_names,
             lights: lights::read_all(&l.doc),
         };
         asset.check_nodes()?;
@@ -203,7 +207,9 @@ impl GltfAsset {
     }
 
     /// The node called `name` (or written `nodes[i]`) that carries `kind`; without a
-    /// name, the only such node. The error lists the candidates.
+    /// name, the only such node. A camera node may also be named by its camera's name
+    /// (or `cameras[i]`): the first node carrying that camera. The error lists the
+    /// candidates.
     pub fn find_node(&self, name: Option<&str>, kind: NodeKind) -> Result<usize, GltfError> {
         let cands = self.nodes_with(kind);
         let what = match kind {
@@ -218,7 +224,7 @@ impl GltfAsset {
                     "its {what} nodes are: {}",
                     cands
                         .iter()
-                        .map(|&i| self.nodes[i].label(i))
+                        .map(|&i| self.candidate_label(i, kind))
                         .collect::<Vec<_>>()
                         .join(", ")
                 )
@@ -243,6 +249,26 @@ impl GltfAsset {
             .iter()
             .position(|n| n.name.as_deref() == Some(name))
             .or(by_index.filter(|&i| i < self.nodes.len()));
+        let by_camera = || {
+            let cam_index = name
+                .strip_prefix("cameras[")
+                .and_then(|s| s.strip_suffix(']'))
+                .and_then(|s| s.parse::<usize>().ok());
+            let cam = self
+                .camera_names
+                .iter()
+                .position(|n| n.as_deref() == Some(name))
+                .or(cam_index.filter(|&i| i < self.camera_names.len()))?;
+            cands
+                .iter()
+                .copied()
+                .find(|&i| self.nodes[i].camera == Some(cam))
+        };
+        let found = match (found, kind) {
+            (Some(i), NodeKind::Camera) if !cands.contains(&i) => by_camera().or(Some(i)),
+            (None, NodeKind::Camera) => by_camera(),
+            (f, _) => f,
+        };
         match found {
             Some(i) if cands.contains(&i) => Ok(i),
             Some(i) => Err(GltfError::Invalid(format!(
@@ -251,10 +277,35 @@ impl GltfAsset {
                 list()
             ))),
             None => Err(GltfError::Invalid(format!(
-                "{file}: no node is named `{name}`; {}",
+                "{file}: no {} is named `{name}`; {}",
+                match kind {
+                    NodeKind::Mesh => "node",
+                    NodeKind::Camera => "node or camera",
+                },
                 list()
             ))),
         }
+    }
+
+    /// How [`GltfAsset::find_node`] lists candidate `i`: its label, and for a camera
+    /// node its camera's index, name and projection.
+    fn candidate_label(&self, i: usize, kind: NodeKind) -> String {
+        let label = self.nodes[i].label(i);
+        let Some(c) = self.nodes[i].camera.filter(|_| kind == NodeKind::Camera) else {
+            return label;
+        };
+        let name = self
+            .camera_names
+            .get(c)
+            .cloned()
+            .flatten()
+            .map_or(String::new(), |n| format!(" `{n}`"));
+        let proj = match self.cameras.get(c) {
+            Some(Ok(_)) => "perspective",
+            Some(Err((true, _))) => "not supported",
+            _ => "invalid",
+        };
+        format!("{label} (cameras[{c}]{name}, {proj})")
     }
 
     /// The animation called `which` (a name or an index); without one, the first
