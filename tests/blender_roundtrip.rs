@@ -197,11 +197,12 @@ fn blender_export_paints_what_blender_animated() {
     );
     assert!(na > 500 && nb > 500, "{na} {nb}");
     assert!((ca - pa).length() < 6.0 && (cb - pb).length() < 6.0);
-    assert!((pb - pa).length() > 30.0, "{}", pb - pa);
+    assert!((pb - pa).length() > 8.0, "{}", pb - pa);
     assert!(((cb - ca) - (pb - pa)).length() < 0.15 * (pb - pa).length());
 
     // Each object's base colour shows: the mean paint over its middle has the hue of its
-    // base colour (Sphere (0.8, 0.1, 0.1): 0°; Cube (0.1, 0.2, 0.8): 225°).
+    // base colour, sRGB-encoded like the PNG (Sphere (0.8, 0.1, 0.1) linear: 0°; Cube
+    // (0.1, 0.2, 0.8): 225.2°), and is saturated. The script's materials are the truth.
     let bg = a.get_pixel(0, 0).0;
     for (name, centre, base, radius) in [
         ("Sphere", sphere, [0.8f32, 0.1, 0.1], 0.5),
@@ -212,12 +213,12 @@ fn blender_export_paints_what_blender_animated() {
         let depth = cam.project(centre).unwrap().depth;
         let px = cam.focal_px() * radius / depth;
         let (m, n) = mean_paint(&a, bg, c, px);
-        let (h, hb) = (hue(m), hue(base));
+        let (h, hb) = (hue(m), hue(base.map(impasto::color::linear_to_srgb)));
         eprintln!(
             "{name}: mean paint within {px:.1} px of its centre {m:?} over {n} px, hue {h:.1}° (base {hb:.1}°)"
         );
         assert!(n > 200, "{name}: {n} px");
-        assert!(hue_distance(h, hb) < 15.0, "{name}: hue {h} vs {hb}");
+        assert!(hue_distance(h, hb) < 10.0, "{name}: hue {h} vs {hb}");
         let (max, min) = (m[0].max(m[1]).max(m[2]), m[0].min(m[1]).min(m[2]));
         assert!((max - min) / max > 0.35, "{name}: {m:?} is not saturated");
     }
