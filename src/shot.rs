@@ -126,7 +126,8 @@ fn build(gltf: &Path, opts: &ShotOptions) -> Result<(String, Scene)> {
     );
     let cam = match opts.camera {
         Some(name) => {
-            let at = |e: crate::mesh::gltf::GltfError| Error::Invalid(format!("camera `{name}`: {e}"));
+            let at =
+                |e: crate::mesh::gltf::GltfError| Error::Invalid(format!("camera `{name}`: {e}"));
             let n = asset.find_node(Some(name), NodeKind::Camera).map_err(at)?;
             asset.camera(n).map_err(at)?;
             Some(n)

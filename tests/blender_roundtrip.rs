@@ -38,7 +38,13 @@ fn impasto(args: &[&str]) -> String {
 /// Runs `make_scene.py` into `out`; returns the exported `test.glb`.
 fn export(script: &Path, out: &Path) -> PathBuf {
     let o = Command::new("blender")
-        .args(["-b", "--factory-startup", "--python-exit-code", "1", "--python"])
+        .args([
+            "-b",
+            "--factory-startup",
+            "--python-exit-code",
+            "1",
+            "--python",
+        ])
         .arg(script)
         .arg("--")
         .arg(out)
@@ -59,12 +65,7 @@ fn export(script: &Path, out: &Path) -> PathBuf {
 /// `impasto scene`'s scene for `glb` at 320×240 (the camera's 4:3), keeping only the
 /// objects named in `keep`, written to `path`.
 fn small_scene(glb: &Path, path: &Path, keep: &[&str]) {
-    impasto(&[
-        "scene",
-        glb.to_str().unwrap(),
-        "-o",
-        path.to_str().unwrap(),
-    ]);
+    impasto(&["scene", glb.to_str().unwrap(), "-o", path.to_str().unwrap()]);
     let mut t: toml::Table = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let canvas = t.get_mut("canvas").and_then(|c| c.as_table_mut()).unwrap();
     canvas.insert("width".into(), 320.into());

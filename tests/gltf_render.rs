@@ -86,7 +86,9 @@ fn cesium_man_without_camera_is_framed_automatically() {
     assert_eq!(code, 0, "{err}");
     // Only the frame: the scene was built in memory.
     assert_eq!(files(dir.path()), ["f.0001.png"]);
-    let img = image::open(dir.path().join("f.0001.png")).unwrap().to_rgb8();
+    let img = image::open(dir.path().join("f.0001.png"))
+        .unwrap()
+        .to_rgb8();
     assert_eq!((img.width(), img.height()), (1280, 720));
     let middle = painted_fraction(&img, (0.45, 0.55), (0.3, 0.7));
     let corner = painted_fraction(&img, (0.0, 0.1), (0.0, 0.1));
@@ -257,8 +259,7 @@ fn camera_flag_with_a_toml_scene() {
     let plain = common::write(
         d,
         "plain.toml",
-        &(common::header(64, 64, (1, 1))
-            + &common::object("sq", "sq.obj", 100.0, "")),
+        &(common::header(64, 64, (1, 1)) + &common::object("sq", "sq.obj", 100.0, "")),
     );
     common::write(d, "sq.obj", &common::square_obj(0.0, 0.0, 0.0, 1.0, 2));
     let (code, err) = impasto_in(
@@ -297,7 +298,14 @@ fn gltf_render_errors_exit_2() {
     if let Some(glb) = sample("CesiumMan/CesiumMan.glb") {
         let (code, err) = impasto_in(
             d,
-            &["render", glb.to_str().unwrap(), "--camera", "Cam", "--out", "x.####.png"],
+            &[
+                "render",
+                glb.to_str().unwrap(),
+                "--camera",
+                "Cam",
+                "--out",
+                "x.####.png",
+            ],
         );
         assert_eq!(code, 2, "{err}");
         assert!(

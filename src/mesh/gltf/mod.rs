@@ -108,7 +108,11 @@ impl GltfAsset {
                     .map_err(|e| (matches!(e, GltfError::Unsupported(_)), e.to_string()))
             })
             .collect();
-        let camera_names = l.doc.cameras().map(|c| c.name().map(String::from)).collect();
+        let camera_names = l
+            .doc
+            .cameras()
+            .map(|c| c.name().map(String::from))
+            .collect();
         let asset = GltfAsset {
             path: path.to_path_buf(),
             file,
