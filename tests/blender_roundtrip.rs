@@ -103,8 +103,8 @@ fn mean_paint(img: &image::RgbImage, bg: [u8; 3], c: glam::Vec2, r: f32) -> ([f3
         if d.length() > r || (0..3).all(|k| (p.0[k] as i32 - bg[k] as i32).abs() <= 12) {
             continue;
         }
-        for k in 0..3 {
-            sum[k] += p.0[k] as f64;
+        for (s, &v) in sum.iter_mut().zip(&p.0) {
+            *s += v as f64;
         }
         n += 1;
     }
