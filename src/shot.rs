@@ -389,6 +389,14 @@ mod tests {
             PathBuf::from("s.glb")
         );
         assert_eq!(num(2.0), "2.0");
+        for (p, yes) in [
+            ("a/s.glb", true),
+            ("S.GLTF", true),
+            ("s.toml", false),
+            ("glb", false),
+        ] {
+            assert_eq!(is_gltf(Path::new(p)), yes, "{p}");
+        }
         assert_eq!(num(0.1234567), "0.123457");
         for tricky in ["a\"b", "c:\\x\\y.glb", "it's"] {
             let v: toml::Table = toml::from_str(&format!("k = {}", quote(tricky))).unwrap();
