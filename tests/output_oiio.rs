@@ -6,6 +6,8 @@
 
 #![allow(clippy::needless_range_loop)] // pixel loops index several arrays at once
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -15,21 +17,6 @@ use impasto::output::{self, FramePasses, OutputOptions};
 use impasto::pigment::Pigment;
 use impasto::shade::ShadeConfig;
 use ndarray::{Array2, Array3, Axis};
-
-fn have_oiiotool() -> bool {
-    let found = Command::new("oiiotool")
-        .arg("--help")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !found {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("oiiotool not found but CI=true: install the Debian package openimageio-tools");
-        }
-        eprintln!("note: skipping OpenImageIO validation, oiiotool not found (apt-get install openimageio-tools)");
-    }
-    found
-}
 
 fn oiiotool(args: &[&str]) -> String {
     let out = Command::new("oiiotool")
@@ -92,7 +79,7 @@ fn expected(p: &FramePasses, r: usize, c: usize) -> Vec<f64> {
 
 #[test]
 fn oiiotool_reads_channels_windows_and_pixel_values() {
-    if !have_oiiotool() {
+    if !common::have_oiiotool() {
         return;
     }
     let p = frame();
@@ -154,7 +141,7 @@ fn oiiotool_reads_channels_windows_and_pixel_values() {
 
 #[test]
 fn oiiotool_reads_our_png_too() {
-    if !have_oiiotool() {
+    if !common::have_oiiotool() {
         return;
     }
     let p = frame();

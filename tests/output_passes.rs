@@ -305,24 +305,9 @@ fn ids_and_mattes_do_not_depend_on_tiles_or_threads() {
     }
 }
 
-fn have_oiiotool() -> bool {
-    let found = Command::new("oiiotool")
-        .arg("--help")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !found {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("oiiotool not found but CI=true: install the Debian package openimageio-tools");
-        }
-        eprintln!("note: skipping OpenImageIO validation, oiiotool not found (apt-get install openimageio-tools)");
-    }
-    found
-}
-
 #[test]
 fn oiiotool_lists_the_id_and_matte_layers_and_the_colour_space() {
-    if !have_oiiotool() {
+    if !common::have_oiiotool() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -119,3 +119,20 @@ pub fn wait_for(lines: &Lines, secs: u64, what: &str, cond: impl Fn(&[String]) -
 pub fn count(lines: &[String], needle: &str) -> usize {
     lines.iter().filter(|l| l.contains(needle)).count()
 }
+
+/// Whether `oiiotool` (OpenImageIO) runs here. Under `CI=true` a missing tool fails the
+/// test instead of skipping it.
+pub fn have_oiiotool() -> bool {
+    let found = std::process::Command::new("oiiotool")
+        .arg("--help")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !found {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("oiiotool not found but CI=true: install the Debian package openimageio-tools");
+        }
+        eprintln!("note: skipping OpenImageIO validation, oiiotool not found (apt-get install openimageio-tools)");
+    }
+    found
+}
