@@ -53,6 +53,23 @@ pub struct CanvasConfig {
     /// from a file. Default: 0 (no mattes, no memory).
     #[serde(skip)]
     pub mattes: usize,
+    /// Keep each pixel's stroke id ([`Canvas::stroke`]) for the `id` passes. Set by the
+    /// renderer for `--passes id`, never read from a file. Default: `false` (the field
+    /// is empty and costs no memory or time).
+    #[serde(skip)]
+    pub stroke_ids: bool,
+}
+
+impl CanvasConfig {
+    /// The shape of [`Canvas::stroke`] for a `shape` canvas: the same, or `[0, 0]` when
+    /// no stroke ids are kept.
+    pub fn stroke_shape(&self, shape: (usize, usize)) -> (usize, usize) {
+        if self.stroke_ids {
+            shape
+        } else {
+            (0, 0)
+        }
+    }
 }
 
 impl Default for CanvasConfig {
@@ -61,6 +78,7 @@ impl Default for CanvasConfig {
             ground: [0.80, 0.76, 0.68],
             grain: GrainConfig::default(),
             mattes: 0,
+            stroke_ids: false,
         }
     }
 }
@@ -151,7 +169,7 @@ pub struct CanvasFields<'a> {
     pub coverage: &'a mut [f32],
     /// Depth.
     pub depth: &'a mut [f32],
-    /// Stroke ids.
+    /// Stroke ids; empty when the canvas keeps none.
     pub stroke: &'a mut [u64],
     /// Mattes, `objects` values per pixel.
     pub mattes: &'a mut [f32],
@@ -259,7 +277,9 @@ impl CanvasFields<'_> {
         let depth = &mut self.depth[i];
         if (a >= 0.5 || *depth == f32::INFINITY) && l.depth.is_finite() {
             *depth = l.depth;
-            self.stroke[i] = l.stroke;
+            if let Some(s) = self.stroke.get_mut(i) {
+                *s = l.stroke;
+            }
         }
         Some(Film {
             under,
@@ -306,7 +326,8 @@ pub struct Canvas {
     pub depth: Array2<f32>,
     /// The [`crate::strokes::StrokeId`] of the stroke whose depth `depth` holds (the
     /// last one to cover the pixel at least half, or the first to touch it);
-    /// [`NO_STROKE`] where bare or painted by no stroke.
+    /// [`NO_STROKE`] where bare or painted by no stroke. Empty (shape `[0, 0]`) unless
+    /// [`CanvasConfig::stroke_ids`] asks for it.
     pub stroke: Array2<u64>,
     /// Per object `k` (of [`CanvasConfig::mattes`]), the share of `coverage` its
     /// strokes' paint holds, shape `[h, w, mattes]`: a film of coverage `a` multiplies
@@ -355,7 +376,7 @@ impl Canvas {
             grain,
             coverage: Array2::zeros((h, w)),
             depth: Array2::from_elem((h, w), f32::INFINITY),
-            stroke: Array2::from_elem((h, w), NO_STROKE),
+            stroke: Array2::from_elem(config.stroke_shape((h, w)), NO_STROKE),
             mattes: Array3::zeros((h, w, config.mattes)),
         }
     }
@@ -394,6 +415,7 @@ impl Canvas {
         let mattes = (shape.0, shape.1, config.mattes);
         if !(self.paint_has_shape(shape)
             && self.grain.dim() == shape
+            && self.stroke.dim() == config.stroke_shape(shape)
             && self.mattes.dim() == mattes)
         {
             *self = Canvas::with_grain(config, (x0, y0), grain.to_owned(), full_width, full_height);
@@ -417,8 +439,9 @@ impl Canvas {
         (self.full_width, self.full_height) = (full_width, full_height);
     }
 
-    /// Whether every paint field (all but the grain) has the shape `(rows, cols)`, so that
-    /// a canvas of that size can reuse this one's memory.
+    /// Whether every paint field (all but the grain and the optional stroke ids and
+    /// mattes) has the shape `(rows, cols)`, so that a canvas of that size can reuse this
+    /// one's memory.
     pub fn paint_has_shape(&self, shape: (usize, usize)) -> bool {
         self.pigment.dim() == (shape.0, shape.1, BANDS)
             && [
@@ -430,7 +453,6 @@ impl Canvas {
             ]
             .iter()
             .all(|f| f.dim() == shape)
-            && self.stroke.dim() == shape
     }
 
     /// The whole frame canvas.
@@ -582,7 +604,9 @@ impl Canvas {
             .slice_mut(dst)
             .assign(&tile.coverage.slice(src));
         self.depth.slice_mut(dst).assign(&tile.depth.slice(src));
-        self.stroke.slice_mut(dst).assign(&tile.stroke.slice(src));
+        if self.stroke.dim() == self.depth.dim() && tile.stroke.dim() == tile.depth.dim() {
+            self.stroke.slice_mut(dst).assign(&tile.stroke.slice(src));
+        }
         let dst3 = s![
             (y0 - ay0) as usize..(y1 - ay0) as usize,
             (x0 - ax0) as usize..(x1 - ax0) as usize,
@@ -670,7 +694,10 @@ mod tests {
 
     #[test]
     fn wet_paint_mixes_dry_paint_is_covered() {
-        let cfg = CanvasConfig::default();
+        let cfg = CanvasConfig {
+            stroke_ids: true,
+            ..CanvasConfig::default()
+        };
         let mut cv = Canvas::new(&cfg, 2, 1);
         let yellow = Pigment::from_linear_rgb([0.8, 0.65, 0.02]);
         let blue = Pigment::from_linear_rgb([0.02, 0.05, 0.6]);
@@ -721,5 +748,35 @@ mod tests {
         assert_eq!(cv.volume[[0, 0]], 1.0);
         assert_eq!(cv.depth[[0, 0]], 0.5);
         assert_eq!(cv.stroke[[0, 0]], 7);
+    }
+
+    #[test]
+    fn stroke_ids_are_kept_only_when_asked_for() {
+        let paint = Pigment::from_linear_rgb([0.5, 0.2, 0.1]);
+        let lay = Lay {
+            ks: paint.ks(),
+            coverage: 1.0,
+            volume: 0.5,
+            pickup: 0.0,
+            lift: 0.0,
+            wetness: 1.0,
+            tint: 1.0,
+            depth: 0.5,
+            stroke: 7,
+        };
+        let mut plain = Canvas::new(&CanvasConfig::default(), 2, 1);
+        plain.lay(0, 0, &lay);
+        assert_eq!(plain.stroke.len(), 0);
+        let cfg = CanvasConfig {
+            stroke_ids: true,
+            ..CanvasConfig::default()
+        };
+        let mut kept = Canvas::new(&cfg, 2, 1);
+        kept.lay(0, 0, &lay);
+        assert_eq!(kept.stroke.as_slice().unwrap(), &[7, NO_STROKE]);
+        // Everything but the ids is the same either way.
+        assert_eq!(plain.pigment, kept.pigment);
+        assert_eq!(plain.depth, kept.depth);
+        assert_eq!(plain.coverage, kept.coverage);
     }
 }

@@ -255,6 +255,10 @@ fn frame_canvas(
             c.y0 = 0;
             c.full_width = stream.width;
             c.full_height = stream.height;
+            if c.stroke.dim() != stream.canvas.stroke_shape((hu, wu)) {
+                c.stroke = Array2::zeros((0, 0));
+                c.stroke = stroke_ids(stream)?;
+            }
             if c.mattes.dim() != (hu, wu, stream.canvas.mattes) {
                 c.mattes = Array3::zeros((0, 0, 0));
                 c.mattes = mattes(stream)?;
@@ -297,14 +301,21 @@ fn frame_canvas(
                 },
                 coverage: field("frame canvas coverage")?,
                 depth: field("frame canvas depth")?,
-                stroke: {
-                    crate::memory::reserve::<u64>("frame canvas stroke ids", hu * wu)?;
-                    Array2::zeros((hu, wu))
-                },
+                stroke: stroke_ids(stream)?,
                 mattes: mattes(stream)?,
             })
         }
     }
+}
+
+/// A frame's stroke ids ([`Canvas::stroke`], empty unless kept), reserved first. Its
+/// values do not matter: the tiles write every one.
+fn stroke_ids(stream: &StrokeStream) -> Result<Array2<u64>> {
+    let shape = stream
+        .canvas
+        .stroke_shape((stream.height as usize, stream.width as usize));
+    crate::memory::reserve::<u64>("frame canvas stroke ids", shape.0 * shape.1)?;
+    Ok(Array2::zeros(shape))
 }
 
 /// A frame's mattes ([`Canvas::mattes`]), zero, reserved first.
@@ -320,7 +331,8 @@ fn mattes(stream: &StrokeStream) -> Result<Array3<f32>> {
 
 /// The paint fields of a canvas or of a piece of one (all but the grain) as flat
 /// slices: pigment (`BANDS` values a pixel), volume, wetness, height, coverage, depth;
-/// the stroke ids; the mattes (`k` values a pixel, often none).
+/// the stroke ids (empty when none are kept); the mattes (`k` values a pixel, often
+/// none).
 type PaintFields<'a> = ([&'a mut [f32]; 6], &'a mut [u64], &'a mut [f32]);
 
 /// Cuts `fields` (with `k` mattes a pixel) into consecutive pieces of `n` pixels each
@@ -329,12 +341,15 @@ fn cut(fields: PaintFields<'_>, n: usize, k: usize) -> impl Iterator<Item = Pain
     let mut rest = Some(fields);
     std::iter::from_fn(move || {
         let (f, id, m) = rest.take()?;
-        let take = n.max(1).min(id.len());
+        let take = n.max(1).min(f[5].len());
         if take == 0 {
             return None;
         }
-        let ([p, v, wt, hg, c, d], (id, id1), (m, m1)) =
-            (f, id.split_at_mut(take), m.split_at_mut(take * k));
+        let ([p, v, wt, hg, c, d], (id, id1), (m, m1)) = (
+            f,
+            id.split_at_mut(take.min(id.len())),
+            m.split_at_mut(take * k),
+        );
         let (p, p1) = p.split_at_mut(take * BANDS);
         let (v, v1) = v.split_at_mut(take);
         let (wt, wt1) = wt.split_at_mut(take);
@@ -441,7 +456,9 @@ impl Tiling<'_> {
             hg.copy_from_slice(&t.height[o..o + tw]);
             c.copy_from_slice(&t.coverage[o..o + tw]);
             d.copy_from_slice(&t.depth[o..o + tw]);
-            id.copy_from_slice(&t.stroke[o..o + tw]);
+            if !id.is_empty() {
+                id.copy_from_slice(&t.stroke[o..o + tw]);
+            }
             mt.copy_from_slice(&t.mattes[o * m..(o + tw) * m]);
         }
         self.pool.give(tile);

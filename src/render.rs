@@ -83,6 +83,9 @@ pub struct RenderOptions {
     /// Keep a matte per object while painting ([`Canvas::mattes`], `--passes mattes`).
     /// Default: `false`.
     pub mattes: bool,
+    /// Keep each pixel's stroke id while painting ([`Canvas::stroke`], `--passes id`).
+    /// Default: `false`.
+    pub ids: bool,
 }
 
 struct ObjectState {
@@ -301,6 +304,7 @@ impl Renderer {
             seed: file.seed,
             canvas: CanvasConfig {
                 mattes: if opts.mattes { self.objects.len() } else { 0 },
+                stroke_ids: opts.ids,
                 ..self.canvas_config()
             },
             brushes,
@@ -384,12 +388,12 @@ impl Renderer {
         Ok(brushes)
     }
 
-    /// The canvas settings from the scene (no mattes).
+    /// The canvas settings from the scene (no mattes, no stroke ids).
     pub fn canvas_config(&self) -> CanvasConfig {
         CanvasConfig {
             ground: srgb8_to_linear(self.scene.file.canvas.ground),
             grain: self.scene.file.canvas.grain,
-            mattes: 0,
+            ..CanvasConfig::default()
         }
     }
 
@@ -432,7 +436,8 @@ impl Renderer {
 
     /// Fills `out` with the object passes `opts` asks for ([`OutputOptions::ids`],
     /// [`OutputOptions::mattes`]) from `canvas`, painted by [`Renderer::render`] (with
-    /// [`RenderOptions::mattes`] for the mattes); clears it when none is asked for.
+    /// [`RenderOptions::ids`] and [`RenderOptions::mattes`] for what they need); clears
+    /// it when none is asked for.
     ///
     /// [`OutputOptions::ids`]: crate::output::OutputOptions::ids
     /// [`OutputOptions::mattes`]: crate::output::OutputOptions::mattes
@@ -444,6 +449,11 @@ impl Renderer {
     ) -> Result<()> {
         out.clear();
         if opts.ids {
+            if canvas.stroke.dim() != canvas.depth.dim() {
+                return Err(Error::Invalid(
+                    "the id passes need a canvas painted with RenderOptions::ids".into(),
+                ));
+            }
             out.set_ids(canvas)?;
         }
         if opts.mattes {

@@ -210,7 +210,16 @@ fn centroids(ids: &ObjectPasses) -> HashMap<u32, (usize, f64, f64)> {
 fn a_stroke_keeps_its_id_as_its_object_moves() {
     let dir = tempfile::tempdir().unwrap();
     let r = Renderer::new(Scene::load(&scene(dir.path())).unwrap()).unwrap();
-    let opts = RenderOptions::default();
+    let (plain, _, _) = r.render(1, &RenderOptions::default()).unwrap();
+    assert_eq!(
+        plain.stroke.len(),
+        0,
+        "stroke ids kept without being asked for"
+    );
+    let opts = RenderOptions {
+        ids: true,
+        ..Default::default()
+    };
     let mut frames = Vec::new();
     for f in [1, 2] {
         let (canvas, stream, _) = r.render(f, &opts).unwrap();
@@ -270,6 +279,7 @@ fn ids_and_mattes_do_not_depend_on_tiles_or_threads() {
     let r = Renderer::new(Scene::load(&scene(dir.path())).unwrap()).unwrap();
     let opts = RenderOptions {
         mattes: true,
+        ids: true,
         ..Default::default()
     };
     let (stream, _) = r.stroke_stream(2, &opts).unwrap();

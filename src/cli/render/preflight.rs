@@ -155,6 +155,7 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
                     tile_size: a.tile_size,
                 },
                 mattes: a.passes.contains(&crate::output::Pass::Mattes),
+                ids: a.passes.contains(&crate::output::Pass::Id),
             },
             out_opts: OutputOptions {
                 format: a.format,
