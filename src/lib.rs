@@ -59,6 +59,7 @@ pub mod shade;
 pub mod sheet;
 pub mod shot;
 pub mod simd;
+pub mod sizing;
 pub mod sources;
 pub mod stream;
 pub mod strokes;

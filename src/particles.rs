@@ -96,10 +96,17 @@ pub fn count_for_triangle(seed: u64, key: u64, t: u32, area: f32, density: f32) 
     whole as u32 + (rng.random::<f64>() < frac) as u32
 }
 
-/// Scatters particles over `mesh` (the object's init-frame mesh, in scene space).
+/// Scatters particles over `mesh` (the object's init-frame mesh, in scene space). `spec`
+/// must be resolved ([`crate::sizing::resolve`]): its `density` and sizes in scene units.
 pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle>, String> {
     let key = object_key(&spec.name);
-    let density = spec.density * spec.density_scale;
+    if spec.density.is_none() || spec.size_units != crate::scene::SizeUnits::Scene {
+        return Err(format!(
+            "object `{}`: its density and stroke sizes must be resolved to scene units before scattering",
+            spec.name
+        ));
+    }
+    let density = spec.density.unwrap_or(0.0) * spec.density_scale;
     if spec.color_source == ColorSource::Texture {
         if mesh.uvs.is_none() {
             return Err(format!(

@@ -28,7 +28,7 @@ use crate::error::{Error, Result};
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{scatter, Particle};
 use crate::scene::{ObjectSpec, Scene};
-use crate::sources::{gltf_object, GltfCamera, GltfNode, Sources};
+use crate::sources::{gltf_object, scene_camera, GltfCamera, GltfNode, Sources};
 use crate::stream::StrokeStream;
 use crate::strokes::{motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
 use crate::visibility::DepthBuffer;
@@ -120,6 +120,7 @@ impl Renderer {
         let mut objects = Vec::new();
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let start = scene.file.frames.start;
+        let gltf_camera = GltfCamera::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
         for spec in &scene.file.objects {
             let init = spec.init_frame(start);
             let gltf = gltf_object(&scene, spec, &mut sources).map_err(Error::Invalid)?;
@@ -134,6 +135,9 @@ impl Renderer {
             let (a, b) = world.bounds();
             lo = lo.min(a);
             hi = hi.max(b);
+            let cam = scene_camera(&scene, gltf_camera.as_ref(), init);
+            let spec = &crate::sizing::resolve_in_scene(&scene, spec, &world, &cam)
+                .map_err(Error::Invalid)?;
             let particles = scatter(&world, spec, scene.file.seed).map_err(Error::Invalid)?;
             let preset = scene.presets.get(&spec.brush)?.clone();
             let brush = match brushes.iter().position(|b| b.name == preset.name) {
@@ -152,7 +156,6 @@ impl Renderer {
             });
         }
         let scene_diagonal = (hi - lo).length().max(1e-6);
-        let gltf_camera = GltfCamera::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
         Ok(Renderer {
             scene,
             objects,
@@ -224,17 +227,7 @@ impl Renderer {
 
     /// The camera at `frame`.
     pub fn camera(&self, frame: i64) -> Camera {
-        let f = &self.scene.file;
-        if let Some(c) = &self.gltf_camera {
-            return c.at(frame, f.canvas.width, f.canvas.height);
-        }
-        Camera::for_frame(
-            &f.camera,
-            frame as f32,
-            f.frames.start as f32,
-            f.canvas.width,
-            f.canvas.height,
-        )
+        scene_camera(&self.scene, self.gltf_camera.as_ref(), frame)
     }
 
     /// The frame's strokes in painting order, with per-frame statistics.
@@ -374,6 +367,10 @@ impl Renderer {
     /// `opts.brush_model` when that is set.
     fn brush_table(&self, opts: &RenderOptions) -> Result<Vec<BrushPreset>> {
         let mut brushes = self.brushes.clone();
+        let k = self.scene.file.canvas.resolution_scale();
+        for b in &mut brushes {
+            b.params = b.params.at_resolution(k);
+        }
         if let Some(model) = &opts.brush_model {
             if crate::brush::model_by_name(model).is_none() {
                 return Err(Error::Invalid(format!(
@@ -388,11 +385,15 @@ impl Renderer {
         Ok(brushes)
     }
 
-    /// The canvas settings from the scene (no mattes, no stroke ids).
+    /// The canvas settings from the scene (no mattes, no stroke ids), the grain scaled
+    /// to the canvas's resolution ([`crate::scene::CanvasSpec::resolution_scale`]).
     pub fn canvas_config(&self) -> CanvasConfig {
+        let spec = &self.scene.file.canvas;
+        let mut grain = spec.grain;
+        grain.scale *= spec.resolution_scale();
         CanvasConfig {
-            ground: srgb8_to_linear(self.scene.file.canvas.ground),
-            grain: self.scene.file.canvas.grain,
+            ground: srgb8_to_linear(spec.ground),
+            grain,
             ..CanvasConfig::default()
         }
     }

@@ -155,6 +155,22 @@ pub struct GltfCamera {
     pub perspective: Perspective,
 }
 
+/// The scene's camera at `frame` on its canvas: `gltf` (the camera [`GltfCamera::of_scene`]
+/// found) when there is one, else the `[camera]` table's.
+pub fn scene_camera(scene: &Scene, gltf: Option<&GltfCamera>, frame: i64) -> Camera {
+    let f = &scene.file;
+    if let Some(c) = gltf {
+        return c.at(frame, f.canvas.width, f.canvas.height);
+    }
+    Camera::for_frame(
+        &f.camera,
+        frame as f32,
+        f.frames.start as f32,
+        f.canvas.width,
+        f.canvas.height,
+    )
+}
+
 impl GltfCamera {
     /// The scene's `[camera] gltf = …`, if it has one.
     pub fn of_scene(scene: &Scene, sources: &mut Sources) -> Result<Option<GltfCamera>, String> {

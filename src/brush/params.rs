@@ -127,6 +127,22 @@ brush_params! {
 }
 
 impl BrushParams {
+    /// These parameters for a canvas whose pixels are `k` times finer than the look's
+    /// reference resolution (see `[canvas] reference_resolution`): the two parameters
+    /// given per pixel, `bristles` (its count is quoted at a 24 px brush, so a brush
+    /// `k` times wider on the canvas gets the bristles of one 24 px wide at the
+    /// reference) and `depletion` (per pixel of travel), are rescaled so that the same
+    /// stroke at any resolution has the same bristles and runs dry at the same point.
+    /// `k = 1` returns the parameters unchanged.
+    pub fn at_resolution(&self, k: f32) -> BrushParams {
+        let mut p = self.clone();
+        if k != 1.0 && k.is_finite() && k > 0.0 {
+            p.bristles /= k.sqrt();
+            p.depletion /= k;
+        }
+        p
+    }
+
     /// Checks every value against its row of [`PARAMS`]; the error names the key.
     pub fn validate(&self) -> Result<(), String> {
         for ((name, v), spec) in self.values().into_iter().zip(PARAMS) {
@@ -192,6 +208,20 @@ mod tests {
                 spec.name
             );
             assert!(!spec.doc.is_empty());
+        }
+    }
+
+    #[test]
+    fn resolution_scales_only_the_per_pixel_parameters() {
+        let p = BrushParams::default();
+        assert_eq!(p.at_resolution(1.0).values(), p.values());
+        let q = p.at_resolution(4.0);
+        for ((name, a), (_, b)) in p.values().into_iter().zip(q.values()) {
+            match name {
+                "bristles" => assert_eq!(b, a / 2.0),
+                "depletion" => assert_eq!(b, a / 4.0),
+                _ => assert_eq!(a.to_bits(), b.to_bits(), "{name}"),
+            }
         }
     }
 

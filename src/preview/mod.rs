@@ -222,7 +222,7 @@ impl Preview {
             return self.raster.passes();
         }
         let canvas = self.painter.to_canvas();
-        let shade = &self.renderer.scene.file.impasto;
-        Ok(FramePasses::from_canvas(&canvas, shade).map_err(crate::Error::from)?)
+        let shade = self.renderer.scene.shade_config();
+        Ok(FramePasses::from_canvas(&canvas, &shade).map_err(crate::Error::from)?)
     }
 }

@@ -17,8 +17,8 @@ mod spec;
 
 pub use animation::{Interpolation, Key, Keyed};
 pub use object::{
-    ColorSource, Distribution, ObjectSpec, OrientationSpec, RgbDistribution, TransformKey,
-    TransformSpec,
+    ColorSource, Distribution, ObjectSpec, OrientationSpec, RgbDistribution, SizeUnits,
+    TransformKey, TransformSpec,
 };
 pub use spec::{
     CameraKey, CameraSpec, CanvasSpec, LightKind, LightSpec, OrbitSpec, RenderSpec, SceneFile,
@@ -44,6 +44,15 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The `[impasto]` lighting for this scene's canvas, scaled to its resolution
+    /// ([`ShadeConfig::at_resolution`](crate::shade::ShadeConfig::at_resolution) with
+    /// [`CanvasSpec::resolution_scale`]).
+    pub fn shade_config(&self) -> crate::shade::ShadeConfig {
+        self.file
+            .impasto
+            .at_resolution(self.file.canvas.resolution_scale())
+    }
+
     /// Reads, parses and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io {

@@ -151,6 +151,22 @@ pub enum ColorSource {
     Material,
 }
 
+/// The units of an object's stroke `width` and `length`.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum SizeUnits {
+    /// Scene units: the stroke is that wide on the surface, whatever the camera.
+    #[default]
+    Scene,
+    /// Screen pixels at the reference resolution (`[canvas] reference_resolution`, else
+    /// the canvas size), on the init frame, at the visible surface's mean distance;
+    /// converted to scene units once, so strokes still grow and shrink with perspective
+    /// over the shot.
+    Pixels,
+}
+
 /// The goal stroke direction.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -298,14 +314,32 @@ pub struct ObjectSpec {
     /// Brush preset name. Default `round-oil`.
     #[serde(default = "default_brush")]
     pub brush: String,
-    /// Strokes per unit of surface area (scene units², at the init frame), ≥ 0. Required.
-    pub density: f32,
+    /// Strokes per unit of surface area (scene units², at the init frame), ≥ 0. Exactly
+    /// one of `density`, `strokes` and `coverage` is required.
+    #[serde(default)]
+    pub density: Option<f32>,
+    /// About this many strokes over the whole object (its init-frame surface; back faces
+    /// and hidden parts included, so fewer are painted on any frame), > 0: a density
+    /// that does not depend on the model's units. Resolved once, on the init frame.
+    #[serde(default)]
+    pub strokes: Option<f32>,
+    /// Each pixel the object covers on its init frame lies under about this many
+    /// strokes, > 0 (2–4 paints a closed surface; below 1 leaves ground between
+    /// strokes): a density set by the picture, not by the model's units. A stroke counts
+    /// `width × width_scale × (length + width × width_scale)` pixels. Resolved once, on
+    /// the init frame, so the particle count stays fixed over the shot.
+    #[serde(default)]
+    pub coverage: Option<f32>,
+    /// Units of `width` and `length`: `scene` or `pixels` (screen pixels at the
+    /// reference resolution on the init frame; see [`SizeUnits`]). Default `scene`.
+    #[serde(default)]
+    pub size_units: SizeUnits,
     /// Multiplier on `density`, ≥ 0. Default 1.
     #[serde(default = "one")]
     pub density_scale: f32,
-    /// Stroke width, scene units. Clamped to > 0.
+    /// Stroke width, in `size_units` (scene units by default). Clamped to > 0.
     pub width: Distribution,
-    /// Stroke length, scene units. Clamped to ≥ 0.
+    /// Stroke length, in `size_units` (scene units by default). Clamped to ≥ 0.
     pub length: Distribution,
     /// Stroke base colour.
     #[serde(default)]
@@ -412,11 +446,36 @@ impl ObjectSpec {
                 self.time_offset
             ));
         }
-        if !(self.density >= 0.0 && self.density.is_finite()) {
-            errs.push(format!(
-                "{key}.density: {} must be a finite number ≥ 0",
-                self.density
-            ));
+        let targets = [
+            ("density", self.density),
+            ("strokes", self.strokes),
+            ("coverage", self.coverage),
+        ];
+        let given: Vec<&str> = targets
+            .iter()
+            .filter(|(_, v)| v.is_some())
+            .map(|(k, _)| *k)
+            .collect();
+        match given.len() {
+            0 => errs.push(format!(
+                "{key}: give the stroke density as one of `density`, `strokes` or `coverage`"
+            )),
+            1 => {}
+            _ => errs.push(format!(
+                "{key}: `{}` are alternatives; give only one",
+                given.join("` and `")
+            )),
+        }
+        for (k, v) in targets {
+            match v {
+                Some(v) if k == "density" && !(v >= 0.0 && v.is_finite()) => {
+                    errs.push(format!("{key}.density: {v} must be a finite number ≥ 0"))
+                }
+                Some(v) if k != "density" && !(v > 0.0 && v.is_finite()) => {
+                    errs.push(format!("{key}.{k}: {v} must be a finite number > 0"))
+                }
+                _ => {}
+            }
         }
         if !(self.density_scale >= 0.0 && self.density_scale.is_finite()) {
             errs.push(format!(

@@ -71,6 +71,14 @@ pub struct CanvasSpec {
     /// The canvas weave or paper tooth (`[canvas.grain]`). Default: a fine weave.
     #[serde(default)]
     pub grain: crate::canvas::GrainConfig,
+    /// `[width, height]` in pixels of the resolution the look is authored at. Every size
+    /// the look gives in pixels (the grain's `scale`, bristle spacing, paint depletion
+    /// per pixel, relief slopes and smoothing) is scaled by `k = √(w·h / (rw·rh))` when
+    /// the canvas is `w × h`, so a 1920×1080 look-dev render and the 3840×2160 final
+    /// show the same painting at their sizes. Each side 1 to 16384. Default: none, the
+    /// canvas's own size (`k = 1`).
+    #[serde(default)]
+    pub reference_resolution: Option<[u32; 2]>,
 }
 
 fn default_ground() -> [f32; 3] {
@@ -94,6 +102,24 @@ impl CanvasSpec {
             ));
         }
         check_rgb("canvas.ground", self.ground, errs);
+        if let Some([rw, rh]) = self.reference_resolution {
+            if !(1..=MAX_CANVAS_SIDE).contains(&rw) || !(1..=MAX_CANVAS_SIDE).contains(&rh) {
+                errs.push(format!(
+                    "canvas.reference_resolution: [{rw}, {rh}] px is outside 1..={MAX_CANVAS_SIDE} per side"
+                ));
+            }
+        }
+    }
+
+    /// The factor pixel sizes of the look are scaled by at this canvas size (see
+    /// [`CanvasSpec::reference_resolution`]): 1 without a reference.
+    pub fn resolution_scale(&self) -> f32 {
+        match self.reference_resolution {
+            Some([rw, rh]) if rw > 0 && rh > 0 => {
+                ((self.width as f64 * self.height as f64) / (rw as f64 * rh as f64)).sqrt() as f32
+            }
+            _ => 1.0,
+        }
     }
 }
 

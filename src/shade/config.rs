@@ -143,6 +143,20 @@ fn check(
 }
 
 impl ShadeConfig {
+    /// These settings for a canvas whose pixels are `k` times finer than the look's
+    /// reference resolution (see `[canvas] reference_resolution`): slopes are taken per
+    /// pixel, so `strength` is multiplied by `k`, and the height blur's variance grows
+    /// with `k²` (`relief_smoothing` passes, rounded). The same relief then lights the
+    /// same at any resolution. `k = 1` returns the settings unchanged.
+    pub fn at_resolution(&self, k: f32) -> ShadeConfig {
+        let mut c = self.clone();
+        if k != 1.0 && k.is_finite() && k > 0.0 {
+            c.strength *= k;
+            c.relief_smoothing = (c.relief_smoothing as f32 * k * k).round() as u32;
+        }
+        c
+    }
+
     /// Checks every field's range; the error names the key and what it accepts (the
     /// first of [`problems`](Self::problems)).
     pub fn validate(&self) -> Result<(), ShadeError> {

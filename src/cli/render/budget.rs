@@ -130,16 +130,27 @@ pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
     let mut cache = HashMap::new();
     let mut sources = Sources::default();
     let start = scene.file.frames.start;
+    let camera = crate::sources::GltfCamera::of_scene(scene, &mut sources)
+        .ok()
+        .flatten();
     scene
         .file
         .objects
         .iter()
         .map(|spec| {
             let init = spec.init_frame(start);
-            let density = spec.density as f64 * spec.density_scale as f64;
             let n = match object_mesh(scene, spec, init, false, &mut cache, &mut sources) {
                 Ok(mesh) => {
                     let world = mesh.transformed(&spec.matrix(init));
+                    // A `strokes` or `coverage` target becomes a density as the renderer
+                    // resolves it; one that cannot be resolved counts 0 (preflight
+                    // reports it when the renderer is built).
+                    let cam = crate::sources::scene_camera(scene, camera.as_ref(), init);
+                    let density = crate::sizing::resolve_in_scene(scene, spec, &world, &cam)
+                        .ok()
+                        .and_then(|s| s.density)
+                        .unwrap_or(0.0) as f64
+                        * spec.density_scale as f64;
                     (0..world.triangles.len())
                         .map(|t| world.area(t) as f64)
                         .filter(|a| *a > 0.0)

@@ -114,7 +114,7 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
         }
     }
     problems.extend(camera_problems(&scene, &frames));
-    let shade = scene.file.impasto.clone();
+    let shade = scene.shade_config();
     // The budget comes before Renderer::new, which scatters the particles.
     let over_budget = super::budget::check(
         &scene,
