@@ -324,10 +324,11 @@ pub struct ObjectSpec {
     #[serde(default)]
     pub strokes: Option<f32>,
     /// Each pixel the object covers on its init frame lies under about this many
-    /// strokes, > 0 (2–4 paints a closed surface; below 1 leaves ground between
-    /// strokes): a density set by the picture, not by the model's units. A stroke counts
-    /// `width × width_scale × (length + width × width_scale)` pixels. Resolved once, on
-    /// the init frame, so the particle count stays fixed over the shot.
+    /// strokes, > 0: a density set by the picture, not by the model's units. A stroke
+    /// counts its nominal `width × width_scale × (length + width × width_scale)` pixels;
+    /// tapers, bristles and broken edges cover less, so a closed surface needs about 10–16
+    /// with the bristle presets (4–6 with `stamp`). Resolved once, on the init frame, so
+    /// the particle count stays fixed over the shot.
     #[serde(default)]
     pub coverage: Option<f32>,
     /// Units of `width` and `length`: `scene` or `pixels` (screen pixels at the
