@@ -252,7 +252,7 @@ impl CanvasFields<'_> {
             for v in m.iter_mut() {
                 *v *= 1.0 - a;
             }
-            if let Some(v) = m.get_mut((l.stroke >> 32) as usize) {
+            if let Some(v) = m.get_mut(crate::strokes::id_object(l.stroke) as usize) {
                 *v += a;
             }
         }

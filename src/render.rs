@@ -26,11 +26,13 @@ use crate::canvas::{Canvas, CanvasConfig};
 use crate::color::srgb8_to_linear;
 use crate::error::{Error, Result};
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
-use crate::particles::{scatter, Particle};
-use crate::scene::{ObjectSpec, Scene};
+use crate::particles::{layer_key, scatter_layer, LayerMaps, Particle};
+use crate::scene::{layer_tag, ObjectSpec, PaintLayer, Scene};
 use crate::sources::{gltf_object, GltfCamera, GltfNode, Sources};
 use crate::stream::StrokeStream;
-use crate::strokes::{motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
+use crate::strokes::{
+    id_layer, id_object, motion_field, sort_in_passes, Cull, Lighting, Stroke, StrokeContext,
+};
 use crate::visibility::DepthBuffer;
 
 /// Per-frame counts and timings.
@@ -46,6 +48,8 @@ pub struct FrameStats {
     pub culled_backface: usize,
     /// Culled by the depth test (hidden behind other geometry).
     pub culled_hidden: usize,
+    /// Culled outside their layer's light thresholds (past the fade band).
+    pub culled_layer: usize,
     /// Strokes painted.
     pub painted: usize,
     /// Seconds spent loading and transforming meshes.
@@ -91,6 +95,18 @@ struct ObjectState {
     gltf: Option<GltfNode>,
     /// The init-frame mesh in object space (topology reference).
     reference: Arc<Mesh>,
+    /// The paint layers (one, the object itself, for an object without layers).
+    layers: Vec<LayerState>,
+}
+
+/// One paint layer of an object, scattered.
+struct LayerState {
+    /// The resolved settings ([`ObjectSpec::paint_layers`]).
+    paint: PaintLayer,
+    /// Stroke-id tag: [`layer_tag`] of its name, 0 for the implicit layer.
+    tag: u16,
+    /// Its reference maps.
+    maps: LayerMaps,
     particles: Vec<Particle>,
     brush: usize,
 }
@@ -112,6 +128,7 @@ impl Renderer {
     /// Loads every object's init-frame mesh and scatters its particles.
     pub fn new(scene: Scene) -> Result<Renderer> {
         let mut cache = HashMap::new();
+        let mut maps = HashMap::new();
         let mut sources = Sources::default();
         let mut brushes: Vec<BrushPreset> = Vec::new();
         let mut objects = Vec::new();
@@ -131,21 +148,42 @@ impl Renderer {
             let (a, b) = world.bounds();
             lo = lo.min(a);
             hi = hi.max(b);
-            let particles = scatter(&world, spec, scene.file.seed).map_err(Error::Invalid)?;
-            let preset = scene.presets.get(&spec.brush)?.clone();
-            let brush = match brushes.iter().position(|b| b.name == preset.name) {
-                Some(i) => i,
-                None => {
-                    brushes.push(preset);
-                    brushes.len() - 1
-                }
-            };
+            let okey = format!("objects[{}] ({})", objects.len(), spec.name);
+            let mut layers = Vec::new();
+            for paint in spec.paint_layers() {
+                let key = paint.key(&okey, spec);
+                let maps =
+                    LayerMaps::load(&key, &paint.maps, paint.fade, &world, &scene.dir, &mut maps)
+                        .map_err(Error::Invalid)?;
+                let seed_key = layer_key(&spec.name, paint.name.as_deref());
+                let particles =
+                    scatter_layer(&world, &paint.spec, seed_key, &maps, scene.file.seed).map_err(
+                        |e| match &paint.name {
+                            None => Error::Invalid(e),
+                            Some(_) => Error::Invalid(format!("{key}: {e}")),
+                        },
+                    )?;
+                let preset = scene.presets.get(&paint.spec.brush)?.clone();
+                let brush = match brushes.iter().position(|b| b.name == preset.name) {
+                    Some(i) => i,
+                    None => {
+                        brushes.push(preset);
+                        brushes.len() - 1
+                    }
+                };
+                layers.push(LayerState {
+                    tag: paint.name.as_deref().map_or(0, layer_tag),
+                    paint,
+                    maps,
+                    particles,
+                    brush,
+                });
+            }
             objects.push(ObjectState {
                 spec: spec.clone(),
                 gltf,
                 reference: mesh,
-                particles,
-                brush,
+                layers,
             });
         }
         let scene_diagonal = (hi - lo).length().max(1e-6);
@@ -160,9 +198,31 @@ impl Renderer {
         })
     }
 
-    /// The particles of object `i` (scene order).
+    /// The particles of object `i` (scene order): its first layer's, which for an object
+    /// without layers are all of them.
     pub fn particles(&self, i: usize) -> &[Particle] {
-        &self.objects[i].particles
+        &self.objects[i].layers[0].particles
+    }
+
+    /// The particles of layer `name` of object `i`, if it has that layer.
+    pub fn layer_particles(&self, i: usize, name: &str) -> Option<&[Particle]> {
+        self.objects[i]
+            .layers
+            .iter()
+            .find(|l| l.paint.name.as_deref() == Some(name))
+            .map(|l| l.particles.as_slice())
+    }
+
+    /// The painting pass (layer `order`) of stroke `id`: 0 for an object without layers.
+    pub fn pass_of(&self, id: crate::strokes::StrokeId) -> i64 {
+        let tag = id_layer(id);
+        if tag == 0 {
+            return 0;
+        }
+        self.objects
+            .get(id_object(id) as usize)
+            .and_then(|o| o.layers.iter().find(|l| l.tag == tag))
+            .map_or(0, |l| l.paint.order)
     }
 
     /// Object `i`'s mesh at `frame`, in scene space, topology-checked.
@@ -286,8 +346,9 @@ impl Renderer {
                 })
                 .collect();
         }
-        sort_in_layers(
+        sort_in_passes(
             &mut strokes,
+            |s| self.pass_of(s.id),
             file.render.order_tolerance * self.scene_diagonal,
         );
         stats.painted = strokes.len();
@@ -324,32 +385,67 @@ impl Renderer {
         let lighting = Lighting::new(&file.lights, file.render.ambient);
         let mut strokes = Vec::new();
         for (oi, (o, mesh)) in self.objects.iter().zip(meshes).enumerate() {
+            for l in &o.layers {
+                self.build_layer(
+                    frame,
+                    opts,
+                    oi,
+                    l,
+                    mesh,
+                    (cam, zbuf, &lighting),
+                    &mut strokes,
+                    stats,
+                )?;
+            }
+        }
+        Ok(strokes)
+    }
+
+    /// Layer `l` of object `oi`'s strokes on `frame`, appended to `strokes`.
+    #[allow(clippy::too_many_arguments)]
+    fn build_layer(
+        &self,
+        frame: i64,
+        opts: &RenderOptions,
+        oi: usize,
+        l: &LayerState,
+        mesh: &Mesh,
+        (cam, zbuf, lighting): (&Camera, &DepthBuffer, &Lighting),
+        strokes: &mut Vec<Stroke>,
+        stats: &mut FrameStats,
+    ) -> Result<()> {
+        let file = &self.scene.file;
+        let spec = &l.paint.spec;
+        {
             let ctx = StrokeContext {
                 cam,
                 zbuf,
                 mesh,
-                spec: &o.spec,
-                lighting: &lighting,
+                spec,
+                lighting,
                 slack: file.render.depth_tolerance * self.scene_diagonal,
                 points: file.render.stroke_points.clamp(2, 64) as usize,
                 anchor: file.render.stroke_anchor,
                 facing_fade: file.render.facing_fade,
                 width_follows_surface: file.render.width_follows_surface,
-                goal: o
-                    .spec
+                goal: spec
                     .matrix(frame)
-                    .transform_vector3(Vec3::from(o.spec.orientation.goal)),
+                    .transform_vector3(Vec3::from(spec.orientation.goal)),
                 object: oi as u32,
-                brush: o.brush,
+                brush: l.brush,
+                layer: l.tag,
+                light: l.paint.light,
+                fade: l.paint.fade,
             };
             let reseeded;
             let particles = if opts.baseline == Baseline::Reseed {
                 let seed =
                     crate::particles::mix64(file.seed ^ crate::particles::mix64(frame as u64));
-                reseeded = scatter(mesh, &o.spec, seed).map_err(Error::Invalid)?;
+                let key = layer_key(&spec.name, l.paint.name.as_deref());
+                reseeded = scatter_layer(mesh, spec, key, &l.maps, seed).map_err(Error::Invalid)?;
                 &reseeded
             } else {
-                &o.particles
+                &l.particles
             };
             let built: Vec<std::result::Result<Stroke, Cull>> =
                 particles.par_iter().map(|p| ctx.build(p)).collect();
@@ -360,10 +456,11 @@ impl Renderer {
                     Err(Cull::View) => stats.culled_view += 1,
                     Err(Cull::Backface) => stats.culled_backface += 1,
                     Err(Cull::Hidden) => stats.culled_hidden += 1,
+                    Err(Cull::Layer) => stats.culled_layer += 1,
                 }
             }
         }
-        Ok(strokes)
+        Ok(())
     }
 
     /// The frame's brush table: the objects' presets, each with its model replaced by

@@ -75,6 +75,70 @@ fn walk_gltf_example_renders_its_first_frame() {
     assert!(out.exists());
 }
 
+/// Renders docs/examples/`name` at 160×120: the scene text with its canvas shrunk and
+/// its relative paths made absolute, written to a temporary folder.
+fn render_example_small(name: &str) -> image::RgbImage {
+    let ex = docs().join("examples");
+    let text = std::fs::read_to_string(ex.join(name)).unwrap();
+    let base = format!("\"{}/", ex.display());
+    let text = text
+        .replace("width = 640", "width = 160")
+        .replace("height = 480", "height = 120")
+        .replace("\"../", &format!("{base}../"))
+        .replace("\"maps/", &format!("{base}maps/"));
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join(name);
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("x.####.png");
+    let (code, _, err) = impasto(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{name}: {err}");
+    let img = image::open(dir.path().join("x.0001.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(img.dimensions(), (160, 120), "{name}");
+    img
+}
+
+/// How many pixels differ from the top-left one (the bare ground) by more than 40.
+fn painted(img: &image::RgbImage) -> usize {
+    let g = img.get_pixel(0, 0).0;
+    img.pixels()
+        .filter(|p| {
+            (0..3)
+                .map(|c| (p.0[c] as i32 - g[c] as i32).abs())
+                .sum::<i32>()
+                > 40
+        })
+        .count()
+}
+
+#[test]
+fn layers_example_renders_small() {
+    let Some(_) = shared_data() else { return };
+    let img = render_example_small("layers.toml");
+    assert!(painted(&img) > 2000, "{} painted pixels", painted(&img));
+}
+
+#[test]
+fn maps_example_renders_small() {
+    let Some(_) = shared_data() else { return };
+    let img = render_example_small("maps.toml");
+    // The blue-grey backdrop covers much of the frame.
+    let blue = img
+        .pixels()
+        .filter(|p| p.0[2] as i32 > p.0[0] as i32 + 20)
+        .count();
+    assert!(blue > 3000, "{blue} backdrop pixels");
+}
+
 #[test]
 fn docs_link_to_files_that_exist() {
     let readme =

@@ -32,6 +32,19 @@ impl Texture {
         Ok(Texture::from_image(&img))
     }
 
+    /// Reads an image file of data (a reference map: flow, width, mask…), decoding every
+    /// channel linearly as byte / 255 (16-bit images as value / 65535), with no sRGB curve.
+    pub fn load_linear(path: &Path) -> Result<Texture, String> {
+        let img =
+            image::open(path).map_err(|e| format!("{}: cannot read image: {e}", path.display()))?;
+        let rgb = img.to_rgb32f();
+        Ok(Texture {
+            width: rgb.width(),
+            height: rgb.height(),
+            texels: rgb.pixels().map(|p| p.0).collect(),
+        })
+    }
+
     fn from_image(img: &image::DynamicImage) -> Texture {
         let rgb = img.to_rgb8();
         let lut: Vec<f32> = (0..256).map(|c| srgb_to_linear(c as f32 / 255.0)).collect();

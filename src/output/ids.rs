@@ -22,18 +22,18 @@ pub const OBJECTS_ATTRIBUTE: &str = "impasto/objects";
 /// The 1-based object index of stroke `id` (the EXR `id.object` value): object `k` of
 /// the scene (0-based, scene order) is `k + 1`; 0 stays free for "no stroke".
 pub fn pass_object_id(id: StrokeId) -> u32 {
-    ((id >> 32) as u32).saturating_add(1)
+    crate::strokes::id_object(id).saturating_add(1)
 }
 
 /// The EXR `id.stroke` value of stroke `id` painted in layer `layer`: a stable 32-bit
 /// hash of (object, layer, particle), never 0, so the same particle's stroke has the same
 /// value on every frame, machine and thread count.
 ///
-/// `h = mix64(mix64(id) ^ mix64(layer))` with `id = object << 32 | particle` (see
-/// [`crate::strokes::stroke_id`]) and `mix64` the SplitMix64 finaliser ([`crate::particles::mix64`]);
-/// the value is `1 + h mod (2³² − 1)`, in `1..=u32::MAX`. impasto paints every object in
-/// one layer, 0, today; the layer is in the hash so that later layers of an object get
-/// values of their own without changing layer 0's. Two strokes of a frame share a value
+/// `h = mix64(mix64(id) ^ mix64(layer))` with `id = layer << 48 | object << 32 |
+/// particle` (see [`crate::strokes::stroke_id_in_layer`]) and `mix64` the SplitMix64
+/// finaliser ([`crate::particles::mix64`]); the value is `1 + h mod (2³² − 1)`, in
+/// `1..=u32::MAX`. `layer` is the stroke's layer tag ([`crate::strokes::id_layer`]), 0 for
+/// an object without layers, so those keep the values they had before layers existed. Two strokes of a frame share a value
 /// with probability about `n² / 2³³` for `n` strokes (≈ 1 % at 10 000 strokes), so
 /// a compositor should match on `id.object` and `id.stroke` together.
 pub fn pass_stroke_id(id: StrokeId, layer: u32) -> u32 {
@@ -87,7 +87,10 @@ impl ObjectPasses {
                 (*o, *s) = if id == NO_STROKE {
                     (0, 0)
                 } else {
-                    (pass_object_id(id), pass_stroke_id(id, 0))
+                    (
+                        pass_object_id(id),
+                        pass_stroke_id(id, crate::strokes::id_layer(id) as u32),
+                    )
                 };
             });
         Ok(())

@@ -11,14 +11,18 @@
 
 mod animation;
 mod check;
+mod layer;
+mod maps;
 mod object;
 pub mod reference;
 mod spec;
 
 pub use animation::{Interpolation, Key, Keyed};
+pub use layer::{layer_tag, PaintLayer};
+pub use maps::{MapSpec, Maps};
 pub use object::{
-    ColorSource, Distribution, ObjectSpec, OrientationSpec, RgbDistribution, TransformKey,
-    TransformSpec,
+    ColorSource, Distribution, LayerSpec, ObjectSpec, OrientationSpec, RgbDistribution,
+    TransformKey, TransformSpec,
 };
 pub use spec::{
     CameraKey, CameraSpec, CanvasSpec, LightKind, LightSpec, OrbitSpec, RenderSpec, SceneFile,
@@ -119,6 +123,13 @@ impl Scene {
             o.validate(&key, &mut errs);
             if let Err(e) = self.presets.get(&o.brush) {
                 errs.push(format!("{key}.brush: {e}"));
+            }
+            for (j, l) in o.layers.iter().enumerate() {
+                if let Some(b) = &l.brush {
+                    if let Err(e) = self.presets.get(b) {
+                        errs.push(format!("{key}.layers[{j}] ({}).brush: {e}", l.name));
+                    }
+                }
             }
         }
         errs

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::animation::{Interpolation, Keyed};
 use super::check::{check_rgb, check_vec};
+use super::maps::MapSpec;
 
 /// A clamped Gaussian: samples are `mean + std · N(0, 1)`, clamped to `[min, max]`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -177,6 +178,24 @@ fn default_max_jitter() -> f32 {
     45.0
 }
 
+impl OrientationSpec {
+    pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        check_vec(&format!("{key}.goal"), self.goal, errs);
+        if !(self.jitter >= 0.0 && self.jitter.is_finite()) {
+            errs.push(format!(
+                "{key}.jitter: {} must be a finite number ≥ 0",
+                self.jitter
+            ));
+        }
+        if !(0.0..=180.0).contains(&self.max_jitter) {
+            errs.push(format!(
+                "{key}.max_jitter: {} must be in 0–180",
+                self.max_jitter
+            ));
+        }
+    }
+}
+
 impl Default for OrientationSpec {
     fn default() -> Self {
         OrientationSpec {
@@ -335,6 +354,37 @@ pub struct ObjectSpec {
     /// Animated rigid transform. Default identity.
     #[serde(default)]
     pub transform: Option<TransformSpec>,
+    /// Orientation map (a flow map): the stroke direction in the surface's UV frame.
+    /// Red and green, read linearly (byte / 255, no sRGB decoding), give the direction
+    /// `(2R − 1, 2G − 1)` in (U, V): +red is +U, +green is +V (OBJ `v`, up in the image).
+    /// On the surface the stroke runs along `(2R − 1)·∂P/∂u + (2G − 1)·∂P/∂v`, projected
+    /// onto the tangent plane, so it follows the mesh as it deforms; `orientation.jitter`
+    /// and `bend` still apply. A texel within 1/16 of (0.5, 0.5), and a face whose UVs are
+    /// degenerate, fall back to `orientation.goal`. Needs UVs. Default: none.
+    #[serde(default)]
+    pub orientation_map: Option<MapSpec>,
+    /// Width map: the red channel (linear) scales each stroke's width by `range` (default
+    /// `[0, 2]`: red 0.5 leaves it unchanged). Needs UVs. Default: none.
+    #[serde(default)]
+    pub width_map: Option<MapSpec>,
+    /// Length map: the red channel (linear) scales each stroke's length by `range`
+    /// (default `[0, 2]`). Needs UVs. Default: none.
+    #[serde(default)]
+    pub length_map: Option<MapSpec>,
+    /// Density map: the red channel (linear, 0–1) is the probability of keeping each
+    /// particle the scatterer places; the draw is keyed by the particle, so the kept
+    /// particles' attributes do not change with the map. Needs UVs. Default: none.
+    #[serde(default)]
+    pub density_map: Option<MapSpec>,
+    /// Mask map: the red channel (linear, 0–1); on the object, particles where it is below
+    /// 0.5 are removed. In a layer, strokes fade out over the layer's `fade` around 0.5
+    /// instead. Needs UVs. Default: none.
+    #[serde(default)]
+    pub mask_map: Option<MapSpec>,
+    /// Paint layers (`[[objects.layers]]`); each paints its own particles in a global
+    /// pass. Without layers the object is one layer of order 0. Default: none.
+    #[serde(default)]
+    pub layers: Vec<LayerSpec>,
 }
 
 fn default_brush() -> String {
@@ -429,24 +479,9 @@ impl ObjectSpec {
         self.pressure.validate(&format!("{key}.pressure"), errs);
         self.bend.validate(&format!("{key}.bend"), errs);
         self.color.validate(&format!("{key}.color"), errs);
-        check_vec(
-            &format!("{key}.orientation.goal"),
-            self.orientation.goal,
-            errs,
-        );
-        let o = &self.orientation;
-        if !(o.jitter >= 0.0 && o.jitter.is_finite()) {
-            errs.push(format!(
-                "{key}.orientation.jitter: {} must be a finite number ≥ 0",
-                o.jitter
-            ));
-        }
-        if !(0.0..=180.0).contains(&o.max_jitter) {
-            errs.push(format!(
-                "{key}.orientation.max_jitter: {} must be in 0–180",
-                o.max_jitter
-            ));
-        }
+        self.orientation
+            .validate(&format!("{key}.orientation"), errs);
+        self.validate_layers(key, errs);
         for (n, v, lo, hi) in [
             ("diffuse", self.diffuse, 0.0, 4.0),
             ("specular", self.specular, 0.0, 4.0),
@@ -481,4 +516,96 @@ impl ObjectSpec {
             }
         }
     }
+}
+
+/// One `[[objects.layers]]` entry: a paint layer of its object. Every key but `name` and
+/// `order` is optional; a key left out is the object's.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LayerSpec {
+    /// Layer name, unique within the object; seeds the layer's particles (with the
+    /// object's name), so adding, removing or editing another layer never changes this
+    /// layer's strokes, and renaming it reseeds it. Required.
+    pub name: String,
+    /// Global painting pass, an integer: every layer of order 0 of every object paints
+    /// first (far to near within the pass), then every layer of the next order, and so
+    /// on. An object without layers paints in pass 0. Required.
+    pub order: i64,
+    /// Brush preset name. Default: the object's.
+    #[serde(default)]
+    pub brush: Option<String>,
+    /// Strokes per unit of surface area, ≥ 0. Default: the object's.
+    #[serde(default)]
+    pub density: Option<f32>,
+    /// Multiplier on `density`, ≥ 0. Default: the object's.
+    #[serde(default)]
+    pub density_scale: Option<f32>,
+    /// Stroke width, scene units. Default: the object's.
+    #[serde(default)]
+    pub width: Option<Distribution>,
+    /// Stroke length, scene units. Default: the object's.
+    #[serde(default)]
+    pub length: Option<Distribution>,
+    /// Stroke base colour. Default: the object's.
+    #[serde(default)]
+    pub color: Option<RgbDistribution>,
+    /// Where the base colour comes from. Default: the object's.
+    #[serde(default)]
+    pub color_source: Option<ColorSource>,
+    /// Goal orientation and jitter (the whole table). Default: the object's.
+    #[serde(default)]
+    pub orientation: Option<OrientationSpec>,
+    /// Brush pressure, 0–1. Default: the object's.
+    #[serde(default)]
+    pub pressure: Option<Distribution>,
+    /// Stroke bend, degrees. Default: the object's.
+    #[serde(default)]
+    pub bend: Option<Distribution>,
+    /// Diffuse multiplier of the per-particle lighting, 0–4. Default: the object's.
+    #[serde(default)]
+    pub diffuse: Option<f32>,
+    /// Specular strength, 0–4. Default: the object's.
+    #[serde(default)]
+    pub specular: Option<f32>,
+    /// Blinn–Phong exponent, 1–10000. Default: the object's.
+    #[serde(default)]
+    pub shininess: Option<f32>,
+    /// Lower light threshold: the layer paints only where the particle's diffuse light
+    /// is above it. The diffuse light is `render.ambient` plus, for every light,
+    /// `max(0, N·L) × intensity × luminance(colour)` (with the point lights' fall-off),
+    /// before the object's `diffuse` factor and base colour: 1 is a surface facing a
+    /// white light of intensity 1 squarely with no ambient. It is evaluated on every
+    /// frame. Default: none (no lower limit).
+    #[serde(default)]
+    pub light_min: Option<f32>,
+    /// Upper light threshold (same units as `light_min`): the layer paints only where the
+    /// diffuse light is below it, for shadow layers. Default: none (no upper limit).
+    #[serde(default)]
+    pub light_max: Option<f32>,
+    /// Width of the band over which a stroke fades in or out at a light threshold and at
+    /// the `mask_map`'s 0.5 level, centred on the threshold, in the threshold's units
+    /// (light, or mask value 0–1), ≥ 0. The stroke's opacity is scaled by a smoothstep
+    /// over the band, so strokes never switch on and off. Default 0.1.
+    #[serde(default = "default_fade")]
+    pub fade: f32,
+    /// Orientation map for this layer (see the object's key). Default: the object's.
+    #[serde(default)]
+    pub orientation_map: Option<MapSpec>,
+    /// Width map for this layer. Default: the object's.
+    #[serde(default)]
+    pub width_map: Option<MapSpec>,
+    /// Length map for this layer. Default: the object's.
+    #[serde(default)]
+    pub length_map: Option<MapSpec>,
+    /// Density map for this layer. Default: the object's.
+    #[serde(default)]
+    pub density_map: Option<MapSpec>,
+    /// Mask map for this layer; in a layer the mask fades strokes over `fade` around
+    /// mask value 0.5 instead of removing them. Default: the object's.
+    #[serde(default)]
+    pub mask_map: Option<MapSpec>,
+}
+
+fn default_fade() -> f32 {
+    0.1
 }

@@ -63,8 +63,13 @@ fn table(out: &mut String, name: &str, def: &Value) {
             } else {
                 // A null default is an infinite bound of a number (serde writes ±inf as
                 // null) or an absent optional value.
+                // An optional number (type `[number, null]`) defaults to none.
+                let nullable = p
+                    .get("type")
+                    .and_then(Value::as_array)
+                    .is_some_and(|t| t.contains(&Value::from("null")));
                 p.get("default").map_or("—".to_string(), |d| match d {
-                    Value::Null if type_name(p) != "number" => "none".to_string(),
+                    Value::Null if nullable || type_name(p) != "number" => "none".to_string(),
                     d => format!("`{}`", compact(d)),
                 })
             };

@@ -12,7 +12,7 @@
 use glam::{Quat, Vec3};
 
 use super::lighting::Lighting;
-use super::{quantize, stroke_id, Stroke, StrokePoint};
+use super::{quantize, stroke_id_in_layer, Stroke, StrokePoint};
 use crate::camera::Camera;
 use crate::math::smoothstep;
 use crate::mesh::Mesh;
@@ -28,6 +28,8 @@ pub(crate) enum Cull {
     Backface,
     /// Hidden behind other geometry.
     Hidden,
+    /// Outside its layer: beyond a light threshold's fade band.
+    Layer,
 }
 
 /// Everything [`StrokeContext::build`] needs about one object on one frame.
@@ -52,8 +54,46 @@ pub(crate) struct StrokeContext<'a> {
     pub(crate) goal: Vec3,
     /// The object's index in the scene (the high half of the stroke id).
     pub(crate) object: u32,
-    /// The object's brush in the frame's brush table.
+    /// The layer's brush in the frame's brush table.
     pub(crate) brush: usize,
+    /// The layer's stroke-id tag (0 for an object without layers).
+    pub(crate) layer: u16,
+    /// The layer's `(light_min, light_max)` thresholds.
+    pub(crate) light: (Option<f32>, Option<f32>),
+    /// The layer's fade band at its thresholds.
+    pub(crate) fade: f32,
+}
+
+/// The weight of a stroke at a threshold `edge` it must be above, fading over a band of
+/// width `fade` centred on the edge (a step when `fade` is 0).
+fn band(edge: f32, fade: f32, x: f32) -> f32 {
+    if fade > 0.0 {
+        smoothstep(edge - 0.5 * fade, edge + 0.5 * fade, x)
+    } else {
+        (x >= edge) as u8 as f32
+    }
+}
+
+/// The surface direction of a UV-space direction `flow = (du, dv)` on face `t` of
+/// `mesh`: `du·∂P/∂u + dv·∂P/∂v` from the face's UV derivatives, or `None` when the mesh
+/// has no UVs or the face's UVs are degenerate (zero UV area).
+pub(crate) fn flow_direction(mesh: &Mesh, t: usize, flow: [f32; 2]) -> Option<Vec3> {
+    let uvs = mesh.uvs.as_ref()?;
+    let [a, b, c] = mesh.triangles[t].map(|i| i as usize);
+    let (e1, e2) = (
+        mesh.positions[b] - mesh.positions[a],
+        mesh.positions[c] - mesh.positions[a],
+    );
+    let (d1, d2) = (uvs[b] - uvs[a], uvs[c] - uvs[a]);
+    let det = d1.x * d2.y - d2.x * d1.y;
+    let scale = d1.length_squared().max(d2.length_squared());
+    if !(det.abs() > 1e-10 * scale) || !det.is_finite() {
+        return None;
+    }
+    let dpdu = (e1 * d2.y - e2 * d1.y) / det;
+    let dpdv = (e2 * d1.x - e1 * d2.x) / det;
+    let d = dpdu * flow[0] + dpdv * flow[1];
+    (d.length_squared() > 0.0 && d.is_finite()).then_some(d)
 }
 
 /// The thesis's construction: O' = N × (O × N), the goal projected onto the tangent
@@ -95,6 +135,20 @@ impl StrokeContext<'_> {
         } else {
             1.0
         };
+        // A layer's light thresholds and mask fade: smooth, never on/off.
+        let mut layer_fade = p.fade;
+        if self.light != (None, None) {
+            let e = self.lighting.irradiance(pos, n);
+            if let Some(lo) = self.light.0 {
+                layer_fade *= band(lo, self.fade, e);
+            }
+            if let Some(hi) = self.light.1 {
+                layer_fade *= 1.0 - band(hi, self.fade, e);
+            }
+        }
+        if layer_fade < 1.0 / 512.0 {
+            return Err(Cull::Layer);
+        }
         if facing_fade * hidden_fade < 1.0 / 512.0 {
             return Err(if facing_fade < hidden_fade {
                 Cull::Backface
@@ -102,7 +156,11 @@ impl StrokeContext<'_> {
                 Cull::Hidden
             });
         }
-        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(self.goal, n);
+        let goal = match p.flow {
+            [0.0, 0.0] => self.goal,
+            f => flow_direction(self.mesh, p.face as usize, f).unwrap_or(self.goal),
+        };
+        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(goal, n);
         // The path bends by `bend` in total within the tangent plane.
         let k = self.points;
         let step = p.length / (k - 1) as f32;
@@ -146,11 +204,11 @@ impl StrokeContext<'_> {
             return Err(Cull::View);
         }
         Ok(Stroke {
-            id: stroke_id(self.object, p.index),
+            id: stroke_id_in_layer(self.object, self.layer, p.index),
             points: pts,
             width,
             color: quantize(self.lighting.shade(self.spec, p.color, pos, n, to_eye)),
-            opacity: facing_fade * hidden_fade,
+            opacity: facing_fade * hidden_fade * layer_fade,
             depth: anchor.depth,
             brush: self.brush,
             seed: p.seed,

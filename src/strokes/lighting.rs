@@ -79,6 +79,28 @@ impl Lighting {
     }
 }
 
+impl Lighting {
+    /// The diffuse light reaching surface point `pos` with normal `n` (the value a
+    /// layer's `light_min` and `light_max` threshold): the ambient term plus, for every
+    /// light, `max(0, N·L)` times its intensity times its colour's luminance (Rec. 709
+    /// weights, linear), with the point lights' inverse-square fall-off.
+    pub(crate) fn irradiance(&self, pos: Vec3, n: Vec3) -> f32 {
+        let mut e = self.ambient;
+        for l in &self.lights {
+            let (to_light, atten) = match l.kind {
+                LightKind::Directional => (l.dir, 1.0),
+                LightKind::Point => {
+                    let d = l.pos - pos;
+                    (d.normalize_or_zero(), 1.0 / d.length_squared().max(1e-6))
+                }
+            };
+            let lum = 0.2126 * l.color[0] + 0.7152 * l.color[1] + 0.0722 * l.color[2];
+            e += n.dot(to_light).max(0.0) * lum * atten;
+        }
+        e
+    }
+}
+
 /// Rounds a linear colour to the nearest 8-bit sRGB value, as a Painter script stores it,
 /// so the raster path and the script path see exactly the same colour.
 /// (Through [`crate::color::Srgb8`]: the same values as

@@ -37,13 +37,32 @@ pub(crate) use motion::motion_field;
 use glam::Vec2;
 use rayon::slice::ParallelSliceMut;
 
-/// A stable stroke identity: the object index in the high 32 bits, the particle index
-/// within the object in the low 32 bits. It never depends on scheduling.
+/// A stable stroke identity: the layer tag in the top 16 bits (0 for an object without
+/// layers), the object index in the next 16, the particle index within the object's
+/// layer in the low 32 bits. It never depends on scheduling.
 pub type StrokeId = u64;
 
-/// Builds the [`StrokeId`] of particle `particle` of object `object`.
+/// Builds the [`StrokeId`] of particle `particle` of object `object` (an object without
+/// layers).
 pub fn stroke_id(object: u32, particle: u32) -> StrokeId {
     ((object as u64) << 32) | particle as u64
+}
+
+/// Builds the [`StrokeId`] of particle `particle` of the layer with tag `layer`
+/// ([`crate::scene::layer_tag`] of its name; 0 for an object without layers, which gives
+/// [`stroke_id`]) of object `object` (below 2¹⁶).
+pub fn stroke_id_in_layer(object: u32, layer: u16, particle: u32) -> StrokeId {
+    ((layer as u64) << 48) | (((object & 0xffff) as u64) << 32) | particle as u64
+}
+
+/// The object index of stroke `id`.
+pub fn id_object(id: StrokeId) -> u32 {
+    ((id >> 32) & 0xffff) as u32
+}
+
+/// The layer tag of stroke `id` (0 for an object without layers).
+pub fn id_layer(id: StrokeId) -> u16 {
+    (id >> 48) as u16
 }
 
 /// One point of a stroke's path.
@@ -117,6 +136,25 @@ impl Stroke {
             (hi.x + reach).ceil() as i32 + 1,
             (hi.y + reach).ceil() as i32 + 1,
         )
+    }
+}
+
+/// Sorts strokes into painting order in global passes: every stroke whose `pass` is
+/// lowest first, then the next pass, each pass sorted by [`sort_in_layers`]. With every
+/// stroke in one pass this is [`sort_in_layers`].
+pub fn sort_in_passes(strokes: &mut Vec<Stroke>, pass: impl Fn(&Stroke) -> i64, bucket: f32) {
+    let first = strokes.first().map(&pass);
+    if strokes.iter().all(|s| Some(pass(s)) == first) {
+        sort_in_layers(strokes, bucket);
+        return;
+    }
+    let mut passes: std::collections::BTreeMap<i64, Vec<Stroke>> = Default::default();
+    for s in strokes.drain(..) {
+        passes.entry(pass(&s)).or_default().push(s);
+    }
+    for (_, mut p) in passes {
+        sort_in_layers(&mut p, bucket);
+        strokes.append(&mut p);
     }
 }
 

@@ -124,7 +124,7 @@ fn cgroup_room() -> Option<u64> {
 }
 
 /// Estimated particles per object, scene order: the init mesh's area in scene space
-/// times the object's density, summed per triangle as the scatterer counts them (no
+/// times the object's density (every layer's, for an object with layers), summed per triangle as the scatterer counts them (no
 /// particle is made). Objects whose mesh does not load count 0; preflight reports them.
 pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
     let mut cache = HashMap::new();
@@ -136,14 +136,19 @@ pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
         .iter()
         .map(|spec| {
             let init = spec.init_frame(start);
-            let density = spec.density as f64 * spec.density_scale as f64;
             let n = match object_mesh(scene, spec, init, false, &mut cache, &mut sources) {
                 Ok(mesh) => {
                     let world = mesh.transformed(&spec.matrix(init));
-                    (0..world.triangles.len())
-                        .map(|t| world.area(t) as f64)
-                        .filter(|a| *a > 0.0)
-                        .map(|a| (a * density).ceil())
+                    spec.paint_layers()
+                        .iter()
+                        .map(|l| {
+                            let density = l.spec.density as f64 * l.spec.density_scale as f64;
+                            (0..world.triangles.len())
+                                .map(|t| world.area(t) as f64)
+                                .filter(|a| *a > 0.0)
+                                .map(|a| (a * density).ceil())
+                                .sum::<f64>()
+                        })
                         .sum()
                 }
                 Err(_) => 0.0,

@@ -11,6 +11,17 @@
 //! seeded by `(scene seed, object key, particle index)`. The object key is a hash of the
 //! object's name, so adding, removing or editing another object never changes this
 //! object's strokes, and no result depends on thread scheduling.
+//!
+//! A paint layer (`[[objects.layers]]`) is scattered the same way with a key of its own,
+//! [`layer_key`] of the object's and the layer's names, so layers are independent of
+//! each other too. Reference maps ([`maps`]) are sampled once per particle, at scatter
+//! time; they consume none of the particle's random numbers (the density map's keep
+//! draw has its own keyed stream), and a particle a map removes still uses up its index,
+//! so the others keep theirs.
+
+pub mod maps;
+
+pub use maps::{LayerMaps, LoadedMap};
 
 use glam::{Vec2, Vec3};
 use rand::{Rng, SeedableRng};
@@ -44,6 +55,11 @@ pub struct Particle {
     pub bend: f32,
     /// Seed for the brush's variation on this stroke (constant over frames).
     pub seed: u64,
+    /// Stroke direction from the `orientation_map`, in the face's (U, V) frame; `[0, 0]`
+    /// for none (the orientation goal applies).
+    pub flow: [f32; 2],
+    /// Opacity factor from a layer's `mask_map` fade band, 0–1; 1 without a mask.
+    pub fade: f32,
 }
 
 /// SplitMix64 finaliser: a well-mixed 64-bit hash step.
@@ -61,6 +77,15 @@ pub fn object_key(name: &str) -> u64 {
     })
 }
 
+/// The key that seeds a paint layer's particles: the object's key for an object without
+/// layers (`layer = None`), else a mix of the object's and the layer's name hashes.
+pub fn layer_key(object: &str, layer: Option<&str>) -> u64 {
+    match layer {
+        None => object_key(object),
+        Some(l) => mix64(object_key(object) ^ mix64(object_key(l))),
+    }
+}
+
 /// A generator for stream `(seed, key, kind, index)`.
 pub fn stream(seed: u64, key: u64, kind: u64, index: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(mix64(
@@ -70,6 +95,7 @@ pub fn stream(seed: u64, key: u64, kind: u64, index: u64) -> ChaCha8Rng {
 
 const KIND_COUNT: u64 = 1;
 const KIND_PARTICLE: u64 = 2;
+const KIND_DENSITY: u64 = 3;
 
 fn gauss(rng: &mut ChaCha8Rng, d: &Distribution) -> f32 {
     let z: f32 = rng.sample(StandardNormal);
@@ -96,9 +122,27 @@ pub fn count_for_triangle(seed: u64, key: u64, t: u32, area: f32, density: f32) 
     whole as u32 + (rng.random::<f64>() < frac) as u32
 }
 
-/// Scatters particles over `mesh` (the object's init-frame mesh, in scene space).
+/// Scatters particles over `mesh` (the object's init-frame mesh, in scene space), for an
+/// object without layers or maps.
 pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle>, String> {
-    let key = object_key(&spec.name);
+    scatter_layer(
+        mesh,
+        spec,
+        object_key(&spec.name),
+        &LayerMaps::default(),
+        seed,
+    )
+}
+
+/// Scatters one paint layer's particles over `mesh`: `spec` is the layer's resolved
+/// settings, `key` its [`layer_key`], `maps` its loaded reference maps.
+pub fn scatter_layer(
+    mesh: &Mesh,
+    spec: &ObjectSpec,
+    key: u64,
+    maps: &LayerMaps,
+    seed: u64,
+) -> Result<Vec<Particle>, String> {
     let density = spec.density * spec.density_scale;
     if spec.color_source == ColorSource::Texture {
         if mesh.uvs.is_none() {
@@ -148,6 +192,7 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
             spec.name
         ));
     }
+    let mut next = 0u32;
     for t in 0..mesh.triangles.len() {
         let area = mesh.area(t);
         if !(area > 0.0) {
@@ -155,7 +200,8 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
         }
         let n = count_for_triangle(seed, key, t as u32, area, density);
         for _ in 0..n {
-            let index = out.len() as u32;
+            let index = next;
+            next += 1;
             let mut rng = stream(seed, key, KIND_PARTICLE, index as u64);
             let bary = uniform_barycentric(rng.random(), rng.random());
             let base = match spec.color_source {
@@ -170,7 +216,7 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
                 (srgb[k] + c.std[k] * z).clamp(c.min[k], c.max[k])
             });
             let jz: f32 = rng.sample(StandardNormal);
-            out.push(Particle {
+            let mut p = Particle {
                 index,
                 face: t as u32,
                 bary,
@@ -181,10 +227,58 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
                 jitter: (spec.orientation.jitter.to_radians() * jz).clamp(-max_jitter, max_jitter),
                 bend: gauss(&mut rng, &spec.bend).to_radians(),
                 seed: rng.random(),
-            });
+                flow: [0.0, 0.0],
+                fade: 1.0,
+            };
+            if !maps.any() || apply_maps(mesh, maps, &mut p, seed, key, width.min) {
+                out.push(p);
+            }
         }
     }
     Ok(out)
+}
+
+/// Samples `maps` at particle `p`'s UV into its attributes; `false` when a density or
+/// mask map removes it. `min_width` keeps a width-mapped stroke above zero.
+fn apply_maps(
+    mesh: &Mesh,
+    maps: &LayerMaps,
+    p: &mut Particle,
+    seed: u64,
+    key: u64,
+    min_width: f32,
+) -> bool {
+    let Some(uv) = maps::uv_at(mesh, p.face as usize, p.bary) else {
+        return true; // LayerMaps::load refuses maps on a mesh without UVs
+    };
+    if let Some(m) = &maps.density {
+        let u: f32 = stream(seed, key, KIND_DENSITY, p.index as u64).random();
+        if u >= m.red(uv) {
+            return false;
+        }
+    }
+    if let Some(m) = &maps.mask {
+        let v = m.red(uv);
+        if maps.mask_fade > 0.0 {
+            let h = 0.5 * maps.mask_fade;
+            p.fade = crate::math::smoothstep(0.5 - h, 0.5 + h, v);
+            if p.fade < 1.0 / 512.0 {
+                return false;
+            }
+        } else if v < 0.5 {
+            return false;
+        }
+    }
+    if let Some(m) = &maps.width {
+        p.width = (p.width * m.factor(uv)).max(min_width);
+    }
+    if let Some(m) = &maps.length {
+        p.length *= m.factor(uv);
+    }
+    if let Some(m) = &maps.orientation {
+        p.flow = m.flow(uv);
+    }
+    true
 }
 
 /// The colour of face `t`'s material at barycentric `bary`: its texture at the point's
