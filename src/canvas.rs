@@ -35,8 +35,8 @@ use crate::pigment::{blend_optical, rgb_of_ks, Pigment, BANDS};
 const MIX_FILM: f32 = 0.05;
 
 /// The [`Canvas::stroke`] value of a pixel no stroke has painted (a stroke's id, a
-/// [`crate::strokes::StrokeId`], is never this: it would be object and particle
-/// `u32::MAX`).
+/// [`crate::strokes::StrokeId`], is never this: it would be layer tag `0xffff`, which
+/// no layer has, or object and particle `u32::MAX`).
 pub const NO_STROKE: u64 = u64::MAX;
 
 /// Canvas appearance before any paint lands.

@@ -146,6 +146,36 @@ fn a_grey_orientation_map_falls_back_to_the_goal() {
 }
 
 #[test]
+fn degenerate_uvs_fall_back_to_the_goal() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // Every vertex at the same UV: no face has a UV frame.
+    let obj: String = uv_square(4)
+        .lines()
+        .map(|l| {
+            if l.starts_with("vt ") {
+                "vt 0.3 0.3".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    write(d, "sq.obj", &obj);
+    write_map(d, "east.png", 4, 4, |_, _| [255, 128, 128]);
+    let plain = renderer(d, &square_scene(""));
+    let mapped = renderer(
+        d,
+        &square_scene("orientation_map = { file = \"east.png\" }"),
+    );
+    assert!(mapped.particles(0).iter().all(|p| p.flow[0] > 0.9));
+    let o = RenderOptions::default();
+    let a = plain.stroke_stream(1, &o).unwrap().0.strokes;
+    assert!(a.len() > 100);
+    assert_eq!(a, mapped.stroke_stream(1, &o).unwrap().0.strokes);
+}
+
+#[test]
 fn width_maps_scale_widths_by_their_range() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
@@ -445,5 +475,24 @@ fn bad_layer_and_map_keys_are_named() {
     assert!(
         e.contains("objects[0] (sq).width_map: cannot read the map `missing.png`"),
         "{e}"
+    );
+}
+
+#[test]
+fn layer_ids_keep_the_object_and_part_the_layers() {
+    use impasto::output::ids::{pass_object_id, pass_stroke_id};
+    use impasto::strokes::{stroke_id, stroke_id_in_layer};
+    let (a, b) = (layer_tag("body"), layer_tag("highlights"));
+    assert_ne!(a, b);
+    assert!(a != 0 && a != 0xffff && b != 0 && b != 0xffff);
+    // Tag 0 is the pre-layer id.
+    assert_eq!(stroke_id_in_layer(3, 0, 7), stroke_id(3, 7));
+    let (ia, ib) = (stroke_id_in_layer(3, a, 7), stroke_id_in_layer(3, b, 7));
+    assert_eq!((id_object(ia), id_layer(ia)), (3, a));
+    assert_eq!(pass_object_id(ia), 4);
+    assert_ne!(pass_stroke_id(ia, a as u32), pass_stroke_id(ib, b as u32));
+    assert_ne!(
+        pass_stroke_id(ia, a as u32),
+        pass_stroke_id(stroke_id(3, 7), 0)
     );
 }

@@ -55,13 +55,18 @@ impl Progress {
     pub fn done(&self, r: &FrameRecord) {
         let s = &r.stats;
         self.line(format!(
-            "frame {}: {} strokes ({} culled: {} view, {} back-facing, {} hidden) in {:.2} s -> {}",
+            "frame {}: {} strokes ({} culled: {} view, {} back-facing, {} hidden{}) in {:.2} s -> {}",
             s.frame,
             s.painted,
             s.generated - s.painted,
             s.culled_view,
             s.culled_backface,
             s.culled_hidden,
+            if s.culled_layer > 0 {
+                format!(", {} outside their layer's light", s.culled_layer)
+            } else {
+                String::new()
+            },
             r.seconds,
             r.output.join(", ")
         ));
