@@ -124,7 +124,7 @@ fn cgroup_room() -> Option<u64> {
 }
 
 /// Estimated particles per object, scene order: the init mesh's area in scene space
-/// times the object's density, summed per triangle as the scatterer counts them (no
+/// times the object's density (every layer's, for an object with layers), summed per triangle as the scatterer counts them (no
 /// particle is made). Objects whose mesh does not load count 0; preflight reports them.
 pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
     let mut cache = HashMap::new();
@@ -146,15 +146,21 @@ pub fn particle_estimate(scene: &Scene) -> Vec<(String, f64)> {
                     // resolves it; one that cannot be resolved counts 0 (preflight
                     // reports it when the renderer is built).
                     let cam = crate::sources::scene_camera(scene, camera.as_ref(), init);
-                    let density = crate::sizing::resolve_in_scene(scene, spec, &world, &cam)
-                        .ok()
-                        .and_then(|s| s.density)
-                        .unwrap_or(0.0) as f64
-                        * spec.density_scale as f64;
-                    (0..world.triangles.len())
-                        .map(|t| world.area(t) as f64)
-                        .filter(|a| *a > 0.0)
-                        .map(|a| (a * density).ceil())
+                    spec.paint_layers()
+                        .iter()
+                        .map(|l| {
+                            let density =
+                                crate::sizing::resolve_in_scene(scene, &l.spec, &world, &cam)
+                                    .ok()
+                                    .and_then(|s| s.density)
+                                    .unwrap_or(0.0) as f64
+                                    * l.spec.density_scale as f64;
+                            (0..world.triangles.len())
+                                .map(|t| world.area(t) as f64)
+                                .filter(|a| *a > 0.0)
+                                .map(|a| (a * density).ceil())
+                                .sum::<f64>()
+                        })
                         .sum()
                 }
                 Err(_) => 0.0,
