@@ -32,7 +32,7 @@ pub struct ShotOptions<'a> {
     /// file's folder. Default: absolute paths.
     pub out: Option<&'a Path>,
     /// The camera: a camera node's name or `nodes[i]`, or a camera's name or
-    /// `cameras[i]`. Default: the file's first perspective camera, else an automatic
+    /// `cameras[i]`. Default: the file's first camera, else an automatic
     /// framing.
     pub camera: Option<&'a str>,
 }
@@ -138,7 +138,7 @@ fn build(gltf: &Path, opts: &ShotOptions) -> Result<(String, Scene)> {
             .find(|&n| asset.camera(n).is_ok()),
     };
     let aspect = cam
-        .and_then(|n| asset.camera(n).ok()?.aspect)
+        .and_then(|n| asset.camera(n).ok()?.aspect())
         .filter(|a| a.is_finite() && (0.2..=5.0).contains(a))
         .unwrap_or(16.0 / 9.0);
     let _ = writeln!(
@@ -203,7 +203,7 @@ fn camera(
     let eye = c + Vec3::new(0.0, 0.3 * r, d);
     let _ = writeln!(
         s,
-        "# The file has no perspective camera: a view of every mesh from +Z.\n[camera]\nposition = {}\nlook_at = {}\nfov = 40\nnear = {}\n",
+        "# The file has no camera impasto can use: a view of every mesh from +Z.\n[camera]\nposition = {}\nlook_at = {}\nfov = 40\nnear = {}\n",
         vec3(eye),
         vec3(c),
         num(d * 1e-3)

@@ -17,7 +17,7 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use crate::camera::Camera;
-use crate::mesh::gltf::{GltfAsset, GltfError, NodeKind, Perspective};
+use crate::mesh::gltf::{GltfAsset, GltfError, NodeKind, Projection};
 use crate::mesh::{load_obj, Mesh, Texture};
 use crate::scene::{ObjectSpec, Scene};
 
@@ -146,13 +146,13 @@ pub fn mesh_path(scene: &Scene, spec: &ObjectSpec, frame: i64) -> PathBuf {
     }
 }
 
-/// A camera taken from a glTF file: its perspective and its node.
+/// A camera taken from a glTF file: its projection and its node.
 #[derive(Clone, Debug)]
 pub struct GltfCamera {
     /// The node and clock.
     pub node: GltfNode,
     /// The projection.
-    pub perspective: Perspective,
+    pub projection: Projection,
 }
 
 impl GltfCamera {
@@ -170,24 +170,33 @@ impl GltfCamera {
         );
         let at = |e: GltfError| format!("camera: {e}");
         let node = GltfNode::resolve(scene, sources, keys, NodeKind::Camera).map_err(at)?;
-        let perspective = node.asset.camera(node.node).map_err(at)?;
-        Ok(Some(GltfCamera { node, perspective }))
+        let projection = node.asset.camera(node.node).map_err(at)?;
+        Ok(Some(GltfCamera { node, projection }))
     }
 
     /// The camera at scene frame `frame` on a `width`×`height` canvas. The canvas sets the
-    /// aspect ratio; the file's vertical field of view and near plane are kept.
+    /// aspect ratio; the file's vertical field of view (or, orthographic, its view height
+    /// `2 × ymag`) and near plane are kept.
     pub fn at(&self, frame: i64, width: u32, height: u32) -> Camera {
         let n = &self.node;
         let pose = n.asset.pose(n.animation, n.time(frame));
         let p = n.asset.camera_pose(n.node, &pose);
-        Camera::look_at(
+        let (fov, near) = match &self.projection {
+            Projection::Perspective(c) => (c.yfov.to_degrees(), c.znear),
+            Projection::Orthographic(c) => (40.0, c.znear),
+        };
+        let cam = Camera::look_at(
             p.eye,
             p.eye + p.forward,
             if p.up.is_finite() { p.up } else { Vec3::Y },
-            self.perspective.yfov.to_degrees(),
-            self.perspective.znear,
+            fov,
+            near,
             width,
             height,
-        )
+        );
+        match &self.projection {
+            Projection::Orthographic(c) => cam.orthographic(2.0 * c.ymag),
+            Projection::Perspective(_) => cam,
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! Visibility: a depth buffer of the frame's meshes.
 //!
 //! Every object's triangles are rasterised (clipped at the near plane, perspective-correct
-//! depth) into a buffer at canvas resolution that keeps the nearest view depth per pixel.
+//! depth; linear depth for an orthographic camera) into a buffer at canvas resolution that keeps the nearest view depth per pixel.
 //! A particle is painted only if its depth is within a tolerance of the buffer at its
 //! pixel, so strokes on hidden surfaces are culled. Rows are rasterised in parallel
 //! bands; each pixel keeps a minimum, so the result does not depend on the thread count.
@@ -50,7 +50,11 @@ const BAND: usize = 32;
 /// A screen-space triangle ready to rasterise.
 struct ScreenTri {
     px: [Vec2; 3],
+    /// `1 / depth` at the corners; the depth itself when `linear`.
     inv_z: [f32; 3],
+    /// Depth is linear in screen space (an orthographic camera), so it is interpolated
+    /// directly rather than through its reciprocal.
+    linear: bool,
     /// Barycentric coordinates of each corner on the original face (corners move when
     /// the face is clipped at the near plane).
     bary: [Vec3; 3],
@@ -73,6 +77,7 @@ impl DepthBuffer {
     fn render_with(camera: &Camera, meshes: &[&Mesh], with_hits: bool) -> DepthBuffer {
         let (w, h) = (camera.width as usize, camera.height as usize);
         let mut tris: Vec<ScreenTri> = Vec::new();
+        let linear = camera.is_orthographic();
         for (oi, mesh) in meshes.iter().enumerate() {
             let view: Vec<Vec3> = mesh.positions.iter().map(|p| camera.to_view(*p)).collect();
             for (fi, t) in mesh.triangles.iter().enumerate() {
@@ -81,7 +86,8 @@ impl DepthBuffer {
                     let pr = poly.map(|p| camera.project_view(p));
                     tris.push(ScreenTri {
                         px: pr.map(|p| p.pixel),
-                        inv_z: pr.map(|p| 1.0 / p.depth),
+                        inv_z: pr.map(|p| if linear { p.depth } else { 1.0 / p.depth }),
+                        linear,
                         bary,
                         object: oi as u32,
                         face: fi as u32,
@@ -294,6 +300,7 @@ fn depth_row<S: Simd>(
         ],
         inv: s.splat(inv),
         py: s.splat(y as f32 + 0.5),
+        linear: tri.linear,
     };
     let row = &mut row[xa..xb];
     let mut x = 0;
@@ -317,6 +324,8 @@ struct TriLanes<S: Simd> {
     inv: S::F,
     /// The row's pixel centre.
     py: S::F,
+    /// [`ScreenTri::linear`].
+    linear: bool,
 }
 
 impl<S: Simd> TriLanes<S> {
@@ -341,7 +350,7 @@ impl<S: Simd> TriLanes<S> {
         let w2 = one - w0 - w1;
         let outside = w0.lt(zero) | w1.lt(zero) | w2.lt(zero);
         let inv_z = w0 * za + w1 * zb + w2 * zc;
-        let z = one / inv_z;
+        let z = if self.linear { inv_z } else { one / inv_z };
         outside.and_not(inv_z.gt(zero) & z.lt(old)).select(z, old)
     }
 }
@@ -439,14 +448,19 @@ fn raster_tri<S: Simd>(
             }
             let inv_z = w0 * za + w1 * zb + w2 * zc;
             if inv_z > 0.0 {
-                let z = 1.0 / inv_z;
+                let z = if tri.linear { inv_z } else { 1.0 / inv_z };
                 if z < rows[base + x] {
                     rows[base + x] = z;
                     if hits.is_empty() {
                         continue; // depth only
                     }
-                    // Perspective-correct weights of the corners, then of the face.
-                    let (p0, p1, p2) = (w0 * za * z, w1 * zb * z, w2 * zc * z);
+                    // Perspective-correct weights of the corners (screen weights for an
+                    // orthographic camera), then of the face.
+                    let (p0, p1, p2) = if tri.linear {
+                        (w0, w1, w2)
+                    } else {
+                        (w0 * za * z, w1 * zb * z, w2 * zc * z)
+                    };
                     let bary = tri.bary[0] * p0 + tri.bary[1] * p1 + tri.bary[2] * p2;
                     hits[base + x] = SurfaceHit {
                         object: tri.object,
@@ -483,6 +497,7 @@ mod tests {
                 .map(|(i, (p, z))| ScreenTri {
                     px: [Vec2::new(p[0], p[1]), Vec2::new(p[2], p[3]), Vec2::new(p[4], p[5])],
                     inv_z: *z,
+                    linear: i % 2 == 1,
                     bary: [Vec3::X, Vec3::Y, Vec3::Z],
                     object: 0,
                     face: i as u32,

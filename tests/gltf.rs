@@ -6,7 +6,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
-use impasto::mesh::gltf::{GltfAsset, GltfError, NodeKind};
+use impasto::mesh::gltf::{GltfAsset, GltfError, NodeKind, Projection};
 
 /// `../shared/data/gltf/<rel>`, or `None` outside CI when the data is missing.
 fn sample(rel: &str) -> Option<PathBuf> {
@@ -294,7 +294,9 @@ fn blender_scene_materials_camera_light() {
         "{kd:?}"
     );
     let cam = a.find_node(None, NodeKind::Camera).unwrap();
-    let p = a.camera(cam).unwrap();
+    let Projection::Perspective(p) = a.camera(cam).unwrap() else {
+        panic!("Blender's camera is perspective");
+    };
     assert!((p.yfov - 0.7363).abs() < 1e-3);
     assert!((p.aspect.unwrap() - 1.3333).abs() < 1e-3);
     let pose0 = a.camera_pose(cam, &a.pose(Some(0), 0.0));
@@ -334,29 +336,24 @@ fn cameras_sample() {
     };
     let cams = a.nodes_with(NodeKind::Camera);
     assert_eq!(cams.len(), 2);
-    let mut persp = 0;
+    let mut kinds = Vec::new();
     for n in cams {
-        match a.camera(n) {
-            Ok(p) => {
-                persp += 1;
+        let pose = a.camera_pose(n, &a.pose(None, 0.0));
+        assert!(close(pose.eye, Vec3::new(0.5, 0.5, 3.0), 1e-5));
+        assert!(close(pose.forward, Vec3::NEG_Z, 1e-5));
+        match a.camera(n).unwrap() {
+            Projection::Perspective(p) => {
                 assert!((p.yfov - 0.7).abs() < 1e-6 && (p.znear - 0.01).abs() < 1e-6);
-                let pose = a.camera_pose(n, &a.pose(None, 0.0));
-                assert!(close(pose.eye, Vec3::new(0.5, 0.5, 3.0), 1e-5));
-                assert!(close(pose.forward, Vec3::NEG_Z, 1e-5));
+                assert_eq!(p.aspect, Some(1.0));
+                kinds.push("perspective");
             }
-            Err(e @ GltfError::Unsupported(_)) => {
-                let m = e.to_string();
-                assert!(
-                    m.contains("Cameras.gltf")
-                        && m.contains("cameras[1]")
-                        && m.contains("orthographic"),
-                    "{m}"
-                );
+            Projection::Orthographic(o) => {
+                assert_eq!((o.xmag, o.ymag, o.znear, o.zfar), (1.0, 1.0, 0.01, 100.0));
+                kinds.push("orthographic");
             }
-            Err(e) => panic!("{e}"),
         }
     }
-    assert_eq!(persp, 1);
+    assert_eq!(kinds, ["perspective", "orthographic"]);
 }
 
 // ---- hand-written files: sampling modes, data URIs, errors ----
@@ -778,23 +775,22 @@ fn scene_errors_exit_2_and_name_the_problem() {
         &cesium_scene(&format!("{src}\nanimation = \"Dance\""), CESIUM_CAMERA),
     );
     assert!(e.contains("no animation `Dance`"), "{e}");
-    // A camera from a file without cameras; an orthographic camera.
+    // A camera from a file without cameras.
     let cam = format!("[camera]\ngltf = \"{}\"", glb.display());
     let e = scene_error(dir.path(), &cesium_scene(&src, &cam));
     assert!(
         e.contains("camera:") && e.contains("no camera nodes"),
         "{e}"
     );
+    // An orthographic camera with `projection` keys of its own.
     let cams = data.join("gltf/Cameras/Cameras.gltf");
-    let nodes = GltfAsset::load(&cams).unwrap().nodes_with(NodeKind::Camera);
     let cam = format!(
-        "[camera]\ngltf = \"{}\"\nnode = \"nodes[{}]\"",
+        "[camera]\ngltf = \"{}\"\nnode = \"nodes[2]\"\nprojection = \"orthographic\"\nview_height = 2",
         cams.display(),
-        nodes[1]
     );
     let e = scene_error(dir.path(), &cesium_scene(&src, &cam));
     assert!(
-        e.contains("Cameras.gltf") && e.contains("orthographic"),
+        e.contains("camera.gltf") && e.contains("remove `projection` and `view_height`"),
         "{e}"
     );
     // A missing file.

@@ -122,7 +122,7 @@ fn default_frames_follow_the_animation_length() {
 }
 
 /// Cameras.gltf with two named perspective cameras: `Main` (its camera 0, yfov 0.7) and
-/// `Tele` (its orthographic camera 1 made perspective with yfov 0.3).
+/// `Tele` (its orthographic camera 1 replaced by a perspective one with yfov 0.3).
 fn two_cameras(dir: &Path, src: &Path) -> PathBuf {
     let mut j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(src).unwrap()).unwrap();
@@ -175,19 +175,17 @@ fn camera_flag_picks_the_named_camera() {
     assert_eq!((default.width(), default.height()), (1280, 1280));
     assert!(painted_fraction(&default, (0.4, 0.6), (0.4, 0.6)) > 0.5);
     assert!(default == read("node1.0001.png") && default == read("cam0.0001.png"));
-    // Its orthographic camera is refused; an unknown name lists the cameras.
+    // Its orthographic camera renders another picture (tests/camera_ortho.rs checks its
+    // extent); an unknown name lists the cameras.
     let (code, err) = render(&src, Some("nodes[2]"), "ortho.####.png");
-    assert_eq!(code, 2, "{err}");
-    assert!(
-        err.contains("Cameras.gltf") && err.contains("orthographic"),
-        "{err}"
-    );
+    assert_eq!(code, 0, "{err}");
+    assert!(read("ortho.0001.png") != default);
     let (code, err) = render(&src, Some("Nope"), "nope.####.png");
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("`Nope`")
             && err.contains("nodes[1] (cameras[0], perspective)")
-            && err.contains("nodes[2] (cameras[1], not supported)"),
+            && err.contains("nodes[2] (cameras[1], orthographic)"),
         "{err}"
     );
     // Two perspective cameras: by node or camera name, and different pictures.
@@ -209,7 +207,7 @@ fn camera_flag_picks_the_named_camera() {
     );
     eprintln!("painted: Main (yfov 0.7) {fm:.3}, Tele (yfov 0.3) {ft:.3}");
     assert!(main != tele && ft > fm + 0.2, "Main {fm}, Tele {ft}");
-    assert!(!d.join("ortho.0001.png").exists() && !d.join("nope.0001.png").exists());
+    assert!(!d.join("nope.0001.png").exists());
     // `impasto scene --camera` writes the same choice.
     let (code, out, err) =
         common::impasto(&["scene", two.to_str().unwrap(), "--camera", "TeleCam"]);

@@ -72,7 +72,7 @@ pub struct RenderArgs {
     #[arg(long, short)]
     pub out: Option<String>,
     /// The glTF camera to look through, by node name (or `nodes[i]`) or camera name (or
-    /// `cameras[i]`). Default: the file's first perspective camera. With a TOML scene,
+    /// `cameras[i]`). Default: the file's first camera. With a TOML scene,
     /// picks the camera of its `[camera] gltf = …` file (replacing `node`).
     #[arg(long, value_name = "NAME")]
     pub camera: Option<String>,

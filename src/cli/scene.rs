@@ -16,7 +16,7 @@ pub struct SceneArgs {
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// The camera to write, by node name (or `nodes[i]`) or camera name (or
-    /// `cameras[i]`). Default: the file's first perspective camera.
+    /// `cameras[i]`). Default: the file's first camera.
     #[arg(long, value_name = "NAME")]
     pub camera: Option<String>,
 }

@@ -9,7 +9,7 @@
 
 use glam::{Quat, Vec3};
 
-use crate::camera::Camera;
+use crate::camera::{Camera, Projection};
 
 /// Degrees of orbit per pixel of mouse motion.
 const ORBIT_DEG_PER_PX: f32 = 0.4;
@@ -31,6 +31,8 @@ pub struct ViewControl {
     pub fov_deg: f32,
     /// Near clipping distance, scene units.
     pub near: f32,
+    /// View height of an orthographic camera, scene units; `None` for perspective.
+    pub ortho_height: Option<f32>,
 }
 
 impl ViewControl {
@@ -42,12 +44,16 @@ impl ViewControl {
             up: cam.up.normalize_or(Vec3::Y),
             fov_deg: cam.fov_y.to_degrees(),
             near: cam.near,
+            ortho_height: match cam.projection {
+                Projection::Orthographic { height } => Some(height),
+                Projection::Perspective => None,
+            },
         }
     }
 
     /// The camera for a `width × height` canvas.
     pub fn camera(&self, width: u32, height: u32) -> Camera {
-        Camera::look_at(
+        let cam = Camera::look_at(
             self.eye,
             self.target,
             self.up,
@@ -55,7 +61,11 @@ impl ViewControl {
             self.near,
             width,
             height,
-        )
+        );
+        match self.ortho_height {
+            Some(h) => cam.orthographic(h),
+            None => cam,
+        }
     }
 
     /// Orbits by a mouse motion of `(dx, dy)` pixels: right turns the eye to the left
@@ -86,14 +96,26 @@ impl ViewControl {
         let up = right.cross(fwd);
         let dist = (self.target - self.eye).length();
         // Scene units per pixel at the target's depth.
-        let per_px = 2.0 * dist * (self.fov_deg.to_radians() * 0.5).tan() / height.max(1) as f32;
+        let view = match self.ortho_height {
+            Some(h) => h,
+            None => 2.0 * dist * (self.fov_deg.to_radians() * 0.5).tan(),
+        };
+        let per_px = view / height.max(1) as f32;
         let shift = (-right * dx + up * dy) * per_px;
         self.eye += shift;
         self.target += shift;
     }
 
-    /// Zooms by `steps` wheel steps (positive moves closer).
+    /// Zooms by `steps` wheel steps (positive moves closer; an orthographic view
+    /// narrows instead, since moving closer would not change it).
     pub fn zoom(&mut self, steps: f32) {
+        if let Some(h) = self.ortho_height {
+            let nh = h * ZOOM_PER_STEP.powf(steps);
+            if nh.is_finite() && nh > 0.0 {
+                self.ortho_height = Some(nh.clamp(1e-6, 1e6));
+            }
+            return;
+        }
         let off = self.eye - self.target;
         let d = off.length();
         let nd = (d * ZOOM_PER_STEP.powf(steps)).clamp(self.near * 4.0, 1e6);
@@ -105,12 +127,15 @@ impl ViewControl {
     /// A static `[camera]` table for a scene file (replacing its keys or orbit).
     pub fn to_toml(&self) -> String {
         let v = |p: Vec3| format!("[{:.4}, {:.4}, {:.4}]", p.x, p.y, p.z);
+        let lens = match self.ortho_height {
+            Some(h) => format!("projection = \"orthographic\"\nview_height = {h:.4}"),
+            None => format!("fov = {:.3}", self.fov_deg),
+        };
         format!(
-            "[camera]\nposition = {}\nlook_at = {}\nup = {}\nfov = {:.3}\nnear = {}\n",
+            "[camera]\nposition = {}\nlook_at = {}\nup = {}\n{lens}\nnear = {}\n",
             v(self.eye),
             v(self.target),
             v(self.up),
-            self.fov_deg,
             self.near
         )
     }
@@ -127,6 +152,7 @@ mod tests {
             up: Vec3::Y,
             fov_deg: 40.0,
             near: 0.01,
+            ortho_height: None,
         }
     }
 

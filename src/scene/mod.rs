@@ -21,8 +21,8 @@ pub use object::{
     TransformSpec,
 };
 pub use spec::{
-    CameraKey, CameraSpec, CanvasSpec, LightKind, LightSpec, OrbitSpec, RenderSpec, SceneFile,
-    MAX_CANVAS_PIXELS, MAX_CANVAS_SIDE,
+    CameraKey, CameraSpec, CanvasSpec, LightKind, LightSpec, OrbitSpec, ProjectionKind, RenderSpec,
+    SceneFile, MAX_CANVAS_PIXELS, MAX_CANVAS_SIDE,
 };
 
 use std::path::{Path, PathBuf};

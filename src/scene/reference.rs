@@ -61,10 +61,14 @@ fn table(out: &mut String, name: &str, def: &Value) {
             let default = if required.contains(&key.as_str()) {
                 "required".to_string()
             } else {
-                // A null default is an infinite bound of a number (serde writes ±inf as
-                // null) or an absent optional value.
+                // A null default is an infinite bound of a number (`min`, `max`: serde
+                // writes ±inf as null) or an absent optional value.
                 p.get("default").map_or("—".to_string(), |d| match d {
-                    Value::Null if type_name(p) != "number" => "none".to_string(),
+                    Value::Null
+                        if type_name(p) != "number" || !matches!(key.as_str(), "min" | "max") =>
+                    {
+                        "none".to_string()
+                    }
                     d => format!("`{}`", compact(d)),
                 })
             };

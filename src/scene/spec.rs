@@ -114,7 +114,7 @@ fn default_fps() -> f32 {
     24.0
 }
 
-/// `[camera]`: a perspective pinhole camera, static, keyframed or orbiting.
+/// `[camera]`: a perspective pinhole or orthographic camera, static, keyframed or orbiting.
 #[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSpec {
@@ -133,6 +133,15 @@ pub struct CameraSpec {
     /// Near clipping distance, scene units, > 0. Default 0.01.
     #[serde(default = "default_near")]
     pub near: f32,
+    /// `perspective` (a pinhole with `fov`) or `orthographic` (parallel rays: the canvas
+    /// height spans `view_height` scene units at every depth, `fov` is not used). Default
+    /// `perspective`. Not with `gltf` (the file's camera decides).
+    #[serde(default)]
+    pub projection: ProjectionKind,
+    /// With `projection = "orthographic"` (and required by it): the height of the view,
+    /// scene units, > 0; the width follows the canvas's aspect ratio. No default.
+    #[serde(default)]
+    pub view_height: Option<f32>,
     /// Keyframes; when present they override `position`/`look_at`/`up`/`fov` per frame.
     #[serde(default)]
     pub keys: Vec<CameraKey>,
@@ -142,9 +151,10 @@ pub struct CameraSpec {
     /// Turntable shorthand: the camera circles `center`. Overrides `position` and `look_at`.
     #[serde(default)]
     pub orbit: Option<OrbitSpec>,
-    /// A glTF 2.0 file, relative to the scene, whose perspective camera (its `yfov`,
-    /// `znear` and animated node) replaces `position`, `look_at`, `up`, `fov` and `near`.
-    /// The canvas sets the aspect ratio. Orthographic glTF cameras are not supported.
+    /// A glTF 2.0 file, relative to the scene, whose camera (its animated node, its
+    /// `znear`, and a perspective camera's `yfov` or an orthographic camera's view height
+    /// `2 × ymag`) replaces `position`, `look_at`, `up`, `fov`, `near`, `projection` and
+    /// `view_height`. The canvas sets the aspect ratio.
     #[serde(default)]
     pub gltf: Option<String>,
     /// With `gltf`: the camera node, by name (or `nodes[i]`), or by its camera's name (or
@@ -157,6 +167,19 @@ pub struct CameraSpec {
     /// With `gltf`: seconds added to the animation time (the same clock as objects'). Default 0.
     #[serde(default)]
     pub time_offset: f32,
+}
+
+/// `camera.projection`: how the camera maps the scene to the canvas.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum ProjectionKind {
+    /// A pinhole: farther things look smaller (`fov`).
+    #[default]
+    Perspective,
+    /// Parallel rays: sizes do not change with depth (`view_height`).
+    Orthographic,
 }
 
 fn default_eye() -> [f32; 3] {
@@ -220,6 +243,11 @@ impl CameraSpec {
                     "{key}.gltf: a glTF camera cannot also have `keys` or `orbit`"
                 ));
             }
+            if self.projection != ProjectionKind::Perspective || self.view_height.is_some() {
+                errs.push(format!(
+                    "{key}.gltf: a glTF camera's projection comes from the file; remove `projection` and `view_height`"
+                ));
+            }
         } else {
             for (k, set) in [
                 ("node", self.node.is_some()),
@@ -235,6 +263,22 @@ impl CameraSpec {
             errs.push(format!(
                 "{key}.time_offset: must be a finite number of seconds"
             ));
+        }
+        match (self.projection, self.view_height) {
+            (ProjectionKind::Orthographic, None) if self.gltf.is_none() => errs.push(format!(
+                "{key}.view_height: projection = \"orthographic\" needs the view's height in scene units (e.g. view_height = 4.0)"
+            )),
+            (ProjectionKind::Orthographic, Some(h)) if !(h > 0.0 && h.is_finite()) => {
+                errs.push(format!(
+                    "{key}.view_height: {h} must be a positive number of scene units"
+                ))
+            }
+            (ProjectionKind::Perspective, Some(_)) if self.gltf.is_none() => {
+                errs.push(format!(
+                    "{key}.view_height: only applies with projection = \"orthographic\""
+                ))
+            }
+            _ => {}
         }
         let fov_ok = |f: f32| f > 0.0 && f < 179.0;
         if !fov_ok(self.fov) {
@@ -258,6 +302,11 @@ impl CameraSpec {
                 errs.push(format!("{kk}.frame: must be a finite number"));
             }
             if let Some(f) = k.fov {
+                if self.projection == ProjectionKind::Orthographic {
+                    errs.push(format!(
+                        "{kk}.fov: an orthographic camera has no field of view (its size is `{key}.view_height`)"
+                    ));
+                }
                 if !fov_ok(f) {
                     errs.push(format!("{kk}.fov: {f} degrees is outside (0, 179)"));
                 }

@@ -71,7 +71,7 @@ impl StrokeContext<'_> {
     /// The stroke of particle `p`, or why it has none.
     pub(crate) fn build(&self, p: &Particle) -> std::result::Result<Stroke, Cull> {
         let (pos, n, face) = locate(self.mesh, p);
-        let to_eye = (self.cam.eye - pos).normalize_or_zero();
+        let to_eye = self.cam.to_eye(pos);
         if face.dot(to_eye) <= 0.0 || n.dot(to_eye) <= 0.0 {
             return Err(Cull::Backface);
         }
@@ -80,7 +80,7 @@ impl StrokeContext<'_> {
         // never needs): towards silhouettes by the facing ratio, and behind other
         // surfaces over one more depth slack, so strokes do not pop in and out.
         let facing = n.dot(to_eye);
-        let px_size = anchor.depth / self.cam.focal_px();
+        let px_size = self.cam.units_per_pixel(anchor.depth);
         let slack = self.slack + px_size / facing.max(0.2);
         let behind = self
             .zbuf

@@ -1,11 +1,11 @@
-//! glTF cameras: perspective projections placed by their (animated) nodes.
+//! glTF cameras: perspective and orthographic projections placed by their (animated)
+//! nodes.
 //!
-//! A glTF camera looks down its node's local −Z with +Y up. impasto's camera is a
-//! perspective pinhole with a vertical field of view and a near plane; the canvas sets
-//! the aspect ratio, so a file's `aspectRatio` is reported but not imposed (and `zfar`
-//! is not used: nothing is clipped far away). impasto has no orthographic projection, so
-//! an orthographic camera (`xmag`, `ymag`) is an `Unsupported` error rather than an
-//! approximation.
+//! A glTF camera looks down its node's local −Z with +Y up. A perspective camera gives a
+//! vertical field of view and a near plane, an orthographic one the half-height `ymag` of
+//! its view (and the half-width `xmag`) and a near plane. The canvas sets the aspect
+//! ratio, so a file's `aspectRatio` (or `xmag / ymag`) is reported but not imposed, and
+//! `zfar` is not used: nothing is clipped far away.
 //!
 //! This file reads and places cameras; it must not build the renderer's camera.
 
@@ -26,6 +26,54 @@ pub struct Perspective {
     pub zfar: Option<f32>,
 }
 
+/// An orthographic camera as the file gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Orthographic {
+    /// Half the view's width, scene units.
+    pub xmag: f32,
+    /// Half the view's height, scene units.
+    pub ymag: f32,
+    /// Near plane distance (may be 0).
+    pub znear: f32,
+    /// Far plane distance.
+    pub zfar: f32,
+}
+
+/// A glTF camera's projection.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Projection {
+    /// `cameras[i].perspective`.
+    Perspective(Perspective),
+    /// `cameras[i].orthographic`.
+    Orthographic(Orthographic),
+}
+
+impl Projection {
+    /// Width over height, if the file implies one (`aspectRatio`, or `xmag / ymag`).
+    pub fn aspect(&self) -> Option<f32> {
+        match self {
+            Projection::Perspective(p) => p.aspect,
+            Projection::Orthographic(o) => Some(o.xmag / o.ymag),
+        }
+    }
+
+    /// The near plane distance.
+    pub fn znear(&self) -> f32 {
+        match self {
+            Projection::Perspective(p) => p.znear,
+            Projection::Orthographic(o) => o.znear,
+        }
+    }
+
+    /// `perspective` or `orthographic`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Projection::Perspective(_) => "perspective",
+            Projection::Orthographic(_) => "orthographic",
+        }
+    }
+}
+
 /// A camera's pose in the world: eye, viewing direction and up vector.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraPose {
@@ -38,7 +86,7 @@ pub struct CameraPose {
 }
 
 /// Camera `index` of `doc`.
-pub fn read(file: &str, doc: &gltf::Document, index: usize) -> Result<Perspective, GltfError> {
+pub fn read(file: &str, doc: &gltf::Document, index: usize) -> Result<Projection, GltfError> {
     let Some(cam) = doc.cameras().nth(index) else {
         return Err(GltfError::Invalid(format!(
             "{file}: cameras[{index}] does not exist"
@@ -59,13 +107,26 @@ pub fn read(file: &str, doc: &gltf::Document, index: usize) -> Result<Perspectiv
                     c.yfov, c.znear
                 )));
             }
-            Ok(c)
+            Ok(Projection::Perspective(c))
         }
-        gltf::camera::Projection::Orthographic(o) => Err(GltfError::Unsupported(format!(
-            "{file}: cameras[{index}] is orthographic (xmag {}, ymag {}); impasto's camera is a perspective pinhole and cannot render orthographic views",
-            o.xmag(),
-            o.ymag()
-        ))),
+        gltf::camera::Projection::Orthographic(o) => {
+            let c = Orthographic {
+                xmag: o.xmag().abs(),
+                ymag: o.ymag().abs(),
+                znear: o.znear(),
+                zfar: o.zfar(),
+            };
+            let mag_ok = |m: f32| m > 0.0 && m.is_finite();
+            if !(mag_ok(c.xmag) && mag_ok(c.ymag) && c.znear >= 0.0 && c.znear.is_finite()) {
+                return Err(GltfError::Invalid(format!(
+                    "{file}: cameras[{index}].orthographic: xmag {} and ymag {} must be non-zero and finite, znear {} at least 0",
+                    o.xmag(),
+                    o.ymag(),
+                    c.znear
+                )));
+            }
+            Ok(Projection::Orthographic(c))
+        }
     }
 }
 

@@ -25,7 +25,7 @@ pub enum GltfError {
     #[error("{0}")]
     Invalid(String),
     /// Valid glTF that impasto does not support (a required extension, a primitive mode
-    /// other than triangles, an orthographic camera).
+    /// other than triangles).
     #[error("{0}")]
     Unsupported(String),
 }

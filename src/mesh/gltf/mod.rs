@@ -24,7 +24,7 @@ mod morph;
 pub mod pose;
 mod skin;
 
-pub use camera::{CameraPose, Perspective};
+pub use camera::{CameraPose, Orthographic, Perspective, Projection};
 pub use error::GltfError;
 pub use lights::{Light, LightKind};
 
@@ -51,7 +51,7 @@ pub struct GltfAsset {
     animations: Vec<Animation>,
     materials: Vec<Material>,
     /// Each camera, or its error (`true` when the error is `Unsupported`).
-    cameras: Vec<Result<Perspective, (bool, String)>>,
+    cameras: Vec<Result<Projection, (bool, String)>>,
     /// Each camera's name, if it has one.
     camera_names: Vec<Option<String>>,
     lights: Vec<Light>,
@@ -305,7 +305,7 @@ impl GltfAsset {
             .flatten()
             .map_or(String::new(), |n| format!(" `{n}`"));
         let proj = match self.cameras.get(c) {
-            Some(Ok(_)) => "perspective",
+            Some(Ok(p)) => p.kind(),
             Some(Err((true, _))) => "not supported",
             _ => "invalid",
         };
@@ -405,8 +405,8 @@ impl GltfAsset {
         Ok(mesh)
     }
 
-    /// The perspective camera on node `node`.
-    pub fn camera(&self, node: usize) -> Result<Perspective, GltfError> {
+    /// The camera on node `node`.
+    pub fn camera(&self, node: usize) -> Result<Projection, GltfError> {
         let file = &self.file;
         let Some(c) = self.nodes.get(node).and_then(|n| n.camera) else {
             return Err(GltfError::Invalid(format!(
