@@ -8,9 +8,13 @@
 //!
 //! Randomness is keyed, never shared: the count on each triangle comes from a generator
 //! seeded by `(scene seed, object key, triangle)`, and every particle's attributes from one
-//! seeded by `(scene seed, object key, particle index)`. The object key is a hash of the
-//! object's name, so adding, removing or editing another object never changes this
-//! object's strokes, and no result depends on thread scheduling.
+//! seeded by `(scene seed, object key, triangle, k)` for the k-th particle on that
+//! triangle. The object key is a hash of the object's name, so adding, removing or
+//! editing another object never changes this object's strokes, and no result depends on
+//! thread scheduling. Keying by face rather than by the particle's place in the object
+//! means a face that gains or loses a particle (two exports of one mesh whose areas
+//! differ in the last bits) changes only its own particles, not every later one; the
+//! particle's index in the object (its stroke id) still counts all faces before it.
 
 use glam::{Vec2, Vec3};
 use rand::{Rng, SeedableRng};
@@ -69,6 +73,7 @@ pub fn stream(seed: u64, key: u64, kind: u64, index: u64) -> ChaCha8Rng {
 }
 
 const KIND_COUNT: u64 = 1;
+/// The stream of the k-th particle on triangle t, at index `t << 32 | k`.
 const KIND_PARTICLE: u64 = 2;
 
 fn gauss(rng: &mut ChaCha8Rng, d: &Distribution) -> f32 {
@@ -154,9 +159,9 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
             continue; // degenerate face: no particles, no division by zero
         }
         let n = count_for_triangle(seed, key, t as u32, area, density);
-        for _ in 0..n {
+        for k in 0..n {
             let index = out.len() as u32;
-            let mut rng = stream(seed, key, KIND_PARTICLE, index as u64);
+            let mut rng = stream(seed, key, KIND_PARTICLE, (t as u64) << 32 | k as u64);
             let bary = uniform_barycentric(rng.random(), rng.random());
             let base = match spec.color_source {
                 ColorSource::Constant => srgb8_to_linear(spec.color.mean),

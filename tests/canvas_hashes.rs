@@ -45,29 +45,29 @@ const PRESETS: &[(&str, u64)] = &[
 /// Decoded-pixel hashes of `impasto demo` (default size), per file.
 const DEMO: &[(&str, u64)] = &[
     ("apple_skin.png", 0x5e9abd5a0f06a845),
-    ("frames/apple.0001.png", 0x8e514cbdda6ae67d),
-    ("frames/apple.0002.png", 0x8bcff8879841ace8),
-    ("frames/apple.0003.png", 0x03e2acc4a44b8b0c),
-    ("frames/apple.0004.png", 0x5a21f0228d342baa),
-    ("frames/apple.0005.png", 0x429f89ddf31f6d4c),
-    ("frames/apple.0006.png", 0x42b89554ae99ec56),
-    ("frames/apple.0007.png", 0x10a8540272c20c38),
-    ("frames/apple.0008.png", 0xdb2a0d53e755d317),
-    ("frames/apple.0009.png", 0x4c31958b46c6f87c),
-    ("frames/apple.0010.png", 0x8d76459ec17490c6),
-    ("frames/apple.0011.png", 0x40714c8f46cbce6a),
-    ("frames/apple.0012.png", 0x114cc82d3dab52cd),
+    ("frames/apple.0001.png", 0x8ebe1e7bb072667e),
+    ("frames/apple.0002.png", 0xc2b983fd4fd30625),
+    ("frames/apple.0003.png", 0xff513b1a2a21dbcc),
+    ("frames/apple.0004.png", 0xb2496ed0e3724303),
+    ("frames/apple.0005.png", 0x7339856687b61954),
+    ("frames/apple.0006.png", 0x0e472406c02ae640),
+    ("frames/apple.0007.png", 0x6155f1b49a26e237),
+    ("frames/apple.0008.png", 0x410c562e151b69b2),
+    ("frames/apple.0009.png", 0x0a5ff642b21da95a),
+    ("frames/apple.0010.png", 0x2983389fe2ea6f97),
+    ("frames/apple.0011.png", 0xc4cc82f14e616286),
+    ("frames/apple.0012.png", 0x16ca902019115d57),
 ];
 
 /// Decoded-pixel hash of `impasto preview` of the demo scene, frame 4.
-const PREVIEW: u64 = 0x5844b1846808cdbd;
+const PREVIEW: u64 = 0xbad592153f6ebeb8;
 
 /// Decoded-channel hashes of the coherence shots' first frames, per file.
 const COHERENCE: &[(&str, u64)] = &[
-    ("spot.0001.exr", 0x8b68c745600d4bc8),
-    ("spot.0002.exr", 0xab5d77659fb0f65f),
-    ("walk.0001.exr", 0x8fbe2b917e9e33bd),
-    ("walk.0002.exr", 0x6b261ced4508c097),
+    ("spot.0001.exr", 0x144c5ad5f14fdae1),
+    ("spot.0002.exr", 0xe58bf60f13850d3c),
+    ("walk.0001.exr", 0xe7d82bba2de3d380),
+    ("walk.0002.exr", 0x54ee6c9f4e23c6aa),
 ];
 
 /// 64-bit FNV-1a, fed 32-bit words little-endian: stable on every machine.

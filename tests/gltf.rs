@@ -666,28 +666,49 @@ fn cesium_man_scene_matches_the_obj_bake() {
     let ro = impasto::render::load(&o).unwrap();
     // The bake's positions are rounded to 5 decimals, so a few faces' areas differ in the
     // last bits, and a face whose expected count sits at a rounding edge can get one
-    // particle more or less; every later particle then draws from a shifted stream.
+    // particle more or less. Particles draw from streams keyed by (face, k-th on the
+    // face), so only that face's particles differ.
     let (pg, po) = (rg.particles(0), ro.particles(0));
-    let prefix = pg
-        .iter()
-        .zip(po)
-        .take_while(|(a, b)| a.face == b.face && a.bary == b.bary)
-        .count();
-    let per_face = |p: &[impasto::particles::Particle]| {
+    type ByFace<'a> = std::collections::HashMap<(u32, u32), &'a impasto::particles::Particle>;
+    fn on_face(p: &[impasto::particles::Particle]) -> (ByFace<'_>, Vec<u32>) {
+        let mut by = ByFace::default();
         let mut n = vec![0u32; 4672];
         for x in p {
+            by.insert((x.face, n[x.face as usize]), x);
             n[x.face as usize] += 1;
         }
-        n
-    };
-    let (ng, no) = (per_face(pg), per_face(po));
+        (by, n)
+    }
+    let ((bg, ng), (bo, no)) = (on_face(pg), on_face(po));
     let faces_differ = ng.iter().zip(&no).filter(|(a, b)| a != b).count();
+    let (mut placed, mut equal, mut but_colour) = (0, 0, 0);
+    for (k, a) in &bg {
+        let Some(b) = bo.get(k) else { continue };
+        if a.bary == b.bary {
+            placed += 1;
+            let same = impasto::particles::Particle {
+                index: a.index,
+                ..(*b).clone()
+            };
+            equal += (**a == same) as usize;
+            // The colour is the texture at the point's UV, which the bake rounds too.
+            but_colour += (**a
+                == impasto::particles::Particle {
+                    color: a.color,
+                    ..same
+                }) as usize;
+        }
+    }
     println!(
-        "particles: glTF {}, OBJ {}; identical prefix {prefix}; faces with other counts {faces_differ}",
+        "particles: glTF {}, OBJ {}; same face, k and barycentrics {placed}; and every attribute {equal}; every attribute but the texture colour {but_colour}; faces with other counts {faces_differ}",
         pg.len(),
         po.len()
     );
+    assert_eq!(but_colour, placed, "only the texture colour may differ");
     assert!(faces_differ <= 5, "{faces_differ} faces differ in count");
+    // Every particle is placed alike but the extra one on each face that has one more.
+    let common: u32 = ng.iter().zip(&no).map(|(a, b)| *a.min(b)).sum();
+    assert_eq!(placed, common as usize);
     for (scene, name) in [(&g, "g"), (&o, "o")] {
         let out = dir.path().join(format!("{name}.####.png"));
         let (code, _, err) = common::impasto(&[
