@@ -28,7 +28,7 @@ use crate::error::{Error, Result};
 use crate::mesh::{check_topology, load_obj, Mesh, Texture};
 use crate::particles::{scatter, Particle};
 use crate::scene::{ObjectSpec, Scene};
-use crate::sources::{gltf_object, GltfCamera, GltfNode, Sources};
+use crate::sources::{gltf_object, GltfCamera, GltfLight, GltfNode, Sources};
 use crate::stream::StrokeStream;
 use crate::strokes::{motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
 use crate::visibility::DepthBuffer;
@@ -104,6 +104,8 @@ pub struct Renderer {
     scene_diagonal: f32,
     /// The camera of `[camera] gltf = …`.
     gltf_camera: Option<GltfCamera>,
+    /// Each `[[lights]]` entry's glTF light, if it has `gltf = …`.
+    gltf_lights: Vec<Option<GltfLight>>,
     /// The compositor, with the canvas memory handed back by [`Renderer::recycle`].
     compositor: std::sync::Mutex<crate::composite::Compositor>,
 }
@@ -150,14 +152,26 @@ impl Renderer {
         }
         let scene_diagonal = (hi - lo).length().max(1e-6);
         let gltf_camera = GltfCamera::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
+        let gltf_lights = GltfLight::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
         Ok(Renderer {
             scene,
             objects,
             brushes,
             scene_diagonal,
             gltf_camera,
+            gltf_lights,
             compositor: Default::default(),
         })
+    }
+
+    /// The scene's lights on `frame`, with those from glTF files placed for the frame.
+    pub fn lights(&self, frame: i64) -> Vec<crate::scene::LightSpec> {
+        let file = &self.scene.file;
+        file.lights
+            .iter()
+            .zip(&self.gltf_lights)
+            .map(|(l, g)| g.as_ref().map_or_else(|| l.clone(), |g| g.at(l, frame)))
+            .collect()
     }
 
     /// The particles of object `i` (scene order).
@@ -321,7 +335,7 @@ impl Renderer {
         stats: &mut FrameStats,
     ) -> Result<Vec<Stroke>> {
         let file = &self.scene.file;
-        let lighting = Lighting::new(&file.lights, file.render.ambient);
+        let lighting = Lighting::new(&self.lights(frame), file.render.ambient);
         let mut strokes = Vec::new();
         for (oi, (o, mesh)) in self.objects.iter().zip(meshes).enumerate() {
             let ctx = StrokeContext {

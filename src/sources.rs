@@ -19,7 +19,7 @@ use glam::Vec3;
 use crate::camera::Camera;
 use crate::mesh::gltf::{GltfAsset, GltfError, NodeKind, Projection};
 use crate::mesh::{load_obj, Mesh, Texture};
-use crate::scene::{ObjectSpec, Scene};
+use crate::scene::{LightSpec, ObjectSpec, Scene};
 
 /// A cache of glTF files read so far.
 #[derive(Default)]
@@ -197,6 +197,70 @@ impl GltfCamera {
         match &self.projection {
             Projection::Orthographic(c) => cam.orthographic(2.0 * c.ymag),
             Projection::Perspective(_) => cam,
+        }
+    }
+}
+
+/// A `[[lights]]` entry taken from a glTF file: its light and its node.
+#[derive(Clone, Debug)]
+pub struct GltfLight {
+    /// The node and clock.
+    pub node: GltfNode,
+    /// The light as the file gives it.
+    pub light: crate::mesh::gltf::Light,
+}
+
+impl GltfLight {
+    /// Every `[[lights]]` entry's glTF light (`None` for a light written in the scene).
+    pub fn of_scene(
+        scene: &Scene,
+        sources: &mut Sources,
+    ) -> Result<Vec<Option<GltfLight>>, String> {
+        let f = &scene.file;
+        let mut out = Vec::with_capacity(f.lights.len());
+        for (i, l) in f.lights.iter().enumerate() {
+            let Some(file) = &l.gltf else {
+                out.push(None);
+                continue;
+            };
+            let keys = (
+                file.as_str(),
+                l.node.as_deref(),
+                l.animation.as_deref(),
+                l.time_offset,
+            );
+            let at = |e: GltfError| format!("lights[{i}]: {e}");
+            let node = GltfNode::resolve(scene, sources, keys, NodeKind::Light).map_err(at)?;
+            let light = node
+                .asset
+                .light(node.node)
+                .cloned()
+                .ok_or_else(|| format!("lights[{i}]: nodes[{}] has no light", node.node))?;
+            out.push(Some(GltfLight { node, light }));
+        }
+        Ok(out)
+    }
+
+    /// `spec` (the scene's entry) with this light's kind, colour, position and direction
+    /// at scene frame `frame`. A spot light becomes a point light; the colour is the
+    /// file's linear RGB as sRGB 0–255; `intensity` stays the scene's.
+    pub fn at(&self, spec: &LightSpec, frame: i64) -> LightSpec {
+        use crate::mesh::gltf::LightKind as FileKind;
+        let n = &self.node;
+        let pose = n.asset.pose(n.animation, n.time(frame));
+        let (pos, dir) = n.asset.light_pose(n.node, &pose);
+        LightSpec {
+            kind: Some(match self.light.kind {
+                FileKind::Directional => crate::scene::LightKind::Directional,
+                FileKind::Point | FileKind::Spot { .. } => crate::scene::LightKind::Point,
+            }),
+            position: pos.to_array(),
+            direction: dir.to_array(),
+            color: self
+                .light
+                .color
+                .map(|c| crate::color::linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0),
+            ..spec.clone()
         }
     }
 }

@@ -317,3 +317,225 @@ fn gltf_render_errors_exit_2() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn preview_takes_a_gltf_file_like_render() {
+    let Some(src) = sample("Cameras/Cameras.gltf") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let preview = |file: &Path, extra: &[&str], out: &str| {
+        let mut args = vec![
+            "preview",
+            file.to_str().unwrap(),
+            "-o",
+            out,
+            "--threads",
+            "1",
+        ];
+        args.extend(extra);
+        impasto_in(d, &args)
+    };
+    // The file's default shot, previewed: the same picture as the preview of the scene
+    // `impasto scene` writes for it.
+    let (code, err) = preview(&src, &[], "glb.png");
+    assert_eq!(code, 0, "{err}");
+    let scene = d.join("shot.toml");
+    let (code, _, err) = common::impasto(&[
+        "scene",
+        src.to_str().unwrap(),
+        "-o",
+        scene.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = preview(&scene, &[], "toml.png");
+    assert_eq!(code, 0, "{err}");
+    let read = |name: &str| image::open(d.join(name)).unwrap().to_rgb8();
+    let glb = read("glb.png");
+    assert_eq!((glb.width(), glb.height()), (1280, 1280));
+    assert!(glb == read("toml.png"));
+    assert!(painted_fraction(&glb, (0.4, 0.6), (0.4, 0.6)) > 0.5);
+    // --camera picks another camera (the orthographic one), in either form.
+    let (code, err) = preview(&src, &["--camera", "nodes[2]"], "ortho.png");
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = preview(&scene, &["--camera", "nodes[2]"], "ortho-toml.png");
+    assert_eq!(code, 0, "{err}");
+    let ortho = read("ortho.png");
+    assert!(ortho != glb && ortho == read("ortho-toml.png"));
+    // Frames outside the animation, unknown cameras and missing files are input errors.
+    for (file, extra, want) in [
+        (
+            src.clone(),
+            vec!["--frame", "2"],
+            "outside the scene's frames 1-1",
+        ),
+        (src.clone(), vec!["--camera", "Nope"], "`Nope`"),
+        (d.join("nope.glb"), vec![], "nope.glb"),
+    ] {
+        let (code, err) = preview(&file, &extra, "bad.png");
+        assert_eq!(code, 2, "{want}: {err}");
+        assert!(err.contains(want), "want `{want}` in: {err}");
+    }
+    assert!(!d.join("bad.png").exists());
+}
+
+/// Cameras.gltf with a red-orange point light `Lamp` at (0.5, 0.5, 2) that moves to
+/// (0.5, 1.5, 2) over one second, and a directional light `Sun` shining down −Y.
+fn with_lights(dir: &Path, src: &Path) -> PathBuf {
+    let mut j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(src).unwrap()).unwrap();
+    j["extensionsUsed"] = serde_json::json!(["KHR_lights_punctual"]);
+    j["extensions"] = serde_json::json!({ "KHR_lights_punctual": { "lights": [
+        { "name": "Bulb", "type": "point", "color": [1.0, 0.5, 0.25], "intensity": 40.0 },
+        { "type": "directional", "color": [1.0, 1.0, 1.0] }
+    ] } });
+    let nodes = j["nodes"].as_array_mut().unwrap();
+    nodes.push(
+        serde_json::json!({ "name": "Lamp", "translation": [0.5, 0.5, 2.0],
+        "extensions": { "KHR_lights_punctual": { "light": 0 } } }),
+    );
+    // −90° about X: the node's −Z (the light's direction) becomes −Y.
+    nodes.push(
+        serde_json::json!({ "name": "Sun", "rotation": [-std::f32::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f32::consts::FRAC_1_SQRT_2],
+        "extensions": { "KHR_lights_punctual": { "light": 1 } } }),
+    );
+    j["scenes"][0]["nodes"] = serde_json::json!([0, 1, 2, 3, 4]);
+    // Times 0 and 1 s for the Lamp's translation.
+    let times: Vec<u8> = [0.0f32, 1.0].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let keys: Vec<u8> = [0.5f32, 0.5, 2.0, 0.5, 1.5, 2.0]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let bytes: Vec<u8> = times.iter().chain(&keys).copied().collect();
+    let uri = format!("data:application/octet-stream;base64,{}", b64(&bytes));
+    j["buffers"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({ "byteLength": bytes.len(), "uri": uri }));
+    let b = j["buffers"].as_array().unwrap().len() - 1;
+    let v = j["bufferViews"].as_array().unwrap().len();
+    j["bufferViews"].as_array_mut().unwrap().extend([
+        serde_json::json!({ "buffer": b, "byteOffset": 0, "byteLength": 8 }),
+        serde_json::json!({ "buffer": b, "byteOffset": 8, "byteLength": 24 }),
+    ]);
+    let a = j["accessors"].as_array().unwrap().len();
+    j["accessors"].as_array_mut().unwrap().extend([
+        serde_json::json!({ "bufferView": v, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0.0], "max": [1.0] }),
+        serde_json::json!({ "bufferView": v + 1, "componentType": 5126, "count": 2, "type": "VEC3" }),
+    ]);
+    j["animations"] = serde_json::json!([{ "name": "Move",
+        "samplers": [{ "input": a, "output": a + 1, "interpolation": "LINEAR" }],
+        "channels": [{ "sampler": 0, "target": { "node": 3, "path": "translation" } }] }]);
+    let p = dir.join("lights.gltf");
+    std::fs::write(&p, j.to_string()).unwrap();
+    p
+}
+
+fn b64(bytes: &[u8]) -> String {
+    const A: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::new();
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
+        for k in 0..4 {
+            s.push(if k <= c.len() {
+                A[(n >> (18 - 6 * k) & 63) as usize] as char
+            } else {
+                '='
+            });
+        }
+    }
+    s
+}
+
+#[test]
+fn a_toml_light_can_come_from_a_gltf_file() {
+    let Some(src) = sample("Cameras/Cameras.gltf") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let file = with_lights(d, &src);
+    let scene = |lights: &str| {
+        format!(
+            "seed = 3\n[canvas]\nwidth = 160\nheight = 160\n[frames]\nstart = 1\nend = 25\n[camera]\ngltf = \"{}\"\nnode = \"nodes[1]\"\n[render]\nambient = 0.05\n{lights}\n[[objects]]\nname = \"sq\"\ngltf = \"{}\"\nnode = \"nodes[0]\"\nbrush = \"stamp\"\ndensity = 3000\ncolor = {{ mean = [230, 230, 230], std = [0, 0, 0] }}\nwidth = {{ mean = 0.03 }}\nlength = {{ mean = 0.06 }}\n",
+            file.display(),
+            file.display()
+        )
+    };
+    let load = |name: &str, lights: &str| {
+        let p = common::write(d, name, &scene(lights));
+        impasto::render::Renderer::new(impasto::scene::Scene::load(&p).unwrap()).unwrap()
+    };
+    let from_file = load(
+        "g.toml",
+        "[[lights]]\ngltf = \"lights.gltf\"\nnode = \"Lamp\"\nintensity = 2\n[[lights]]\ngltf = \"lights.gltf\"\nnode = \"Sun\"\nintensity = 0.5\n",
+    );
+    // The same lights written out: the Lamp on frames 1 and 25 (t = 0 and 1 s).
+    let srgb = |c: f32| impasto::color::linear_to_srgb(c) * 255.0;
+    let written = |y: f32| {
+        format!(
+            "[[lights]]\nkind = \"point\"\nposition = [0.5, {y:?}, 2.0]\ncolor = [{:?}, {:?}, {:?}]\nintensity = 2\n[[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\nintensity = 0.5\n",
+            srgb(1.0),
+            srgb(0.5),
+            srgb(0.25)
+        )
+    };
+    let opts = impasto::render::RenderOptions::default();
+    let strokes =
+        |r: &impasto::render::Renderer, f: i64| r.stroke_stream(f, &opts).unwrap().0.strokes;
+    for (frame, y) in [(1, 0.5f32), (25, 1.5)] {
+        let lights = from_file.lights(frame);
+        assert_eq!(lights[0].kind, Some(impasto::scene::LightKind::Point));
+        assert!(
+            (lights[0].position[1] - y).abs() < 1e-5,
+            "{:?}",
+            lights[0].position
+        );
+        assert!((glam::Vec3::from(lights[1].direction) - glam::Vec3::NEG_Y).length() < 1e-5);
+        let toml = load(&format!("w{frame}.toml"), &written(y));
+        let (a, b) = (strokes(&from_file, frame), strokes(&toml, frame));
+        assert!(a.len() > 100);
+        let colour = |s: &[impasto::strokes::Stroke]| s.iter().map(|t| t.color).collect::<Vec<_>>();
+        let diff = colour(&a)
+            .iter()
+            .zip(colour(&b))
+            .filter(|(p, q)| **p != *q)
+            .count();
+        assert!(
+            diff * 100 <= a.len(),
+            "frame {frame}: {diff} of {} colours differ",
+            a.len()
+        );
+    }
+    // The lamp moving up changes the light on the square.
+    assert!(strokes(&from_file, 1) != strokes(&from_file, 25));
+    // Keys that do not fit.
+    for (lights, want) in [
+        (
+            "[[lights]]\ngltf = \"lights.gltf\"\nnode = \"Nope\"\n",
+            "no node is named `Nope`; its light nodes are: `Lamp`, `Sun`",
+        ),
+        (
+            "[[lights]]\ngltf = \"lights.gltf\"\n",
+            "name the node to use",
+        ),
+        (
+            "[[lights]]\ngltf = \"lights.gltf\"\nnode = \"Lamp\"\nkind = \"point\"\n",
+            "lights[0].kind: a glTF light's kind comes from the file",
+        ),
+        ("[[lights]]\nnode = \"Lamp\"\n", "lights[0].kind: required"),
+        (
+            "[[lights]]\nkind = \"point\"\nnode = \"Lamp\"\n",
+            "lights[0].node: only applies with `lights[0].gltf`",
+        ),
+    ] {
+        let p = common::write(d, "bad.toml", &scene(lights));
+        let (code, _, err) =
+            common::impasto(&["render", p.to_str().unwrap(), "--frames", "1", "-q"]);
+        assert_eq!(code, 2, "{want}: {err}");
+        assert!(err.contains(want), "want `{want}` in: {err}");
+    }
+}

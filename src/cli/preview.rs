@@ -6,13 +6,13 @@ use std::time::Duration;
 use clap::Args;
 
 use super::{CmdResult, Failure};
-use crate::preview::{watch, window, Preview, PreviewError, PreviewOptions};
-use crate::scene::Scene;
+use crate::preview::{load_scene, watch, window, Preview, PreviewError, PreviewOptions};
 
 /// Arguments of `impasto preview`.
 #[derive(Debug, Args)]
 pub struct PreviewArgs {
-    /// The scene file (TOML).
+    /// The scene file (TOML), or a glTF file (`.gltf`, `.glb`) previewed with the default
+    /// look `impasto render` gives it.
     pub scene: PathBuf,
     /// Frame to preview. Default: the scene's first frame.
     #[arg(long)]
@@ -35,6 +35,11 @@ pub struct PreviewArgs {
     /// With `--window`: the file the C key writes the current `[camera]` table to.
     #[arg(long)]
     pub camera_out: Option<PathBuf>,
+    /// The glTF camera to look through, by node name (or `nodes[i]`) or camera name (or
+    /// `cameras[i]`), as for `impasto render --camera`. Default: the file's first camera;
+    /// with a TOML scene, its `[camera] node`.
+    #[arg(long, value_name = "NAME")]
+    pub camera: Option<String>,
     /// Worker threads (default: all cores). The picture does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -54,10 +59,11 @@ pub fn run(a: PreviewArgs) -> CmdResult {
     let opts = PreviewOptions {
         scale: a.scale,
         brush_model: a.brush_model.clone(),
+        camera: a.camera.clone(),
         ..Default::default()
     };
     if a.window {
-        let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+        let scene = load_scene(&a.scene, &opts).map_err(Failure::input)?;
         let preview = Preview::new(scene, opts).map_err(fail)?;
         let cfg = window::WindowConfig {
             frame: a.frame,
@@ -75,7 +81,7 @@ pub fn run(a: PreviewArgs) -> CmdResult {
         // Options are checked once up front; later errors are edits and keep the loop alive.
         let frame = match a.frame {
             Some(f) => f,
-            None => Scene::load(&a.scene)
+            None => load_scene(&a.scene, &opts)
                 .map(|s| s.file.frames.start)
                 .unwrap_or(1),
         };
@@ -91,7 +97,7 @@ pub fn run(a: PreviewArgs) -> CmdResult {
         }
         return watch::run(&w, |m| eprintln!("{m}")).map_err(fail);
     }
-    let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+    let scene = load_scene(&a.scene, &opts).map_err(Failure::input)?;
     let frame = a.frame.unwrap_or(scene.file.frames.start);
     let (_, msg) = watch::render_to_file(&a.scene, frame, &out, &opts).map_err(fail)?;
     eprintln!("{msg}");

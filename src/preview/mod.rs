@@ -52,6 +52,16 @@ pub struct PreviewOptions {
     /// Kubelka–Munk bands, height) instead of the fast raster (approximate footprint,
     /// per-channel `K/S`; see [`raster`]). Default false.
     pub exact_stamp: bool,
+    /// The glTF camera to look through (as `impasto render --camera`): by node or camera
+    /// name, for a glTF file or a scene whose `[camera]` comes from one. Default none
+    /// (the file's first camera, or the scene's `node`).
+    pub camera: Option<String>,
+}
+
+/// The scene `path` names: a glTF file's default shot (as `impasto render shot.glb`
+/// builds it) or a TOML scene, with `opts.camera` applied.
+pub fn load_scene(path: &std::path::Path, opts: &PreviewOptions) -> crate::Result<Scene> {
+    crate::shot::load_scene(path, opts.camera.as_deref())
 }
 
 impl Default for PreviewOptions {
@@ -61,6 +71,7 @@ impl Default for PreviewOptions {
             brush_model: "stamp".into(),
             tile_size: 128,
             exact_stamp: false,
+            camera: None,
         }
     }
 }

@@ -43,7 +43,7 @@ impl WatchSet {
     }
 
     /// The scene file, its meshes (OBJ or glTF) at `frame` and at their init frames, a
-    /// glTF camera's file, and its preset folders.
+    /// glTF camera's and glTF lights' files, and its preset folders.
     pub fn of(scene: &Scene, frame: i64) -> WatchSet {
         let mut s = WatchSet::scene_only(&scene.path);
         let start = scene.file.frames.start;
@@ -56,6 +56,9 @@ impl WatchSet {
             }
         }
         if let Some(g) = &scene.file.camera.gltf {
+            s.files.insert(normalize(&scene.resolve(g)));
+        }
+        for g in scene.file.lights.iter().filter_map(|l| l.gltf.as_ref()) {
             s.files.insert(normalize(&scene.resolve(g)));
         }
         for d in &scene.file.brush_dirs {
@@ -209,7 +212,7 @@ pub fn render_to_file(
     opts: &PreviewOptions,
 ) -> Result<(WatchSet, String), PreviewError> {
     let t = Instant::now();
-    let scene = Scene::load(scene_path)?;
+    let scene = super::load_scene(scene_path, opts)?;
     let set = WatchSet::of(&scene, frame);
     if !scene.frame_range().contains(&frame) {
         return Err(crate::Error::Invalid(format!(

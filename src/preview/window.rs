@@ -19,7 +19,6 @@ use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
 
 use super::watch::{FileWatcher, WatchSet};
 use super::{Preview, PreviewError, ViewControl};
-use crate::scene::Scene;
 
 /// Settings of the window.
 #[derive(Clone, Debug, Default)]
@@ -73,7 +72,7 @@ pub fn run(mut preview: Preview, cfg: &WindowConfig) -> Result<(), PreviewError>
                 let names: Vec<String> = changed.iter().map(|p| p.display().to_string()).collect();
                 eprintln!("changed: {}", names.join(", "));
                 let path = preview.renderer.scene.path.clone();
-                match Scene::load(&path)
+                match super::load_scene(&path, &preview.opts)
                     .map_err(PreviewError::from)
                     .and_then(|s| Preview::new(s, preview.opts.clone()))
                 {

@@ -481,8 +481,10 @@ pub enum LightKind {
 #[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LightSpec {
-    /// `directional` or `point`. Required.
-    pub kind: LightKind,
+    /// `directional` or `point`. Required, except with `gltf` (the file's light decides;
+    /// a spot light is lit as a point light).
+    #[serde(default)]
+    pub kind: Option<LightKind>,
     /// Direction the light travels (directional lights), scene space. Default `[-1, -1, -1]`.
     #[serde(default = "default_light_dir")]
     pub direction: [f32; 3],
@@ -492,9 +494,25 @@ pub struct LightSpec {
     /// Colour, sRGB 0–255. Default white.
     #[serde(default = "default_white")]
     pub color: [f32; 3],
-    /// Intensity multiplier, ≥ 0 (point lights: at distance 1). Default 1.
+    /// Intensity multiplier, ≥ 0 (point lights: at distance 1). Default 1. With `gltf`
+    /// too: the file's photometric intensity is not used.
     #[serde(default = "default_one")]
     pub intensity: f32,
+    /// A glTF 2.0 file, relative to the scene, whose `KHR_lights_punctual` light (on the
+    /// node `node`) replaces `kind`, `position`, `direction` and `color`: its kind, its
+    /// colour, and where its (animated) node puts it on each frame.
+    #[serde(default)]
+    pub gltf: Option<String>,
+    /// With `gltf`: the light node, by name (or `nodes[i]`). Default: the file's only
+    /// light node.
+    #[serde(default)]
+    pub node: Option<String>,
+    /// With `gltf`: the animation to play, by name or index. Default: the first, if any.
+    #[serde(default)]
+    pub animation: Option<String>,
+    /// With `gltf`: seconds added to the animation time (the same clock as objects'). Default 0.
+    #[serde(default)]
+    pub time_offset: f32,
 }
 
 fn default_light_dir() -> [f32; 3] {
@@ -512,6 +530,31 @@ fn default_one() -> f32 {
 
 impl LightSpec {
     pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        if self.gltf.is_none() {
+            if self.kind.is_none() {
+                errs.push(format!(
+                    "{key}.kind: required (\"directional\" or \"point\") unless the light comes from a glTF file (`gltf = …`)"
+                ));
+            }
+            for (k, set) in [
+                ("node", self.node.is_some()),
+                ("animation", self.animation.is_some()),
+                ("time_offset", self.time_offset != 0.0),
+            ] {
+                if set {
+                    errs.push(format!("{key}.{k}: only applies with `{key}.gltf`"));
+                }
+            }
+        } else if self.kind.is_some() {
+            errs.push(format!(
+                "{key}.kind: a glTF light's kind comes from the file; remove `kind`"
+            ));
+        }
+        if !self.time_offset.is_finite() {
+            errs.push(format!(
+                "{key}.time_offset: must be a finite number of seconds"
+            ));
+        }
         check_rgb(&format!("{key}.color"), self.color, errs);
         if !(self.intensity >= 0.0 && self.intensity.is_finite()) {
             errs.push(format!(
@@ -521,7 +564,9 @@ impl LightSpec {
         }
         check_vec(&format!("{key}.position"), self.position, errs);
         check_vec(&format!("{key}.direction"), self.direction, errs);
-        if self.kind == LightKind::Directional && glam::Vec3::from(self.direction).length() < 1e-6 {
+        if self.kind == Some(LightKind::Directional)
+            && glam::Vec3::from(self.direction).length() < 1e-6
+        {
             errs.push(format!("{key}.direction: must not be the zero vector"));
         }
     }

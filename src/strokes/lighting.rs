@@ -34,7 +34,9 @@ impl Lighting {
         let lights = lights
             .iter()
             .map(|l| Light {
-                kind: l.kind,
+                // Resolved lights all have a kind (preflight requires one without
+                // `gltf`; a glTF light's comes from the file).
+                kind: l.kind.unwrap_or(LightKind::Directional),
                 dir: -Vec3::from(l.direction).normalize_or(Vec3::NEG_Y),
                 pos: Vec3::from(l.position),
                 color: srgb8_to_linear(l.color).map(|c| c * l.intensity),

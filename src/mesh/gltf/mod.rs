@@ -64,6 +64,8 @@ pub enum NodeKind {
     Mesh,
     /// A camera.
     Camera,
+    /// A `KHR_lights_punctual` light.
+    Light,
 }
 
 impl GltfAsset {
@@ -198,6 +200,7 @@ impl GltfAsset {
             .filter(|&i| match kind {
                 NodeKind::Mesh => self.nodes[i].mesh.is_some(),
                 NodeKind::Camera => self.nodes[i].camera.is_some(),
+                NodeKind::Light => self.nodes[i].light.is_some_and(|l| l < self.lights.len()),
             })
             .collect()
     }
@@ -219,6 +222,7 @@ impl GltfAsset {
         let what = match kind {
             NodeKind::Mesh => "mesh",
             NodeKind::Camera => "camera",
+            NodeKind::Light => "light",
         };
         let list = || {
             if cands.is_empty() {
@@ -283,7 +287,7 @@ impl GltfAsset {
             None => Err(GltfError::Invalid(format!(
                 "{file}: no {} is named `{name}`; {}",
                 match kind {
-                    NodeKind::Mesh => "node",
+                    NodeKind::Mesh | NodeKind::Light => "node",
                     NodeKind::Camera => "node or camera",
                 },
                 list()
@@ -429,6 +433,17 @@ impl GltfAsset {
     /// Where node `node` (a camera's) is and looks in `pose`.
     pub fn camera_pose(&self, node: usize, pose: &Pose) -> CameraPose {
         camera::pose(pose.world.get(node).unwrap_or(&glam::Mat4::IDENTITY))
+    }
+
+    /// The light on node `node` (one of [`GltfAsset::nodes_with`]`(NodeKind::Light)`).
+    pub fn light(&self, node: usize) -> Option<&Light> {
+        self.lights.get(self.nodes.get(node)?.light?)
+    }
+
+    /// Where node `node` (a light's) is and shines in `pose`: its position and unit
+    /// direction.
+    pub fn light_pose(&self, node: usize, pose: &Pose) -> (Vec3, Vec3) {
+        lights::place(pose.world.get(node).unwrap_or(&glam::Mat4::IDENTITY))
     }
 
     /// Every light in `pose`: the light, its position and its unit direction.
