@@ -17,9 +17,9 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use crate::camera::Camera;
-use crate::mesh::gltf::{GltfAsset, GltfError, NodeKind, Perspective};
+use crate::mesh::gltf::{GltfAsset, GltfError, NodeKind, Projection};
 use crate::mesh::{load_obj, Mesh, Texture};
-use crate::scene::{ObjectSpec, Scene};
+use crate::scene::{LightSpec, ObjectSpec, Scene};
 
 /// A cache of glTF files read so far.
 #[derive(Default)]
@@ -146,13 +146,13 @@ pub fn mesh_path(scene: &Scene, spec: &ObjectSpec, frame: i64) -> PathBuf {
     }
 }
 
-/// A camera taken from a glTF file: its perspective and its node.
+/// A camera taken from a glTF file: its projection and its node.
 #[derive(Clone, Debug)]
 pub struct GltfCamera {
     /// The node and clock.
     pub node: GltfNode,
     /// The projection.
-    pub perspective: Perspective,
+    pub projection: Projection,
 }
 
 /// The scene's camera at `frame` on its canvas: `gltf` (the camera [`GltfCamera::of_scene`]
@@ -186,24 +186,97 @@ impl GltfCamera {
         );
         let at = |e: GltfError| format!("camera: {e}");
         let node = GltfNode::resolve(scene, sources, keys, NodeKind::Camera).map_err(at)?;
-        let perspective = node.asset.camera(node.node).map_err(at)?;
-        Ok(Some(GltfCamera { node, perspective }))
+        let projection = node.asset.camera(node.node).map_err(at)?;
+        Ok(Some(GltfCamera { node, projection }))
     }
 
     /// The camera at scene frame `frame` on a `width`×`height` canvas. The canvas sets the
-    /// aspect ratio; the file's vertical field of view and near plane are kept.
+    /// aspect ratio; the file's vertical field of view (or, orthographic, its view height
+    /// `2 × ymag`) and near plane are kept.
     pub fn at(&self, frame: i64, width: u32, height: u32) -> Camera {
         let n = &self.node;
         let pose = n.asset.pose(n.animation, n.time(frame));
         let p = n.asset.camera_pose(n.node, &pose);
-        Camera::look_at(
+        let (fov, near) = match &self.projection {
+            Projection::Perspective(c) => (c.yfov.to_degrees(), c.znear),
+            Projection::Orthographic(c) => (40.0, c.znear),
+        };
+        let cam = Camera::look_at(
             p.eye,
             p.eye + p.forward,
             if p.up.is_finite() { p.up } else { Vec3::Y },
-            self.perspective.yfov.to_degrees(),
-            self.perspective.znear,
+            fov,
+            near,
             width,
             height,
-        )
+        );
+        match &self.projection {
+            Projection::Orthographic(c) => cam.orthographic(2.0 * c.ymag),
+            Projection::Perspective(_) => cam,
+        }
+    }
+}
+
+/// A `[[lights]]` entry taken from a glTF file: its light and its node.
+#[derive(Clone, Debug)]
+pub struct GltfLight {
+    /// The node and clock.
+    pub node: GltfNode,
+    /// The light as the file gives it.
+    pub light: crate::mesh::gltf::Light,
+}
+
+impl GltfLight {
+    /// Every `[[lights]]` entry's glTF light (`None` for a light written in the scene).
+    pub fn of_scene(
+        scene: &Scene,
+        sources: &mut Sources,
+    ) -> Result<Vec<Option<GltfLight>>, String> {
+        let f = &scene.file;
+        let mut out = Vec::with_capacity(f.lights.len());
+        for (i, l) in f.lights.iter().enumerate() {
+            let Some(file) = &l.gltf else {
+                out.push(None);
+                continue;
+            };
+            let keys = (
+                file.as_str(),
+                l.node.as_deref(),
+                l.animation.as_deref(),
+                l.time_offset,
+            );
+            let at = |e: GltfError| format!("lights[{i}]: {e}");
+            let node = GltfNode::resolve(scene, sources, keys, NodeKind::Light).map_err(at)?;
+            let light = node
+                .asset
+                .light(node.node)
+                .cloned()
+                .ok_or_else(|| format!("lights[{i}]: nodes[{}] has no light", node.node))?;
+            out.push(Some(GltfLight { node, light }));
+        }
+        Ok(out)
+    }
+
+    /// `spec` (the scene's entry) with this light's kind, colour, position and direction
+    /// at scene frame `frame`. A spot light becomes a point light; the colour is the
+    /// file's linear RGB as sRGB 0–255; `intensity` stays the scene's.
+    pub fn at(&self, spec: &LightSpec, frame: i64) -> LightSpec {
+        use crate::mesh::gltf::LightKind as FileKind;
+        let n = &self.node;
+        let pose = n.asset.pose(n.animation, n.time(frame));
+        let (pos, dir) = n.asset.light_pose(n.node, &pose);
+        LightSpec {
+            kind: Some(match self.light.kind {
+                FileKind::Directional => crate::scene::LightKind::Directional,
+                FileKind::Point | FileKind::Spot { .. } => crate::scene::LightKind::Point,
+            }),
+            position: pos.to_array(),
+            direction: dir.to_array(),
+            color: self
+                .light
+                .color
+                .map(|c| crate::color::linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0),
+            ..spec.clone()
+        }
     }
 }

@@ -94,6 +94,7 @@ pub fn stream(seed: u64, key: u64, kind: u64, index: u64) -> ChaCha8Rng {
 }
 
 const KIND_COUNT: u64 = 1;
+/// The stream of the k-th particle on triangle t, at index `t << 32 | k`.
 const KIND_PARTICLE: u64 = 2;
 const KIND_DENSITY: u64 = 3;
 

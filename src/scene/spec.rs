@@ -140,7 +140,7 @@ fn default_fps() -> f32 {
     24.0
 }
 
-/// `[camera]`: a perspective pinhole camera, static, keyframed or orbiting.
+/// `[camera]`: a perspective pinhole or orthographic camera, static, keyframed or orbiting.
 #[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSpec {
@@ -159,6 +159,15 @@ pub struct CameraSpec {
     /// Near clipping distance, scene units, > 0. Default 0.01.
     #[serde(default = "default_near")]
     pub near: f32,
+    /// `perspective` (a pinhole with `fov`) or `orthographic` (parallel rays: the canvas
+    /// height spans `view_height` scene units at every depth, `fov` is not used). Default
+    /// `perspective`. Not with `gltf` (the file's camera decides).
+    #[serde(default)]
+    pub projection: ProjectionKind,
+    /// With `projection = "orthographic"` (and required by it): the height of the view,
+    /// scene units, > 0; the width follows the canvas's aspect ratio. No default.
+    #[serde(default)]
+    pub view_height: Option<f32>,
     /// Keyframes; when present they override `position`/`look_at`/`up`/`fov` per frame.
     #[serde(default)]
     pub keys: Vec<CameraKey>,
@@ -168,9 +177,10 @@ pub struct CameraSpec {
     /// Turntable shorthand: the camera circles `center`. Overrides `position` and `look_at`.
     #[serde(default)]
     pub orbit: Option<OrbitSpec>,
-    /// A glTF 2.0 file, relative to the scene, whose perspective camera (its `yfov`,
-    /// `znear` and animated node) replaces `position`, `look_at`, `up`, `fov` and `near`.
-    /// The canvas sets the aspect ratio. Orthographic glTF cameras are not supported.
+    /// A glTF 2.0 file, relative to the scene, whose camera (its animated node, its
+    /// `znear`, and a perspective camera's `yfov` or an orthographic camera's view height
+    /// `2 × ymag`) replaces `position`, `look_at`, `up`, `fov`, `near`, `projection` and
+    /// `view_height`. The canvas sets the aspect ratio.
     #[serde(default)]
     pub gltf: Option<String>,
     /// With `gltf`: the camera node, by name (or `nodes[i]`), or by its camera's name (or
@@ -183,6 +193,19 @@ pub struct CameraSpec {
     /// With `gltf`: seconds added to the animation time (the same clock as objects'). Default 0.
     #[serde(default)]
     pub time_offset: f32,
+}
+
+/// `camera.projection`: how the camera maps the scene to the canvas.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum ProjectionKind {
+    /// A pinhole: farther things look smaller (`fov`).
+    #[default]
+    Perspective,
+    /// Parallel rays: sizes do not change with depth (`view_height`).
+    Orthographic,
 }
 
 fn default_eye() -> [f32; 3] {
@@ -246,6 +269,11 @@ impl CameraSpec {
                     "{key}.gltf: a glTF camera cannot also have `keys` or `orbit`"
                 ));
             }
+            if self.projection != ProjectionKind::Perspective || self.view_height.is_some() {
+                errs.push(format!(
+                    "{key}.gltf: a glTF camera's projection comes from the file; remove `projection` and `view_height`"
+                ));
+            }
         } else {
             for (k, set) in [
                 ("node", self.node.is_some()),
@@ -261,6 +289,22 @@ impl CameraSpec {
             errs.push(format!(
                 "{key}.time_offset: must be a finite number of seconds"
             ));
+        }
+        match (self.projection, self.view_height) {
+            (ProjectionKind::Orthographic, None) if self.gltf.is_none() => errs.push(format!(
+                "{key}.view_height: projection = \"orthographic\" needs the view's height in scene units (e.g. view_height = 4.0)"
+            )),
+            (ProjectionKind::Orthographic, Some(h)) if !(h > 0.0 && h.is_finite()) => {
+                errs.push(format!(
+                    "{key}.view_height: {h} must be a positive number of scene units"
+                ))
+            }
+            (ProjectionKind::Perspective, Some(_)) if self.gltf.is_none() => {
+                errs.push(format!(
+                    "{key}.view_height: only applies with projection = \"orthographic\""
+                ))
+            }
+            _ => {}
         }
         let fov_ok = |f: f32| f > 0.0 && f < 179.0;
         if !fov_ok(self.fov) {
@@ -284,6 +328,11 @@ impl CameraSpec {
                 errs.push(format!("{kk}.frame: must be a finite number"));
             }
             if let Some(f) = k.fov {
+                if self.projection == ProjectionKind::Orthographic {
+                    errs.push(format!(
+                        "{kk}.fov: an orthographic camera has no field of view (its size is `{key}.view_height`)"
+                    ));
+                }
                 if !fov_ok(f) {
                     errs.push(format!("{kk}.fov: {f} degrees is outside (0, 179)"));
                 }
@@ -458,8 +507,10 @@ pub enum LightKind {
 #[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LightSpec {
-    /// `directional` or `point`. Required.
-    pub kind: LightKind,
+    /// `directional` or `point`. Required, except with `gltf` (the file's light decides;
+    /// a spot light is lit as a point light).
+    #[serde(default)]
+    pub kind: Option<LightKind>,
     /// Direction the light travels (directional lights), scene space. Default `[-1, -1, -1]`.
     #[serde(default = "default_light_dir")]
     pub direction: [f32; 3],
@@ -469,9 +520,25 @@ pub struct LightSpec {
     /// Colour, sRGB 0–255. Default white.
     #[serde(default = "default_white")]
     pub color: [f32; 3],
-    /// Intensity multiplier, ≥ 0 (point lights: at distance 1). Default 1.
+    /// Intensity multiplier, ≥ 0 (point lights: at distance 1). Default 1. With `gltf`
+    /// too: the file's photometric intensity is not used.
     #[serde(default = "default_one")]
     pub intensity: f32,
+    /// A glTF 2.0 file, relative to the scene, whose `KHR_lights_punctual` light (on the
+    /// node `node`) replaces `kind`, `position`, `direction` and `color`: its kind, its
+    /// colour, and where its (animated) node puts it on each frame.
+    #[serde(default)]
+    pub gltf: Option<String>,
+    /// With `gltf`: the light node, by name (or `nodes[i]`). Default: the file's only
+    /// light node.
+    #[serde(default)]
+    pub node: Option<String>,
+    /// With `gltf`: the animation to play, by name or index. Default: the first, if any.
+    #[serde(default)]
+    pub animation: Option<String>,
+    /// With `gltf`: seconds added to the animation time (the same clock as objects'). Default 0.
+    #[serde(default)]
+    pub time_offset: f32,
 }
 
 fn default_light_dir() -> [f32; 3] {
@@ -489,6 +556,31 @@ fn default_one() -> f32 {
 
 impl LightSpec {
     pub(crate) fn validate(&self, key: &str, errs: &mut Vec<String>) {
+        if self.gltf.is_none() {
+            if self.kind.is_none() {
+                errs.push(format!(
+                    "{key}.kind: required (\"directional\" or \"point\") unless the light comes from a glTF file (`gltf = …`)"
+                ));
+            }
+            for (k, set) in [
+                ("node", self.node.is_some()),
+                ("animation", self.animation.is_some()),
+                ("time_offset", self.time_offset != 0.0),
+            ] {
+                if set {
+                    errs.push(format!("{key}.{k}: only applies with `{key}.gltf`"));
+                }
+            }
+        } else if self.kind.is_some() {
+            errs.push(format!(
+                "{key}.kind: a glTF light's kind comes from the file; remove `kind`"
+            ));
+        }
+        if !self.time_offset.is_finite() {
+            errs.push(format!(
+                "{key}.time_offset: must be a finite number of seconds"
+            ));
+        }
         check_rgb(&format!("{key}.color"), self.color, errs);
         if !(self.intensity >= 0.0 && self.intensity.is_finite()) {
             errs.push(format!(
@@ -498,7 +590,9 @@ impl LightSpec {
         }
         check_vec(&format!("{key}.position"), self.position, errs);
         check_vec(&format!("{key}.direction"), self.direction, errs);
-        if self.kind == LightKind::Directional && glam::Vec3::from(self.direction).length() < 1e-6 {
+        if self.kind == Some(LightKind::Directional)
+            && glam::Vec3::from(self.direction).length() < 1e-6
+        {
             errs.push(format!("{key}.direction: must not be the zero vector"));
         }
     }

@@ -24,7 +24,7 @@ mod morph;
 pub mod pose;
 mod skin;
 
-pub use camera::{CameraPose, Perspective};
+pub use camera::{CameraPose, Orthographic, Perspective, Projection};
 pub use error::GltfError;
 pub use lights::{Light, LightKind};
 
@@ -51,7 +51,7 @@ pub struct GltfAsset {
     animations: Vec<Animation>,
     materials: Vec<Material>,
     /// Each camera, or its error (`true` when the error is `Unsupported`).
-    cameras: Vec<Result<Perspective, (bool, String)>>,
+    cameras: Vec<Result<Projection, (bool, String)>>,
     /// Each camera's name, if it has one.
     camera_names: Vec<Option<String>>,
     lights: Vec<Light>,
@@ -64,6 +64,8 @@ pub enum NodeKind {
     Mesh,
     /// A camera.
     Camera,
+    /// A `KHR_lights_punctual` light.
+    Light,
 }
 
 impl GltfAsset {
@@ -198,6 +200,7 @@ impl GltfAsset {
             .filter(|&i| match kind {
                 NodeKind::Mesh => self.nodes[i].mesh.is_some(),
                 NodeKind::Camera => self.nodes[i].camera.is_some(),
+                NodeKind::Light => self.nodes[i].light.is_some_and(|l| l < self.lights.len()),
             })
             .collect()
     }
@@ -219,6 +222,7 @@ impl GltfAsset {
         let what = match kind {
             NodeKind::Mesh => "mesh",
             NodeKind::Camera => "camera",
+            NodeKind::Light => "light",
         };
         let list = || {
             if cands.is_empty() {
@@ -283,7 +287,7 @@ impl GltfAsset {
             None => Err(GltfError::Invalid(format!(
                 "{file}: no {} is named `{name}`; {}",
                 match kind {
-                    NodeKind::Mesh => "node",
+                    NodeKind::Mesh | NodeKind::Light => "node",
                     NodeKind::Camera => "node or camera",
                 },
                 list()
@@ -305,7 +309,7 @@ impl GltfAsset {
             .flatten()
             .map_or(String::new(), |n| format!(" `{n}`"));
         let proj = match self.cameras.get(c) {
-            Some(Ok(_)) => "perspective",
+            Some(Ok(p)) => p.kind(),
             Some(Err((true, _))) => "not supported",
             _ => "invalid",
         };
@@ -405,8 +409,8 @@ impl GltfAsset {
         Ok(mesh)
     }
 
-    /// The perspective camera on node `node`.
-    pub fn camera(&self, node: usize) -> Result<Perspective, GltfError> {
+    /// The camera on node `node`.
+    pub fn camera(&self, node: usize) -> Result<Projection, GltfError> {
         let file = &self.file;
         let Some(c) = self.nodes.get(node).and_then(|n| n.camera) else {
             return Err(GltfError::Invalid(format!(
@@ -429,6 +433,17 @@ impl GltfAsset {
     /// Where node `node` (a camera's) is and looks in `pose`.
     pub fn camera_pose(&self, node: usize, pose: &Pose) -> CameraPose {
         camera::pose(pose.world.get(node).unwrap_or(&glam::Mat4::IDENTITY))
+    }
+
+    /// The light on node `node` (one of [`GltfAsset::nodes_with`]`(NodeKind::Light)`).
+    pub fn light(&self, node: usize) -> Option<&Light> {
+        self.lights.get(self.nodes.get(node)?.light?)
+    }
+
+    /// Where node `node` (a light's) is and shines in `pose`: its position and unit
+    /// direction.
+    pub fn light_pose(&self, node: usize, pose: &Pose) -> (Vec3, Vec3) {
+        lights::place(pose.world.get(node).unwrap_or(&glam::Mat4::IDENTITY))
     }
 
     /// Every light in `pose`: the light, its position and its unit direction.
