@@ -21,12 +21,14 @@
 //! on that pixel's prior state and the values handed in.
 
 pub mod grain;
+pub mod plate;
 
 use ndarray::{s, Array2, Array3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 pub use grain::{grain_at, GrainConfig, GrainKind};
+pub use plate::{Plate, PlateImage};
 
 use crate::pigment::{blend_optical, rgb_of_ks, Pigment, BANDS};
 
@@ -53,6 +55,10 @@ pub struct CanvasConfig {
     /// from a file. Default: 0 (no mattes, no memory).
     #[serde(skip)]
     pub mattes: usize,
+    /// A background plate under the paint (`[background]`), replacing `ground` pixel by
+    /// pixel. Set by the renderer, never read from a file. Default: none.
+    #[serde(skip)]
+    pub plate: Option<std::sync::Arc<Plate>>,
 }
 
 impl Default for CanvasConfig {
@@ -61,6 +67,7 @@ impl Default for CanvasConfig {
             ground: [0.80, 0.76, 0.68],
             grain: GrainConfig::default(),
             mattes: 0,
+            plate: None,
         }
     }
 }
@@ -269,9 +276,24 @@ impl CanvasFields<'_> {
     }
 }
 
-/// Sets every pixel of `pigment` (`BANDS` values per pixel) to the ground colour of
-/// `config`.
-fn fill_ground(config: &CanvasConfig, pigment: &mut [f32]) {
+/// Sets every pixel of `pigment` (`BANDS` values per pixel, rows of `cols` pixels from
+/// absolute `(x0, y0)` of a `full` canvas) to the ground colour of `config`: its plate's
+/// colour there, or the flat ground.
+fn fill_ground(
+    config: &CanvasConfig,
+    (x0, y0, cols): (i32, i32, usize),
+    full: (u32, u32),
+    pigment: &mut [f32],
+) {
+    if let Some(plate) = &config.plate {
+        for (i, cell) in pigment.chunks_exact_mut(BANDS).enumerate() {
+            let x = x0 as f32 + (i % cols.max(1)) as f32 + 0.5;
+            let y = y0 as f32 + (i / cols.max(1)) as f32 + 0.5;
+            let c = plate.color_at(x, y, full.0, full.1);
+            cell.copy_from_slice(Pigment::from_linear_rgb(c).ks());
+        }
+        return;
+    }
     let ground = *Pigment::from_linear_rgb(config.ground).ks();
     for cell in pigment.chunks_exact_mut(BANDS) {
         cell.copy_from_slice(&ground);
@@ -341,7 +363,7 @@ impl Canvas {
         let (h, w) = grain.dim();
         let mut pigment = Array3::zeros((h, w, BANDS));
         if let Some(px) = pigment.as_slice_mut() {
-            fill_ground(config, px);
+            fill_ground(config, (x0, y0, w), (full_width, full_height), px);
         }
         Canvas {
             x0,
@@ -401,6 +423,8 @@ impl Canvas {
         }
         fill_ground(
             config,
+            (x0, y0, shape.1),
+            (full_width, full_height),
             self.pigment
                 .as_slice_mut()
                 .expect("canvas fields are in standard layout"),

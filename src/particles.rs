@@ -133,6 +133,7 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
         ..spec.pressure
     };
     let max_jitter = spec.orientation.max_jitter.to_radians();
+    let emissive = emissive_materials(mesh, spec);
 
     // Reserve up front and fallibly (an upper bound of what the loop below makes), so a
     // density the machine cannot hold is an error, not an abort.
@@ -162,6 +163,12 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
                 ColorSource::Constant => srgb8_to_linear(spec.color.mean),
                 ColorSource::Texture | ColorSource::Material => texture_color(mesh, t, bary),
             };
+            let base = match face_material(mesh, t) {
+                Some(m) if emissive.get(m).copied().unwrap_or(false) => {
+                    emission_color(mesh, spec, m).unwrap_or(base)
+                }
+                _ => base,
+            };
             // Colour jitter is in sRGB 0–255 units around the base.
             let srgb = base.map(|c| crate::color::linear_to_srgb(c) * 255.0);
             let c = &spec.color;
@@ -185,6 +192,42 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
         }
     }
     Ok(out)
+}
+
+/// Per material of `mesh`, whether its faces emit under `spec.emission` (all false
+/// without that key): the materials it names, or else those with a non-black emission
+/// colour.
+pub fn emissive_materials(mesh: &Mesh, spec: &ObjectSpec) -> Vec<bool> {
+    let Some(e) = &spec.emission else {
+        return vec![false; mesh.materials.len()];
+    };
+    mesh.materials
+        .iter()
+        .map(|m| match &e.materials {
+            Some(names) => names.iter().any(|n| n.trim() == m.name),
+            None => m.emission.iter().any(|c| *c > 0.0),
+        })
+        .collect()
+}
+
+/// The material index of face `t`, if it has one.
+pub fn face_material(mesh: &Mesh, t: usize) -> Option<usize> {
+    mesh.tri_material
+        .get(t)
+        .map(|&m| m as usize)
+        .filter(|&m| m < mesh.materials.len())
+}
+
+/// The linear colour an emissive face of material `m` paints: `emission.color`, or the
+/// material's emission scaled to a brightest channel of at most 1; `None` (the base
+/// colour) for a material that emits black.
+fn emission_color(mesh: &Mesh, spec: &ObjectSpec, m: usize) -> Option<[f32; 3]> {
+    if let Some(c) = spec.emission.as_ref().and_then(|e| e.color) {
+        return Some(srgb8_to_linear(c));
+    }
+    let e = mesh.materials[m].emission;
+    let peak = e[0].max(e[1]).max(e[2]);
+    (peak > 0.0).then(|| e.map(|c| c / peak.max(1.0)))
 }
 
 /// The colour of face `t`'s material at barycentric `bary`: its texture at the point's

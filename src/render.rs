@@ -22,15 +22,15 @@ use rayon::prelude::*;
 
 use crate::brush::BrushPreset;
 use crate::camera::Camera;
-use crate::canvas::{Canvas, CanvasConfig};
+use crate::canvas::{Canvas, CanvasConfig, Plate, PlateImage};
 use crate::color::srgb8_to_linear;
 use crate::error::{Error, Result};
-use crate::mesh::{check_topology, load_obj, Mesh, Texture};
-use crate::particles::{scatter, Particle};
-use crate::scene::{ObjectSpec, Scene};
+use crate::mesh::{check_topology, load_obj, Adjacency, Mesh, Texture};
+use crate::particles::{emissive_materials, scatter, Particle};
+use crate::scene::{BackgroundPaint, ObjectSpec, Scene};
 use crate::sources::{gltf_object, GltfCamera, GltfNode, Sources};
 use crate::stream::StrokeStream;
-use crate::strokes::{motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
+use crate::strokes::{background_strokes, motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
 use crate::visibility::DepthBuffer;
 
 /// Per-frame counts and timings.
@@ -93,6 +93,10 @@ struct ObjectState {
     reference: Arc<Mesh>,
     particles: Vec<Particle>,
     brush: usize,
+    /// Face adjacency of the init frame's topology, for `follow_surface`.
+    adjacency: Option<Arc<Adjacency>>,
+    /// Per material, whether it emits (`emission`).
+    emissive: Vec<bool>,
 }
 
 /// A scene ready to render any of its frames.
@@ -106,6 +110,10 @@ pub struct Renderer {
     gltf_camera: Option<GltfCamera>,
     /// The compositor, with the canvas memory handed back by [`Renderer::recycle`].
     compositor: std::sync::Mutex<crate::composite::Compositor>,
+    /// The `[background]` plate under the paint.
+    plate: Option<Arc<Plate>>,
+    /// `[background.paint]` and its brush in the brush table.
+    background: Option<(BackgroundPaint, usize)>,
 }
 
 impl Renderer {
@@ -140,16 +148,24 @@ impl Renderer {
                     brushes.len() - 1
                 }
             };
+            let adjacency = spec
+                .follow_surface
+                .is_some()
+                .then(|| Arc::new(Adjacency::new(&mesh)));
+            let emissive = emissive_materials(&mesh, spec);
             objects.push(ObjectState {
                 spec: spec.clone(),
                 gltf,
                 reference: mesh,
                 particles,
                 brush,
+                adjacency,
+                emissive,
             });
         }
         let scene_diagonal = (hi - lo).length().max(1e-6);
         let gltf_camera = GltfCamera::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
+        let (plate, background) = background_state(&scene, &mut brushes)?;
         Ok(Renderer {
             scene,
             objects,
@@ -157,6 +173,8 @@ impl Renderer {
             scene_diagonal,
             gltf_camera,
             compositor: Default::default(),
+            plate,
+            background,
         })
     }
 
@@ -290,6 +308,19 @@ impl Renderer {
             &mut strokes,
             file.render.order_tolerance * self.scene_diagonal,
         );
+        if let (Some((paint, brush)), Some(plate)) = (&self.background, &self.plate) {
+            // The plane at infinity is painted first, under every object's strokes.
+            let mut all = background_strokes(
+                paint,
+                plate,
+                file.seed,
+                (cam.width, cam.height),
+                file.render.stroke_points.clamp(2, 64) as usize,
+                *brush,
+            );
+            all.append(&mut strokes);
+            strokes = all;
+        }
         stats.painted = strokes.len();
         stats.t_strokes = t2.elapsed().as_secs_f64();
 
@@ -341,6 +372,8 @@ impl Renderer {
                     .transform_vector3(Vec3::from(o.spec.orientation.goal)),
                 object: oi as u32,
                 brush: o.brush,
+                follow: o.spec.follow_surface.as_ref().zip(o.adjacency.as_deref()),
+                emissive: &o.emissive,
             };
             let reseeded;
             let particles = if opts.baseline == Baseline::Reseed {
@@ -390,6 +423,7 @@ impl Renderer {
             ground: srgb8_to_linear(self.scene.file.canvas.ground),
             grain: self.scene.file.canvas.grain,
             mattes: 0,
+            plate: self.plate.clone(),
         }
     }
 
@@ -485,6 +519,63 @@ impl Renderer {
             .collect::<Result<_>>()?;
         Ok(motion_field(&zbuf, &next, &self.camera(frame + 1)))
     }
+}
+
+/// The scene's `[background]`: the plate (image decoded to linear RGB, gradient) and
+/// the painted background's settings with its brush, added to `brushes` if new.
+#[allow(clippy::type_complexity)]
+fn background_state(
+    scene: &Scene,
+    brushes: &mut Vec<BrushPreset>,
+) -> Result<(Option<Arc<Plate>>, Option<(BackgroundPaint, usize)>)> {
+    let Some(bg) = &scene.file.background else {
+        return Ok((None, None));
+    };
+    let image = match &bg.plate {
+        Some(p) => {
+            let path = scene.resolve(p);
+            let img = image::open(&path)
+                .map_err(|e| {
+                    Error::Invalid(format!(
+                        "background.plate: cannot read {}: {e}",
+                        path.display()
+                    ))
+                })?
+                .to_rgb8();
+            let lut: Vec<f32> = (0..256)
+                .map(|c| crate::color::srgb_to_linear(c as f32 / 255.0))
+                .collect();
+            Some(PlateImage {
+                width: img.width(),
+                height: img.height(),
+                rgb: img.pixels().map(|p| p.0.map(|c| lut[c as usize])).collect(),
+                fit: bg.fit,
+            })
+        }
+        None => None,
+    };
+    let plate = Plate {
+        image,
+        gradient: bg
+            .gradient()
+            .map(|(t, b)| (srgb8_to_linear(t), srgb8_to_linear(b))),
+        ground: srgb8_to_linear(scene.file.canvas.ground),
+    };
+    let paint = match &bg.paint {
+        Some(p) => {
+            let preset = scene.presets.get(&p.brush)?.clone();
+            let i = match brushes.iter().position(|b| b.name == preset.name) {
+                Some(i) => i,
+                None => {
+                    brushes.push(preset);
+                    brushes.len() - 1
+                }
+            };
+            Some((p.clone(), i))
+        }
+        None => None,
+    };
+    Ok((Some(Arc::new(plate)), paint))
 }
 
 pub use crate::sources::mesh_path;

@@ -13,10 +13,12 @@
 //! every frame. [`check_topology`] enforces that. Zero-area faces stay in the mesh (they
 //! are part of its topology) but never receive particles and never rasterise.
 
+mod adjacency;
 pub mod gltf;
 mod obj;
 mod texture;
 
+pub use adjacency::{Adjacency, NO_FACE};
 pub use gltf::{GltfAsset, GltfError};
 pub use obj::{load_obj, MeshError};
 pub use texture::Texture;
@@ -35,6 +37,9 @@ pub struct Material {
     pub kd: [f32; 3],
     /// The `map_Kd` texture, if any.
     pub texture: Option<Arc<Texture>>,
+    /// Emission colour as linear RGB (MTL `Ke`, glTF `emissiveFactor`; may exceed 1);
+    /// black when the material does not emit.
+    pub emission: [f32; 3],
 }
 
 /// A triangle mesh.

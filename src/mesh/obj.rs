@@ -214,10 +214,15 @@ fn load_materials(
             .diffuse
             .unwrap_or([0.8; 3])
             .map(|c| srgb_to_linear(c.clamp(0.0, 1.0)));
+        let emission = m
+            .emissive
+            .unwrap_or([0.0; 3])
+            .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
         out.push(Material {
             name: m.name.clone(),
             kd,
             texture,
+            emission,
         });
     }
     Ok(out)

@@ -10,12 +10,14 @@
 //! every key is generated from the same definitions (see `docs/scene.md`).
 
 mod animation;
+mod art;
 mod check;
 mod object;
 pub mod reference;
 mod spec;
 
 pub use animation::{Interpolation, Key, Keyed};
+pub use art::{BackgroundPaint, BackgroundSpec, EmissionSpec, FollowSurface, PlateFit};
 pub use object::{
     ColorSource, Distribution, ObjectSpec, OrientationSpec, RgbDistribution, TransformKey,
     TransformSpec,
@@ -104,6 +106,14 @@ impl Scene {
         }
         f.camera.validate("camera", &mut errs);
         f.render.validate(&mut errs);
+        if let Some(b) = &f.background {
+            b.validate(&mut errs);
+            if let Some(p) = &b.paint {
+                if let Err(e) = self.presets.get(&p.brush) {
+                    errs.push(format!("background.paint.brush: {e}"));
+                }
+            }
+        }
         for (i, l) in f.lights.iter().enumerate() {
             l.validate(&format!("lights[{i}]"), &mut errs);
         }

@@ -335,6 +335,20 @@ pub struct ObjectSpec {
     /// Animated rigid transform. Default identity.
     #[serde(default)]
     pub transform: Option<TransformSpec>,
+    /// Trace strokes over the surface instead of along a straight chord: `true` or a
+    /// table (see [`FollowSurface`](super::FollowSurface)). Default: off.
+    #[serde(default, deserialize_with = "super::art::follow_surface_key")]
+    #[schemars(with = "Option<super::art::FollowSurfaceKey>")]
+    pub follow_surface: Option<super::art::FollowSurface>,
+    /// Emissive faces, painted unlit in their own colour (light panels, signs): a table
+    /// (see [`EmissionSpec`](super::EmissionSpec)); `emission = {}` makes every material
+    /// with a non-black MTL `Ke` or glTF `emissiveFactor` emit. Default: none.
+    #[serde(default)]
+    pub emission: Option<super::art::EmissionSpec>,
+    /// Paint every stroke of the object in its base colour, without scene lighting
+    /// (no ambient, diffuse or specular term). Default false.
+    #[serde(default)]
+    pub unlit: bool,
 }
 
 fn default_brush() -> String {
@@ -455,6 +469,12 @@ impl ObjectSpec {
             if !(lo..=hi).contains(&v) {
                 errs.push(format!("{key}.{n}: {v} is outside {lo}–{hi}"));
             }
+        }
+        if let Some(f) = &self.follow_surface {
+            f.validate(&format!("{key}.follow_surface"), errs);
+        }
+        if let Some(e) = &self.emission {
+            e.validate(&format!("{key}.emission"), errs);
         }
         if let Some(t) = &self.transform {
             if t.keys.windows(2).any(|w| w[1].frame <= w[0].frame) {

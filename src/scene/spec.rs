@@ -47,6 +47,10 @@ pub struct SceneFile {
     /// The objects to paint.
     #[serde(default)]
     pub objects: Vec<ObjectSpec>,
+    /// What lies behind the objects: a plate image or gradient, and painted background
+    /// strokes. Default: none (the bare `canvas.ground`).
+    #[serde(default)]
+    pub background: Option<super::art::BackgroundSpec>,
 }
 
 fn default_seed() -> u64 {

@@ -12,12 +12,13 @@
 use glam::{Quat, Vec3};
 
 use super::lighting::Lighting;
+use super::trace::{trace, TraceSpec};
 use super::{quantize, stroke_id, Stroke, StrokePoint};
 use crate::camera::Camera;
 use crate::math::smoothstep;
-use crate::mesh::Mesh;
+use crate::mesh::{Adjacency, Mesh};
 use crate::particles::{locate, Particle};
-use crate::scene::ObjectSpec;
+use crate::scene::{FollowSurface, ObjectSpec};
 use crate::visibility::DepthBuffer;
 
 /// Why a particle makes no stroke.
@@ -54,6 +55,10 @@ pub(crate) struct StrokeContext<'a> {
     pub(crate) object: u32,
     /// The object's brush in the frame's brush table.
     pub(crate) brush: usize,
+    /// `follow_surface`, with the object's face adjacency: trace paths over the mesh.
+    pub(crate) follow: Option<(&'a FollowSurface, &'a Adjacency)>,
+    /// Per material, whether its faces emit (`emission`): painted unlit.
+    pub(crate) emissive: &'a [bool],
 }
 
 /// The thesis's construction: O' = N × (O × N), the goal projected onto the tangent
@@ -102,24 +107,18 @@ impl StrokeContext<'_> {
                 Cull::Hidden
             });
         }
-        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(self.goal, n);
-        // The path bends by `bend` in total within the tangent plane.
-        let k = self.points;
-        let step = p.length / (k - 1) as f32;
-        let mut pts = Vec::with_capacity(k);
-        let mut q = pos - dir * (p.length * self.anchor);
-        for i in 0..k {
-            let pr = self.cam.project(q).ok_or(Cull::View)?;
-            pts.push(StrokePoint {
-                pos: pr.pixel,
-                pressure: p.pressure,
-                tilt: 0.0,
-            });
-            if i + 1 < k {
-                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
-                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
-            }
-        }
+        let (path, dir) = self.path(p, pos, n);
+        let pts = path
+            .into_iter()
+            .map(|q| {
+                self.cam.project(q).map(|pr| StrokePoint {
+                    pos: pr.pixel,
+                    pressure: p.pressure,
+                    tilt: 0.0,
+                })
+            })
+            .collect::<Option<Vec<_>>>()
+            .ok_or(Cull::View)?;
         let flat_width = self.cam.pixels_at(p.width, anchor.depth);
         let width = if self.width_follows_surface {
             // The world-space width laid across the surface, perpendicular to the
@@ -149,11 +148,60 @@ impl StrokeContext<'_> {
             id: stroke_id(self.object, p.index),
             points: pts,
             width,
-            color: quantize(self.lighting.shade(self.spec, p.color, pos, n, to_eye)),
+            color: quantize(if self.unlit(p) {
+                p.color
+            } else {
+                self.lighting.shade(self.spec, p.color, pos, n, to_eye)
+            }),
             opacity: facing_fade * hidden_fade,
             depth: anchor.depth,
             brush: self.brush,
             seed: p.seed,
         })
+    }
+
+    /// Whether `p` paints its colour without lighting: `unlit`, or an emissive face.
+    fn unlit(&self, p: &Particle) -> bool {
+        self.spec.unlit
+            || crate::particles::face_material(self.mesh, p.face as usize)
+                .is_some_and(|m| self.emissive.get(m).copied().unwrap_or(false))
+    }
+
+    /// The stroke's path in scene space and its direction at the particle: traced over
+    /// the surface with `follow_surface`, else the chord bent by `bend` in the tangent
+    /// plane at `pos` (normal `n`).
+    fn path(&self, p: &Particle, pos: Vec3, n: Vec3) -> (Vec<Vec3>, Vec3) {
+        if let Some((f, adj)) = self.follow {
+            let spec = TraceSpec {
+                goal: self.goal,
+                jitter: p.jitter,
+                bend: p.bend,
+                length: p.length,
+                anchor: self.anchor,
+                points: f.points.clamp(2, 64) as usize,
+                max_turn: f.max_turn.to_radians(),
+            };
+            let (path, dir) = trace(self.mesh, adj, p.face as usize, p.bary, &spec);
+            let dir = if dir == Vec3::ZERO {
+                surface_direction(self.goal, n)
+            } else {
+                dir
+            };
+            return (path, dir);
+        }
+        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(self.goal, n);
+        // The path bends by `bend` in total within the tangent plane.
+        let k = self.points;
+        let step = p.length / (k - 1) as f32;
+        let mut pts = Vec::with_capacity(k);
+        let mut q = pos - dir * (p.length * self.anchor);
+        for i in 0..k {
+            pts.push(q);
+            if i + 1 < k {
+                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
+                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
+            }
+        }
+        (pts, dir)
     }
 }

@@ -16,21 +16,30 @@
 //! - `build` turns one particle on its frame's mesh into a stroke: it orients and bends
 //!   the path in the surface's tangent plane ([`surface_direction`]), projects it, and
 //!   culls or fades it by view, facing and depth;
+//! - `trace` walks a `follow_surface` stroke's path over the mesh, across triangle edges,
+//!   so that the path bends with the surface;
 //! - `lighting` colours it: ambient, Lambert and Blinn–Phong per particle, rounded to
 //!   8-bit sRGB ([`quantize`]) so that every back end sees the same colour;
 //! - `motion` gives the screen-space motion of the surface under each pixel to the next
 //!   frame (the EXR motion pass), from the same surface points and projection.
 //!
+//! - `background` lays the painted background's strokes (`[background.paint]`) in
+//!   canvas space, on a plane at infinity, keyed per stroke.
+//!
 //! Ordering ([`sort_in_layers`]) is here too, so that a frame's strokes are in painting
 //! order before any back end sees them.
 
+mod background;
 mod build;
 mod lighting;
 mod motion;
+mod trace;
 
 pub use build::surface_direction;
+pub(crate) use background::background_strokes;
 pub(crate) use build::{Cull, StrokeContext};
 pub use lighting::quantize;
+pub use trace::{trace, TraceSpec};
 pub(crate) use lighting::Lighting;
 pub(crate) use motion::motion_field;
 

@@ -206,16 +206,21 @@ pub fn materials(path: &Path, l: &Loaded) -> Result<Vec<Material>, GltfError> {
             }
             None => None,
         };
+        let emission = m
+            .emissive_factor()
+            .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
         out.push(Material {
             name: m.name().map_or_else(|| at.clone(), String::from),
             kd,
             texture,
+            emission,
         });
     }
     out.push(Material {
         name: "glTF default material".into(),
         kd: [1.0; 3],
         texture: None,
+        emission: [0.0; 3],
     });
     Ok(out)
 }
