@@ -30,7 +30,9 @@ use crate::particles::{emissive_materials, scatter, Particle};
 use crate::scene::{BackgroundPaint, ObjectSpec, Scene};
 use crate::sources::{gltf_object, GltfCamera, GltfNode, Sources};
 use crate::stream::StrokeStream;
-use crate::strokes::{background_strokes, motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext};
+use crate::strokes::{
+    background_strokes, motion_field, sort_in_layers, Cull, Lighting, Stroke, StrokeContext,
+};
 use crate::visibility::DepthBuffer;
 
 /// Per-frame counts and timings.

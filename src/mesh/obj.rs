@@ -7,7 +7,6 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use super::{Material, Mesh, Texture};
-use crate::color::srgb_to_linear;
 
 /// Errors from loading meshes.
 #[derive(Debug, thiserror::Error)]
@@ -210,14 +209,13 @@ fn load_materials(
             }
             _ => None,
         };
-        let kd = m
-            .diffuse
-            .unwrap_or([0.8; 3])
-            .map(|c| srgb_to_linear(c.clamp(0.0, 1.0)));
-        let emission = m
-            .emissive
-            .unwrap_or([0.0; 3])
-            .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
+        // `Kd` is a linear reflectance, as glTF's `baseColorFactor` is: the two share
+        // one material path (only texture texels are sRGB-decoded).
+        let kd = m.diffuse.unwrap_or([0.8; 3]).map(|c| c.clamp(0.0, 1.0));
+        let emission =
+            m.emissive
+                .unwrap_or([0.0; 3])
+                .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
         out.push(Material {
             name: m.name.clone(),
             kd,

@@ -35,13 +35,13 @@ mod lighting;
 mod motion;
 mod trace;
 
-pub use build::surface_direction;
 pub(crate) use background::background_strokes;
+pub use build::surface_direction;
 pub(crate) use build::{Cull, StrokeContext};
 pub use lighting::quantize;
-pub use trace::{trace, TraceSpec};
 pub(crate) use lighting::Lighting;
 pub(crate) use motion::motion_field;
+pub use trace::{trace, TraceSpec};
 
 use glam::Vec2;
 use rayon::slice::ParallelSliceMut;

@@ -209,7 +209,9 @@ impl Walker<'_> {
         }
         let angle = self.v.cross(t).dot(self.f.n).atan2(self.v.dot(t));
         let turn = angle.clamp(-limit, limit);
-        let v = self.f.flatten(Quat::from_axis_angle(self.f.n, turn) * self.v);
+        let v = self
+            .f
+            .flatten(Quat::from_axis_angle(self.f.n, turn) * self.v);
         if v != Vec3::ZERO {
             self.v = v;
         }
