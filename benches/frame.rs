@@ -13,6 +13,11 @@
 //! The criterion group measures each configuration twice: a fresh canvas per frame
 //! (`composite::paint`), and `…/batch`, a `Compositor` that reuses the previous frame's
 //! canvas memory and grain as a batch render does.
+//!
+//! `frame/strokes/…` times stroke building (`Renderer::stroke_stream`: meshes, depth
+//! buffer, building, culling, sorting) for a generated icosphere at 1920×1080 with
+//! straight strokes and with `follow_surface` (8 points), and one run reports the
+//! building time per 10,000 strokes against the same frame's paint time.
 
 use std::time::{Duration, Instant};
 
@@ -122,7 +127,159 @@ fn report(name: &str, stream: &StrokeStream, threads: usize) {
     );
 }
 
+/// A renderer for a level-5 icosphere (20,480 faces) filling a 1920×1080 frame, with
+/// about 20,000 particles (about 10,000 facing the camera); `extra` is added to the
+/// object. The files live in `dir`.
+fn sphere_renderer(dir: &std::path::Path, extra: &str) -> impasto::render::Renderer {
+    let (pos, tris) = icosphere(5);
+    let mut obj = String::new();
+    for p in &pos {
+        obj += &format!(
+            "v {} {} {}\nvn {} {} {}\n",
+            p[0], p[1], p[2], p[0], p[1], p[2]
+        );
+    }
+    for t in &tris {
+        obj += &format!(
+            "f {0}//{0} {1}//{1} {2}//{2}\n",
+            t[0] + 1,
+            t[1] + 1,
+            t[2] + 1
+        );
+    }
+    std::fs::write(dir.join("ball.obj"), obj).expect("write");
+    let scene = format!(
+        "seed = 1\n[canvas]\nwidth = 1920\nheight = 1080\n[frames]\nstart = 1\nend = 1\n\
+         [camera]\nposition = [0, 0, 3.2]\nfov = 40\n[[lights]]\nkind = \"directional\"\n\
+         [render]\nstroke_anchor = 0.5\n[[objects]]\nname = \"ball\"\nmesh = \"ball.obj\"\n\
+         density = 1592\nwidth = {{ mean = 0.03, std = 0.005, min = 0.01 }}\n\
+         length = {{ mean = 0.12, std = 0.02, min = 0.02 }}\n{extra}\n"
+    );
+    let path = dir.join(format!("ball{}.toml", extra.len()));
+    std::fs::write(&path, scene).expect("write");
+    impasto::render::load(&path).expect("scene")
+}
+
+/// A unit icosphere subdivided `levels` times.
+fn icosphere(levels: usize) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let norm = |p: [f32; 3]| {
+        let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        p.map(|c| c / l)
+    };
+    let mut pos: Vec<[f32; 3]> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .map(norm)
+    .to_vec();
+    let mut tris: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut next = Vec::with_capacity(tris.len() * 4);
+        for [a, b, c] in tris {
+            let mut m = |x: u32, y: u32| -> u32 {
+                *mid.entry((x.min(y), x.max(y))).or_insert_with(|| {
+                    let (p, q) = (pos[x as usize], pos[y as usize]);
+                    pos.push(norm([p[0] + q[0], p[1] + q[1], p[2] + q[2]]));
+                    pos.len() as u32 - 1
+                })
+            };
+            let (ab, bc, ca) = (m(a, b), m(b, c), m(c, a));
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        tris = next;
+    }
+    (pos, tris)
+}
+
+/// One run of stroke building with and without tracing, against the frame's paint time.
+fn report_strokes(plain: &impasto::render::Renderer, traced: &impasto::render::Renderer) {
+    let opts = impasto::render::RenderOptions::default();
+    let time = |r: &impasto::render::Renderer| {
+        let _ = r.stroke_stream(1, &opts).expect("strokes"); // warm
+        let runs = 5;
+        let t = Instant::now();
+        let mut n = 0;
+        for _ in 0..runs {
+            n = r.stroke_stream(1, &opts).expect("strokes").0.strokes.len();
+        }
+        (t.elapsed().as_secs_f64() / runs as f64, n)
+    };
+    let (tp, np) = time(plain);
+    let (tt, nt) = time(traced);
+    let (stream, _) = traced.stroke_stream(1, &opts).expect("strokes");
+    let t = Instant::now();
+    let canvas = paint(&stream, &CompositeOptions::default()).expect("paint");
+    let paint_s = t.elapsed().as_secs_f64();
+    std::hint::black_box(canvas.width());
+    let per10k = tt * 1e4 / nt.max(1) as f64;
+    eprintln!(
+        "[frame] strokes 1920x1080: straight {np} strokes built in {:.1} ms; traced (8 points) {nt} \
+         in {:.1} ms = {:.1} ms per 10,000 traced strokes (tracing adds {:.1} ms); this frame paints \
+         in {:.1} ms: building is {:.1}% of painting",
+        tp * 1e3,
+        tt * 1e3,
+        per10k * 1e3,
+        (tt - tp) * 1e3,
+        paint_s * 1e3,
+        100.0 * tt / paint_s
+    );
+}
+
 fn bench(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let plain = sphere_renderer(dir.path(), "");
+    let traced = sphere_renderer(dir.path(), "follow_surface = { points = 8 }");
+    report_strokes(&plain, &traced);
+    {
+        let opts = impasto::render::RenderOptions::default();
+        let mut g = c.benchmark_group("frame/strokes");
+        g.sample_size(10)
+            .warm_up_time(Duration::from_millis(100))
+            .measurement_time(Duration::from_secs(3));
+        for (name, r) in [("straight", &plain), ("traced", &traced)] {
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    std::hint::black_box(
+                        r.stroke_stream(1, &opts).expect("strokes").0.strokes.len(),
+                    )
+                })
+            });
+        }
+        g.finish();
+    }
     let mut configs = vec![(
         "1920x1080/20k",
         workload::workload("round-oil", 20_000, 1920, 1080),

@@ -101,3 +101,113 @@ fn docs_link_to_files_that_exist() {
     }
     assert!(checked > 5);
 }
+
+/// Renders docs/examples/`name` (one of the art-direction examples) at a quarter of its
+/// canvas size: the scene text with its `[canvas]` shrunk and its relative paths made
+/// absolute, written to a temporary folder. Returns the picture and the stderr.
+fn render_art_example_quarter(name: &str) -> (image::RgbImage, String) {
+    let ex = docs().join("examples");
+    let text = std::fs::read_to_string(ex.join(name)).unwrap();
+    let mut size = (0, 0);
+    let text: String = text
+        .lines()
+        .map(|l| {
+            let n = |k: &str| l.strip_prefix(k).and_then(|v| v.trim().parse::<u32>().ok());
+            if let Some(w) = n("width = ") {
+                size.0 = w / 4;
+                format!("width = {}", w / 4)
+            } else if let Some(h) = n("height = ") {
+                size.1 = h / 4;
+                format!("height = {}", h / 4)
+            } else {
+                l.replace("\"../", &format!("\"{}/../", ex.display()))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join(name);
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("x.####.png");
+    let (code, _, err) = impasto(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{name}: {err}");
+    let img = image::open(dir.path().join("x.0001.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(img.dimensions(), size, "{name}");
+    (img, err)
+}
+
+/// Mean colour of the `w × h` block at `(x, y)`.
+fn block_mean(img: &image::RgbImage, (x, y, w, h): (u32, u32, u32, u32)) -> [f64; 3] {
+    let mut s = [0.0; 3];
+    for j in y..y + h {
+        for i in x..x + w {
+            for (k, v) in s.iter_mut().enumerate() {
+                *v += img.get_pixel(i, j).0[k] as f64;
+            }
+        }
+    }
+    s.map(|v| v / (w * h) as f64)
+}
+
+#[test]
+fn follow_form_example_renders_traced_strokes_on_spot() {
+    let Some(_) = shared_data() else { return };
+    let (img, _) = render_art_example_quarter("follow-form.toml");
+    let g = img.get_pixel(0, 0).0;
+    let painted = img
+        .pixels()
+        .filter(|p| {
+            (0..3)
+                .map(|c| (p.0[c] as i32 - g[c] as i32).abs())
+                .sum::<i32>()
+                > 40
+        })
+        .count();
+    assert!(painted > 1500, "only {painted} painted pixels");
+}
+
+#[test]
+fn cornell_example_renders_its_mtl_colours_with_missing_textures_as_warnings() {
+    let Some(_) = shared_data() else { return };
+    let (img, err) = render_art_example_quarter("cornell.toml");
+    // The MTL names textures that do not exist: warnings, not errors.
+    assert!(
+        err.contains("warning") && err.contains("dummy_texture.png"),
+        "{err}"
+    );
+    let (w, h) = img.dimensions();
+    let left = block_mean(&img, (2, h / 3, w / 12, h / 3));
+    let right = block_mean(&img, (w - 2 - w / 12, h / 3, w / 12, h / 3));
+    assert!(
+        left[0] > 2.0 * left[1] && left[0] > 2.0 * left[2],
+        "left wall {left:?}"
+    );
+    assert!(
+        right[1] > 2.0 * right[0] && right[1] > 2.0 * right[2],
+        "right wall {right:?}"
+    );
+}
+
+#[test]
+fn background_example_renders_a_painted_gradient() {
+    let Some(_) = shared_data() else { return };
+    let (img, _) = render_art_example_quarter("background.toml");
+    let (w, h) = img.dimensions();
+    let top = block_mean(&img, (0, 0, w / 4, 4));
+    let bottom = block_mean(&img, (0, h - 4, w / 4, 4));
+    assert!(top[2] > top[0] + 30.0, "sky is not blue: {top:?}");
+    assert!(
+        bottom[0] > bottom[2] + 30.0,
+        "ground is not warm: {bottom:?}"
+    );
+}

@@ -125,7 +125,8 @@ fn enum_doc(def: &Value) -> Option<String> {
             .and_then(Value::as_array)
             .map(|e| e.iter().map(|x| format!("`{}`", compact(x))).collect())
             .or_else(|| v.get("const").map(|c| vec![format!("`{}`", compact(c))]))
-            .unwrap_or_default();
+            // An untagged alternative (a boolean or a table): its type.
+            .unwrap_or_else(|| vec![type_name(v)]);
         let doc = v
             .get("description")
             .and_then(Value::as_str)

@@ -58,6 +58,8 @@ struct Face {
     grad: [Vec3; 3],
     /// Unit normal, oriented to the vertex normals' side.
     n: Vec3,
+    /// The corners' vertex normals.
+    vn: [Vec3; 3],
 }
 
 fn face(mesh: &Mesh, t: usize) -> Option<Face> {
@@ -73,15 +75,24 @@ fn face(mesh: &Mesh, t: usize) -> Option<Face> {
         return None; // degenerate on this frame
     }
     let grad = std::array::from_fn(|k| raw.cross(p[(k + 2) % 3] - p[(k + 1) % 3]) / n2);
-    let vn: Vec3 = tri.iter().map(|&i| mesh.normals[i]).sum();
+    let vn = tri.map(|i| mesh.normals[i]);
     let n = raw / n2.sqrt();
-    let n = if n.dot(vn) < 0.0 { -n } else { n };
-    Some(Face { p, grad, n })
+    let n = if n.dot(vn[0] + vn[1] + vn[2]) < 0.0 {
+        -n
+    } else {
+        n
+    };
+    Some(Face { p, grad, n, vn })
 }
 
 impl Face {
     fn point(&self, b: [f32; 3]) -> Vec3 {
         self.p[0] * b[0] + self.p[1] * b[1] + self.p[2] * b[2]
+    }
+
+    /// The interpolated (shading) normal at `b`, or the face normal.
+    fn shading_normal(&self, b: [f32; 3]) -> Vec3 {
+        (self.vn[0] * b[0] + self.vn[1] * b[1] + self.vn[2] * b[2]).normalize_or(self.n)
     }
 
     /// `v` in this face's plane, unit length (or zero).
@@ -227,10 +238,20 @@ fn g_flatten_or(f: &Face, v: Vec3) -> Vec3 {
     }
 }
 
-/// The goal direction at fraction `frac` (0–1) along the stroke, in face `f`'s plane.
-fn goal_at(f: &Face, s: &TraceSpec, frac: f32) -> Vec3 {
+/// The goal direction at fraction `frac` (0–1) along the stroke, at barycentric `b` of
+/// face `f`: made in the tangent plane of the interpolated normal there (as a straight
+/// stroke's is, so that directions vary smoothly from face to face), then laid into the
+/// face's plane.
+fn goal_at(f: &Face, b: [f32; 3], s: &TraceSpec, frac: f32) -> Vec3 {
+    let n = f.shading_normal(b);
     let angle = s.jitter + s.bend * (frac - 0.5);
-    Quat::from_axis_angle(f.n, angle) * surface_direction(s.goal, f.n)
+    let d = Quat::from_axis_angle(n, angle) * surface_direction(s.goal, n);
+    let flat = f.flatten(d);
+    if flat == Vec3::ZERO {
+        surface_direction(s.goal, f.n)
+    } else {
+        flat
+    }
 }
 
 /// The path of the stroke whose particle sits on face `face` at `bary`: `spec.points`
@@ -256,7 +277,7 @@ pub fn trace(
     // Points j with j·h < back lie behind the particle.
     let behind = (0..k).filter(|&j| (j as f32) * h < back).count();
     let limit = spec.max_turn.max(0.0) / (k - 1) as f32;
-    let start_dir = goal_at(&f, spec, spec.anchor);
+    let start_dir = goal_at(&f, tidy(bary), spec, spec.anchor);
     let start = At {
         face: face_index,
         bary: tidy(bary),
@@ -280,7 +301,7 @@ pub fn trace(
         *pt = w.pos();
         if length > 0.0 {
             let frac = (dist + back) / length;
-            w.steer(goal_at(&w.f, spec, frac), limit);
+            w.steer(goal_at(&w.f, w.at.bary, spec, frac), limit);
         }
     }
     // Backward: points `behind − 1` down to 0, walking against the direction.
@@ -300,7 +321,7 @@ pub fn trace(
         travelled = dist;
         pts[j] = w.pos();
         let frac = (j as f32) * h / length.max(f32::MIN_POSITIVE);
-        w.steer(-goal_at(&w.f, spec, frac), limit);
+        w.steer(-goal_at(&w.f, w.at.bary, spec, frac), limit);
     }
     (pts, start_dir)
 }
