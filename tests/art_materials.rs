@@ -79,8 +79,8 @@ fn mean(png: &Path, x0: u32, x1: u32) -> [f64; 3] {
     for y in 60..100 {
         for x in x0..x1 {
             let p = img.get_pixel(x, y).0;
-            for k in 0..3 {
-                s[k] += p[k] as f64;
+            for (v, c) in s.iter_mut().zip(p) {
+                *v += c as f64;
             }
             n += 1.0;
         }
@@ -113,7 +113,7 @@ fn render_panels(d: &Path, name: &str, extra: &str) -> (i32, String, [f64; 3], [
     common::write(
         d,
         "p.mtl",
-        &format!("newmtl panel\nKd 0.1 0.1 0.1\nKe 8 6 2\n\nnewmtl wall\nKd 0.5 0.5 0.5\nmap_Kd missing.png\n"),
+        "newmtl panel\nKd 0.1 0.1 0.1\nKe 8 6 2\n\nnewmtl wall\nKd 0.5 0.5 0.5\nmap_Kd missing.png\n",
     );
     let scene = format!(
         "{}[render]\nambient = 0.3\n{}",

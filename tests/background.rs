@@ -34,8 +34,8 @@ fn block(img: &image::RgbImage, x: u32, y: u32, w: u32, h: u32) -> [f64; 3] {
     let mut s = [0.0; 3];
     for j in y..y + h {
         for i in x..x + w {
-            for k in 0..3 {
-                s[k] += img.get_pixel(i, j).0[k] as f64;
+            for (k, v) in s.iter_mut().enumerate() {
+                *v += img.get_pixel(i, j).0[k] as f64;
             }
         }
     }

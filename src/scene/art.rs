@@ -12,7 +12,7 @@
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::check::check_rgb;
-use super::object::{Distribution, RgbDistribution};
+use super::{Distribution, RgbDistribution};
 
 /// `follow_surface`: strokes traced over the surface.
 ///

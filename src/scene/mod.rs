@@ -17,6 +17,7 @@ pub mod reference;
 mod spec;
 
 pub use animation::{Interpolation, Key, Keyed};
+pub(crate) use art::{follow_surface_key, FollowSurfaceKey};
 pub use art::{BackgroundPaint, BackgroundSpec, EmissionSpec, FollowSurface, PlateFit};
 pub use object::{
     ColorSource, Distribution, ObjectSpec, OrientationSpec, RgbDistribution, TransformKey,

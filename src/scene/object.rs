@@ -337,14 +337,14 @@ pub struct ObjectSpec {
     pub transform: Option<TransformSpec>,
     /// Trace strokes over the surface instead of along a straight chord: `true` or a
     /// table (see [`FollowSurface`](super::FollowSurface)). Default: off.
-    #[serde(default, deserialize_with = "super::art::follow_surface_key")]
-    #[schemars(with = "Option<super::art::FollowSurfaceKey>")]
-    pub follow_surface: Option<super::art::FollowSurface>,
+    #[serde(default, deserialize_with = "super::follow_surface_key")]
+    #[schemars(with = "Option<super::FollowSurfaceKey>")]
+    pub follow_surface: Option<super::FollowSurface>,
     /// Emissive faces, painted unlit in their own colour (light panels, signs): a table
     /// (see [`EmissionSpec`](super::EmissionSpec)); `emission = {}` makes every material
     /// with a non-black MTL `Ke` or glTF `emissiveFactor` emit. Default: none.
     #[serde(default)]
-    pub emission: Option<super::art::EmissionSpec>,
+    pub emission: Option<super::EmissionSpec>,
     /// Paint every stroke of the object in its base colour, without scene lighting
     /// (no ambient, diffuse or specular term). Default false.
     #[serde(default)]

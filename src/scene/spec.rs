@@ -50,7 +50,7 @@ pub struct SceneFile {
     /// What lies behind the objects: a plate image or gradient, and painted background
     /// strokes. Default: none (the bare `canvas.ground`).
     #[serde(default)]
-    pub background: Option<super::art::BackgroundSpec>,
+    pub background: Option<super::BackgroundSpec>,
 }
 
 fn default_seed() -> u64 {

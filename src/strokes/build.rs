@@ -11,6 +11,7 @@
 
 use glam::{Quat, Vec3};
 
+use super::direction::surface_direction;
 use super::lighting::Lighting;
 use super::trace::{trace, TraceSpec};
 use super::{quantize, stroke_id, Stroke, StrokePoint};
@@ -59,17 +60,6 @@ pub(crate) struct StrokeContext<'a> {
     pub(crate) follow: Option<(&'a FollowSurface, &'a Adjacency)>,
     /// Per material, whether its faces emit (`emission`): painted unlit.
     pub(crate) emissive: &'a [bool],
-}
-
-/// The thesis's construction: O' = N × (O × N), the goal projected onto the tangent
-/// plane on O's side; a stable tangent when O is (nearly) parallel to N.
-pub fn surface_direction(goal: Vec3, n: Vec3) -> Vec3 {
-    let v = goal.cross(n);
-    if v.length_squared() > 1e-8 * goal.length_squared().max(1e-12) {
-        return n.cross(v).normalize();
-    }
-    let axis = if n.x.abs() < 0.9 { Vec3::X } else { Vec3::Z };
-    (axis - n * axis.dot(n)).normalize()
 }
 
 impl StrokeContext<'_> {

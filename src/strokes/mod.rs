@@ -31,13 +31,14 @@
 
 mod background;
 mod build;
+mod direction;
 mod lighting;
 mod motion;
 mod trace;
 
 pub(crate) use background::background_strokes;
-pub use build::surface_direction;
 pub(crate) use build::{Cull, StrokeContext};
+pub use direction::surface_direction;
 pub use lighting::quantize;
 pub(crate) use lighting::Lighting;
 pub(crate) use motion::motion_field;

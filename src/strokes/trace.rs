@@ -18,7 +18,7 @@
 
 use glam::{Quat, Vec3};
 
-use super::build::surface_direction;
+use super::direction::surface_direction;
 use crate::mesh::{Adjacency, Mesh, NO_FACE};
 
 /// Most edge crossings in one path before the walk gives up (a guard against cycling
