@@ -22,16 +22,17 @@ use rayon::prelude::*;
 
 use crate::brush::BrushPreset;
 use crate::camera::Camera;
-use crate::canvas::{Canvas, CanvasConfig};
+use crate::canvas::{Canvas, CanvasConfig, Plate, PlateImage};
 use crate::color::srgb8_to_linear;
 use crate::error::{Error, Result};
-use crate::mesh::{check_topology, load_obj, Mesh, Texture};
-use crate::particles::{layer_key, scatter_layer, LayerMaps, Particle};
-use crate::scene::{layer_tag, ObjectSpec, PaintLayer, Scene};
+use crate::mesh::{check_topology, load_obj, Adjacency, Mesh, Texture};
+use crate::particles::{emissive_materials, layer_key, scatter_layer, LayerMaps, Particle};
+use crate::scene::{layer_tag, BackgroundPaint, ObjectSpec, PaintLayer, Scene};
 use crate::sources::{gltf_object, scene_camera, GltfCamera, GltfLight, GltfNode, Sources};
 use crate::stream::StrokeStream;
 use crate::strokes::{
-    id_layer, id_object, motion_field, sort_in_passes, Cull, Lighting, Stroke, StrokeContext,
+    background_strokes, id_layer, id_object, motion_field, sort_in_passes, Cull, Lighting, Stroke,
+    StrokeContext,
 };
 use crate::visibility::DepthBuffer;
 
@@ -100,6 +101,10 @@ struct ObjectState {
     reference: Arc<Mesh>,
     /// The paint layers (one, the object itself, for an object without layers).
     layers: Vec<LayerState>,
+    /// Face adjacency of the init frame's topology, for `follow_surface`.
+    adjacency: Option<Arc<Adjacency>>,
+    /// Per material, whether it emits (`emission`).
+    emissive: Vec<bool>,
 }
 
 /// One paint layer of an object, scattered.
@@ -127,6 +132,10 @@ pub struct Renderer {
     gltf_lights: Vec<Option<GltfLight>>,
     /// The compositor, with the canvas memory handed back by [`Renderer::recycle`].
     compositor: std::sync::Mutex<crate::composite::Compositor>,
+    /// The `[background]` plate under the paint.
+    plate: Option<Arc<Plate>>,
+    /// `[background.paint]` and its brush in the brush table.
+    background: Option<(BackgroundPaint, usize)>,
 }
 
 impl Renderer {
@@ -191,15 +200,23 @@ impl Renderer {
                     brush,
                 });
             }
+            let adjacency = spec
+                .follow_surface
+                .is_some()
+                .then(|| Arc::new(Adjacency::new(&mesh)));
+            let emissive = emissive_materials(&mesh, spec);
             objects.push(ObjectState {
                 spec: spec.clone(),
                 gltf,
                 reference: mesh,
                 layers,
+                adjacency,
+                emissive,
             });
         }
         let scene_diagonal = (hi - lo).length().max(1e-6);
         let gltf_lights = GltfLight::of_scene(&scene, &mut sources).map_err(Error::Invalid)?;
+        let (plate, background) = background_state(&scene, &mut brushes)?;
         Ok(Renderer {
             scene,
             objects,
@@ -208,6 +225,8 @@ impl Renderer {
             gltf_camera,
             gltf_lights,
             compositor: Default::default(),
+            plate,
+            background,
         })
     }
 
@@ -364,6 +383,19 @@ impl Renderer {
             |s| self.pass_of(s.id),
             file.render.order_tolerance * self.scene_diagonal,
         );
+        if let (Some((paint, brush)), Some(plate)) = (&self.background, &self.plate) {
+            // The plane at infinity is painted first, under every object's strokes.
+            let mut all = background_strokes(
+                paint,
+                plate,
+                file.seed,
+                (cam.width, cam.height),
+                file.render.stroke_points.clamp(2, 64) as usize,
+                *brush,
+            );
+            all.append(&mut strokes);
+            strokes = all;
+        }
         stats.painted = strokes.len();
         stats.t_strokes = t2.elapsed().as_secs_f64();
 
@@ -430,6 +462,7 @@ impl Renderer {
     ) -> Result<()> {
         let file = &self.scene.file;
         let spec = &l.paint.spec;
+        let o = &self.objects[oi];
         {
             let ctx = StrokeContext {
                 cam,
@@ -450,6 +483,8 @@ impl Renderer {
                 layer: l.tag,
                 light: l.paint.light,
                 fade: l.paint.fade,
+                follow: spec.follow_surface.as_ref().zip(o.adjacency.as_deref()),
+                emissive: &o.emissive,
             };
             let reseeded;
             let particles = if opts.baseline == Baseline::Reseed {
@@ -508,6 +543,7 @@ impl Renderer {
         CanvasConfig {
             ground: srgb8_to_linear(spec.ground),
             grain,
+            plate: self.plate.clone(),
             ..CanvasConfig::default()
         }
     }
@@ -610,6 +646,63 @@ impl Renderer {
             .collect::<Result<_>>()?;
         Ok(motion_field(&zbuf, &next, &self.camera(frame + 1)))
     }
+}
+
+/// The scene's `[background]`: the plate (image decoded to linear RGB, gradient) and
+/// the painted background's settings with its brush, added to `brushes` if new.
+#[allow(clippy::type_complexity)]
+fn background_state(
+    scene: &Scene,
+    brushes: &mut Vec<BrushPreset>,
+) -> Result<(Option<Arc<Plate>>, Option<(BackgroundPaint, usize)>)> {
+    let Some(bg) = &scene.file.background else {
+        return Ok((None, None));
+    };
+    let image = match &bg.plate {
+        Some(p) => {
+            let path = scene.resolve(p);
+            let img = image::open(&path)
+                .map_err(|e| {
+                    Error::Invalid(format!(
+                        "background.plate: cannot read {}: {e}",
+                        path.display()
+                    ))
+                })?
+                .to_rgb8();
+            let lut: Vec<f32> = (0..256)
+                .map(|c| crate::color::srgb_to_linear(c as f32 / 255.0))
+                .collect();
+            Some(PlateImage {
+                width: img.width(),
+                height: img.height(),
+                rgb: img.pixels().map(|p| p.0.map(|c| lut[c as usize])).collect(),
+                fit: bg.fit,
+            })
+        }
+        None => None,
+    };
+    let plate = Plate {
+        image,
+        gradient: bg
+            .gradient()
+            .map(|(t, b)| (srgb8_to_linear(t), srgb8_to_linear(b))),
+        ground: srgb8_to_linear(scene.file.canvas.ground),
+    };
+    let paint = match &bg.paint {
+        Some(p) => {
+            let preset = scene.presets.get(&p.brush)?.clone();
+            let i = match brushes.iter().position(|b| b.name == preset.name) {
+                Some(i) => i,
+                None => {
+                    brushes.push(preset);
+                    brushes.len() - 1
+                }
+            };
+            Some((p.clone(), i))
+        }
+        None => None,
+    };
+    Ok((Some(Arc::new(plate)), paint))
 }
 
 pub use crate::sources::mesh_path;

@@ -10,6 +10,7 @@
 //! every key is generated from the same definitions (see `docs/scene.md`).
 
 mod animation;
+mod art;
 mod check;
 mod layer;
 mod maps;
@@ -18,6 +19,8 @@ pub mod reference;
 mod spec;
 
 pub use animation::{Interpolation, Key, Keyed};
+pub(crate) use art::{follow_surface_key, FollowSurfaceKey};
+pub use art::{BackgroundPaint, BackgroundSpec, EmissionSpec, FollowSurface, PlateFit};
 pub use layer::{layer_tag, PaintLayer};
 pub use maps::{MapSpec, Maps};
 pub use object::{
@@ -117,6 +120,14 @@ impl Scene {
         }
         f.camera.validate("camera", &mut errs);
         f.render.validate(&mut errs);
+        if let Some(b) = &f.background {
+            b.validate(&mut errs);
+            if let Some(p) = &b.paint {
+                if let Err(e) = self.presets.get(&p.brush) {
+                    errs.push(format!("background.paint.brush: {e}"));
+                }
+            }
+        }
         for (i, l) in f.lights.iter().enumerate() {
             l.validate(&format!("lights[{i}]"), &mut errs);
         }

@@ -11,13 +11,15 @@
 
 use glam::{Quat, Vec3};
 
+use super::direction::surface_direction;
 use super::lighting::Lighting;
+use super::trace::{trace, TraceSpec};
 use super::{quantize, stroke_id_in_layer, Stroke, StrokePoint};
 use crate::camera::Camera;
 use crate::math::smoothstep;
-use crate::mesh::Mesh;
+use crate::mesh::{Adjacency, Mesh};
 use crate::particles::{locate, Particle};
-use crate::scene::ObjectSpec;
+use crate::scene::{FollowSurface, ObjectSpec};
 use crate::visibility::DepthBuffer;
 
 /// Why a particle makes no stroke.
@@ -62,6 +64,10 @@ pub(crate) struct StrokeContext<'a> {
     pub(crate) light: (Option<f32>, Option<f32>),
     /// The layer's fade band at its thresholds.
     pub(crate) fade: f32,
+    /// `follow_surface`, with the object's face adjacency: trace paths over the mesh.
+    pub(crate) follow: Option<(&'a FollowSurface, &'a Adjacency)>,
+    /// Per material, whether its faces emit (`emission`): painted unlit.
+    pub(crate) emissive: &'a [bool],
 }
 
 /// The weight of a stroke at a threshold `edge` it must be above, fading over a band of
@@ -94,17 +100,6 @@ pub(crate) fn flow_direction(mesh: &Mesh, t: usize, flow: [f32; 2]) -> Option<Ve
     let dpdv = (e2 * d1.x - e1 * d2.x) / det;
     let d = dpdu * flow[0] + dpdv * flow[1];
     (d.length_squared() > 0.0 && d.is_finite()).then_some(d)
-}
-
-/// The thesis's construction: O' = N × (O × N), the goal projected onto the tangent
-/// plane on O's side; a stable tangent when O is (nearly) parallel to N.
-pub fn surface_direction(goal: Vec3, n: Vec3) -> Vec3 {
-    let v = goal.cross(n);
-    if v.length_squared() > 1e-8 * goal.length_squared().max(1e-12) {
-        return n.cross(v).normalize();
-    }
-    let axis = if n.x.abs() < 0.9 { Vec3::X } else { Vec3::Z };
-    (axis - n * axis.dot(n)).normalize()
 }
 
 impl StrokeContext<'_> {
@@ -156,28 +151,18 @@ impl StrokeContext<'_> {
                 Cull::Hidden
             });
         }
-        let goal = match p.flow {
-            [0.0, 0.0] => self.goal,
-            f => flow_direction(self.mesh, p.face as usize, f).unwrap_or(self.goal),
-        };
-        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(goal, n);
-        // The path bends by `bend` in total within the tangent plane.
-        let k = self.points;
-        let step = p.length / (k - 1) as f32;
-        let mut pts = Vec::with_capacity(k);
-        let mut q = pos - dir * (p.length * self.anchor);
-        for i in 0..k {
-            let pr = self.cam.project(q).ok_or(Cull::View)?;
-            pts.push(StrokePoint {
-                pos: pr.pixel,
-                pressure: p.pressure,
-                tilt: 0.0,
-            });
-            if i + 1 < k {
-                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
-                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
-            }
-        }
+        let (path, dir) = self.path(p, pos, n);
+        let pts = path
+            .into_iter()
+            .map(|q| {
+                self.cam.project(q).map(|pr| StrokePoint {
+                    pos: pr.pixel,
+                    pressure: p.pressure,
+                    tilt: 0.0,
+                })
+            })
+            .collect::<Option<Vec<_>>>()
+            .ok_or(Cull::View)?;
         let flat_width = self.cam.pixels_at(p.width, anchor.depth);
         let width = if self.width_follows_surface {
             // The world-space width laid across the surface, perpendicular to the
@@ -207,11 +192,65 @@ impl StrokeContext<'_> {
             id: stroke_id_in_layer(self.object, self.layer, p.index),
             points: pts,
             width,
-            color: quantize(self.lighting.shade(self.spec, p.color, pos, n, to_eye)),
+            color: quantize(if self.unlit(p) {
+                p.color
+            } else {
+                self.lighting.shade(self.spec, p.color, pos, n, to_eye)
+            }),
             opacity: facing_fade * hidden_fade * layer_fade,
             depth: anchor.depth,
             brush: self.brush,
             seed: p.seed,
         })
+    }
+
+    /// Whether `p` paints its colour without lighting: `unlit`, or an emissive face.
+    fn unlit(&self, p: &Particle) -> bool {
+        self.spec.unlit
+            || crate::particles::face_material(self.mesh, p.face as usize)
+                .is_some_and(|m| self.emissive.get(m).copied().unwrap_or(false))
+    }
+
+    /// The stroke's path in scene space and its direction at the particle: traced over
+    /// the surface with `follow_surface`, else the chord bent by `bend` in the tangent
+    /// plane at `pos` (normal `n`).
+    fn path(&self, p: &Particle, pos: Vec3, n: Vec3) -> (Vec<Vec3>, Vec3) {
+        // An orientation map's direction on this face, else the object's goal.
+        let goal = match p.flow {
+            [0.0, 0.0] => self.goal,
+            f => flow_direction(self.mesh, p.face as usize, f).unwrap_or(self.goal),
+        };
+        if let Some((f, adj)) = self.follow {
+            let spec = TraceSpec {
+                goal,
+                jitter: p.jitter,
+                bend: p.bend,
+                length: p.length,
+                anchor: self.anchor,
+                points: f.points.clamp(2, 64) as usize,
+                max_turn: f.max_turn.to_radians(),
+            };
+            let (path, dir) = trace(self.mesh, adj, p.face as usize, p.bary, &spec);
+            let dir = if dir == Vec3::ZERO {
+                surface_direction(goal, n)
+            } else {
+                dir
+            };
+            return (path, dir);
+        }
+        let dir = Quat::from_axis_angle(n, p.jitter) * surface_direction(goal, n);
+        // The path bends by `bend` in total within the tangent plane.
+        let k = self.points;
+        let step = p.length / (k - 1) as f32;
+        let mut pts = Vec::with_capacity(k);
+        let mut q = pos - dir * (p.length * self.anchor);
+        for i in 0..k {
+            pts.push(q);
+            if i + 1 < k {
+                let u = (i as f32 + 0.5) / (k - 1) as f32 - 0.5;
+                q += Quat::from_axis_angle(n, p.bend * u) * dir * step;
+            }
+        }
+        (pts, dir)
     }
 }
