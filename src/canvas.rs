@@ -117,6 +117,13 @@ pub struct Film {
     pub coverage: f32,
 }
 
+/// Bytes a canvas holds per pixel with `mattes` object mattes: the pigment bands and
+/// six scalar fields (volume, wetness, height, grain, coverage, depth), `f32` each, the
+/// `u64` stroke id and the mattes, `f32` each.
+pub const fn bytes_per_pixel(mattes: usize) -> usize {
+    4 * (BANDS + 6) + 8 + 4 * mattes
+}
+
 /// The grain of the rectangle `(x0, y0, w, h)` at absolute coordinates, rows in parallel
 /// (each value is [`grain_at`] of its pixel, so the result does not depend on threads).
 pub fn grain_field(cfg: &GrainConfig, (x0, y0, w, h): (i32, i32, usize, usize)) -> Array2<f32> {

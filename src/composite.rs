@@ -187,6 +187,8 @@ impl Compositor {
         let cfg = stream.canvas.grain;
         let cached = matches!(&self.grain, Some((c, s, _)) if *c == cfg && *s == size);
         if !cached {
+            self.grain = None;
+            crate::memory::reserve::<f32>("canvas grain", size.0 * size.1)?;
             let g = grain_field(&cfg, (0, 0, size.1, size.0));
             self.grain = Some((cfg, size, g));
         }
@@ -208,6 +210,18 @@ fn paint_into(
             opts.tile_size
         )));
     }
+    let ts = opts.tile_size as usize;
+    let tiles = (stream.width as usize).div_ceil(ts) * (stream.height as usize).div_ceil(ts);
+    // The tile canvases alive at once (about one per thread, see `TilePool`) and the
+    // bins are allocated as they are needed; they are reserved here first, so that a
+    // tile size the memory cannot hold is an error, not an abort.
+    crate::memory::reserve::<u8>(
+        "compositor's tile canvases",
+        rayon::current_num_threads().min(tiles)
+            * (ts * ts).min(stream.width as usize * stream.height as usize)
+            * crate::canvas::bytes_per_pixel(stream.canvas.mattes),
+    )?;
+    crate::memory::reserve::<Vec<u32>>("compositor's stroke bins", tiles)?;
     let prepared = prepare(stream)?;
     let bins = bin_strokes(
         prepared.iter().map(|p| p.bounds()),

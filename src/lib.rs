@@ -29,11 +29,13 @@
 //! Corel Painter scripts. [`render`] ties the stages together for one frame. [`preview`]
 //! paints the same strokes fast for look development (file watcher, interactive window).
 //! [`shot`] writes a starting scene for a glTF file. [`gallery`] paints a swatch row per
-//! brush preset through the compositor.
+//! brush preset through the compositor. [`budget`] estimates a job's particles and bytes
+//! before anything large is allocated, and [`memory`] makes large allocations fallible.
 
 pub mod anatomy;
 pub mod bench;
 pub mod brush;
+pub mod budget;
 pub mod camera;
 pub mod canvas;
 pub mod cli;

@@ -10,7 +10,15 @@
 //! an infallible allocation gives. The fields themselves are then allocated as zeroed
 //! (lazily mapped) memory as before, so a fresh frame costs no page it does not touch.
 //!
+//! The last line is [`ExitOnOom`], the `impasto` binary's global allocator: an
+//! allocation the system refuses anywhere else (one this module does not guard) ends
+//! the process with exit code 2 and a message, instead of Rust's abort. Allocations made
+//! through [`fallibly`] (as [`reserve`]'s are) are left to fail as errors.
+//!
 //! It must not hold memory: a reservation is released before it returns.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 
 /// A frame-sized field that could not be allocated.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -32,10 +40,94 @@ pub struct MemoryError {
 pub fn reserve<T>(what: &'static str, count: usize) -> Result<(), MemoryError> {
     let bytes = (count as u128) * std::mem::size_of::<T>() as u128;
     let mut probe: Vec<T> = Vec::new();
-    probe.try_reserve_exact(count).map_err(|_| MemoryError {
+    fallibly(|| probe.try_reserve_exact(count)).map_err(|_| MemoryError {
         what,
         bytes: bytes.min(u64::MAX as u128) as u64,
     })
+}
+
+thread_local! {
+    /// Whether this thread is inside [`fallibly`].
+    static FALLIBLE: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Runs `f`, whose allocations (`try_reserve` and the like) may fail as errors: under
+/// [`ExitOnOom`], a refused allocation outside of this ends the process.
+pub fn fallibly<R>(f: impl FnOnce() -> R) -> R {
+    let was = FALLIBLE.with(|c| c.replace(true));
+    let r = f();
+    FALLIBLE.with(|c| c.set(was));
+    r
+}
+
+/// The system allocator, except that an allocation it refuses outside of [`fallibly`]
+/// prints `error: out of memory …` and exits with code 2 (bad input: a size the user
+/// asked for) instead of aborting. The `impasto` binary installs it with
+/// `#[global_allocator]`.
+pub struct ExitOnOom;
+
+impl ExitOnOom {
+    #[cold]
+    fn refused(&self, layout: Layout) -> *mut u8 {
+        if FALLIBLE.try_with(Cell::get).unwrap_or(false) {
+            return std::ptr::null_mut();
+        }
+        // No allocation from here on: the size is written into a buffer on the stack.
+        let mut digits = [0u8; 20];
+        let mut n = layout.size();
+        let mut i = digits.len();
+        loop {
+            i -= 1;
+            digits[i] = b'0' + (n % 10) as u8;
+            n /= 10;
+            if n == 0 {
+                break;
+            }
+        }
+        use std::io::Write as _;
+        let mut err = std::io::stderr().lock();
+        let _ = err.write_all(b"error: out of memory: could not allocate ");
+        let _ = err.write_all(&digits[i..]);
+        let _ = err.write_all(
+            b" bytes; lower the canvas size or the density, or give the process more memory \
+              (the budget's estimate did not foresee this: see docs/farm.md)\n",
+        );
+        std::process::exit(2)
+    }
+}
+
+// SAFETY: every call is passed to `System` unchanged; only a null result is acted on.
+unsafe impl GlobalAlloc for ExitOnOom {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(layout) };
+        if p.is_null() {
+            return self.refused(layout);
+        }
+        p
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc_zeroed(layout) };
+        if p.is_null() {
+            return self.refused(layout);
+        }
+        p
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let p = unsafe { System.realloc(ptr, layout, new_size) };
+        if p.is_null() {
+            // SAFETY: `realloc`'s contract guarantees the new layout is valid.
+            return self.refused(unsafe {
+                Layout::from_size_align_unchecked(new_size, layout.align())
+            });
+        }
+        p
+    }
 }
 
 /// Bytes as KiB, MiB or GiB, for messages ("unbounded memory" when infinite).

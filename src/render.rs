@@ -111,6 +111,12 @@ pub struct Renderer {
 impl Renderer {
     /// Loads every object's init-frame mesh and scatters its particles.
     pub fn new(scene: Scene) -> Result<Renderer> {
+        Renderer::new_reporting(scene, &|_| {})
+    }
+
+    /// [`Renderer::new`], telling `report` what it is doing (each object's mesh and
+    /// scattering), for progress on a long job.
+    pub fn new_reporting(scene: Scene, report: &dyn Fn(String)) -> Result<Renderer> {
         let mut cache = HashMap::new();
         let mut sources = Sources::default();
         let mut brushes: Vec<BrushPreset> = Vec::new();
@@ -119,6 +125,7 @@ impl Renderer {
         let start = scene.file.frames.start;
         for spec in &scene.file.objects {
             let init = spec.init_frame(start);
+            report(format!("object `{}`: reading its mesh", spec.name));
             let gltf = gltf_object(&scene, spec, &mut sources).map_err(Error::Invalid)?;
             let mesh = Arc::new(match &gltf {
                 Some(g) => g
@@ -131,6 +138,7 @@ impl Renderer {
             let (a, b) = world.bounds();
             lo = lo.min(a);
             hi = hi.max(b);
+            report(format!("object `{}`: scattering particles", spec.name));
             let particles = scatter(&world, spec, scene.file.seed).map_err(Error::Invalid)?;
             let preset = scene.presets.get(&spec.brush)?.clone();
             let brush = match brushes.iter().position(|b| b.name == preset.name) {
@@ -204,13 +212,28 @@ impl Renderer {
     /// Loads every object's mesh on every frame in `frames` and checks its topology,
     /// returning every problem found (not just the first). Renders nothing.
     pub fn validate_frames(&self, frames: &[i64]) -> Vec<String> {
+        self.validate_frames_reporting(frames, &|_| {})
+    }
+
+    /// [`Renderer::validate_frames`], telling `report` which mesh it checks.
+    pub fn validate_frames_reporting(
+        &self,
+        frames: &[i64],
+        report: &dyn Fn(String),
+    ) -> Vec<String> {
         let mut errs = Vec::new();
         let mut cache = HashMap::new();
         for (i, o) in self.objects.iter().enumerate() {
             if o.spec.sequence.is_none() && o.gltf.is_none() {
                 continue;
             }
-            for &f in frames {
+            for (k, &f) in frames.iter().enumerate() {
+                report(format!(
+                    "object `{}`: checking the mesh of frame {f} ({} of {})",
+                    o.spec.name,
+                    k + 1,
+                    frames.len()
+                ));
                 if let Err(e) = self.mesh_at(i, f, &mut cache) {
                     errs.push(e.to_string());
                 }

@@ -73,6 +73,36 @@ fn big_canvas() -> String {
         .replace("height = 48\n", "height = 6000\n")
 }
 
+/// A one-triangle glTF file whose node is `Tri`: `extra` goes before `"scene"`, `mode`
+/// is the primitive mode, `uri` the buffer's (a data URI of the three positions).
+fn tri_gltf(extra: &str, mode: u32, uri: &str) -> Vec<u8> {
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},{extra}"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"name":"Tri","mesh":0}}],"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"mode":{mode}}}]}}],"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[-1,-1,0],"max":[1,1,0]}}],"bufferViews":[{{"buffer":0,"byteLength":36}}],"buffers":[{{"byteLength":36,"uri":"{uri}"}}]}}"#
+    )
+    .into_bytes()
+}
+
+/// The triangle's positions as a data URI.
+const TRI_URI: &str =
+    "data:application/octet-stream;base64,AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAAAAAAAAgD8AAAAA";
+
+/// A glTF object (`tri.gltf`, node `node`) refused, or rendered when `code` is 0.
+fn gltf(name: &'static str, file: Vec<u8>, node: &str, code: i32, phrase: &'static str) -> Case {
+    Case {
+        files: vec![("tri.gltf", file)],
+        code,
+        writes: code == 0,
+        ..refuse(
+            name,
+            scene(CAM, "", "").replace(
+                "mesh = \"mesh.obj\"",
+                &format!("gltf = \"tri.gltf\"\nnode = \"{node}\""),
+            ),
+            phrase,
+        )
+    }
+}
+
 /// A refusal: exit 2, nothing written.
 fn refuse(name: &'static str, scene: String, phrase: &'static str) -> Case {
     Case {
@@ -326,17 +356,62 @@ fn cases() -> Vec<Case> {
                 )
             },
         ),
-        // The preview's raster is reserved the same way.
+        // The preview applies the budget before it starts, and reserves its raster.
         budget(
-            "preview raster above the address space",
+            "preview over the memory budget",
             Case {
                 command: vec!["preview", "scene.toml"],
                 args: vec!["-o", "out/p.png"],
                 ..refuse(
                     "",
                     big_canvas(),
+                    "(80 particles, a 6000×6000 canvas), over the memory limit of",
+                )
+            },
+        ),
+        budget(
+            "preview raster above the address space",
+            Case {
+                command: vec!["preview", "scene.toml"],
+                args: vec!["-o", "out/p.png", "--max-memory", "100G"],
+                ..refuse(
+                    "",
+                    big_canvas(),
                     "cannot allocate the preview raster",
                 )
+            },
+        ),
+        budget(
+            "preview over the particle budget",
+            Case {
+                command: vec!["preview", "scene.toml"],
+                args: vec!["-o", "out/p.png", "--max-particles", "10"],
+                ..option("", &[], "about 80 particles (object `quad`: 80), over the limit of 10")
+            },
+        ),
+        // So does export-painter (strokes and script text, no canvas).
+        budget(
+            "export-painter over the particle budget",
+            Case {
+                command: vec!["export-painter", "scene.toml"],
+                args: vec!["--frames", "1", "--out", "out/s.####.txt", "--max-particles", "10"],
+                ..option("", &[], "over the limit of 10; lower the objects' density or raise --max-particles")
+            },
+        ),
+        budget(
+            "export-painter over the memory budget",
+            Case {
+                command: vec!["export-painter", "scene.toml"],
+                args: vec!["--frames", "1", "--out", "out/s.####.txt", "--max-memory", "100K"],
+                ..option("", &[], "budget: exporting a frame needs about")
+            },
+        ),
+        budget(
+            "export-painter density 1e9",
+            Case {
+                command: vec!["export-painter", "scene.toml"],
+                args: vec!["--frames", "1", "--out", "out/s.####.txt"],
+                ..refuse("", scene(CAM, "", "").replace("density = 20", "density = 1e9"), "4.0 G particles")
             },
         ),
         budget(
@@ -351,7 +426,7 @@ fn cases() -> Vec<Case> {
                     b"variant \"Painter Brushes\" \"F-X\" \"Big Wet Luscious\"\nnew_3 \"a\" width 16384 height 16384\nstroke_start\npnt x 1 y 1\nstroke_end\n".to_vec(),
                 )],
                 command: vec!["replay", "rec.txt", "-o", "out/rec.png"],
-                ..refuse("", String::new(), "budget: the new_3 canvas 16384×16384 needs about 32.0 GiB")
+                ..refuse("", String::new(), "budget: the new_3 canvas 16384×16384 needs about 37.0 GiB")
             },
         ),
         // Messages.
@@ -418,6 +493,23 @@ fn cases() -> Vec<Case> {
         mesh("not UTF-8 outside comments", &[QUAD.as_bytes(), b"g caf\xe9\n"].concat(), "line 7: byte 6 is not UTF-8"),
         mesh("only lines", b"v 0 0 0\nv 1 0 0\nl 1 2\n", "contains no faces"),
         mesh("empty mesh", b"", "contains no faces"),
+        // glTF objects: the same rules, end to end (tests/gltf.rs has the reader's own).
+        gltf("glTF triangle renders", tri_gltf("", 4, TRI_URI), "Tri", 0, ""),
+        gltf("glTF missing buffer", tri_gltf("", 4, "gone.bin"), "Tri", 2, "gone.bin"),
+        gltf(
+            "glTF required unsupported extension",
+            tri_gltf(
+                r#""extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],"#,
+                4,
+                TRI_URI,
+            ),
+            "Tri",
+            2,
+            "requires extension `KHR_draco_mesh_compression`",
+        ),
+        gltf("glTF lines primitive", tri_gltf("", 1, TRI_URI), "Tri", 2, "impasto paints triangles only"),
+        gltf("glTF missing node", tri_gltf("", 4, TRI_URI), "Nope", 2, "Nope"),
+        gltf("glTF not JSON", b"{\"asset\": ".to_vec(), "Tri", 2, "tri.gltf"),
     ]
 }
 
@@ -493,6 +585,49 @@ fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
     std::fs::read_dir(dir)
         .map(|d| d.flatten().map(|e| e.path()).collect())
         .unwrap_or_default()
+}
+
+/// Out of memory never aborts: a 3000×3000 frame rendered with the budget out of the
+/// way (`--max-memory 100G`) under address-space limits from far too small to enough
+/// either renders or exits 2 with an out-of-memory message and writes nothing. Which
+/// allocation fails first moves with the limit: a reserved field (its name and size),
+/// or one the reservations do not guard (the allocator's own message); none may abort.
+#[test]
+fn out_of_memory_never_aborts() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("mesh.obj"), QUAD).unwrap();
+    let text = scene(CAM, "", "")
+        .replace("width = 64\n", "width = 3000\n")
+        .replace("height = 48\n", "height = 3000\n");
+    std::fs::write(dir.path().join("scene.toml"), text).unwrap();
+    let mut seen = std::collections::BTreeSet::new();
+    for mib in [150u64, 300, 450, 600, 750, 900, 1000, 1100, 1400] {
+        let _ = std::fs::remove_dir_all(dir.path().join("out"));
+        let out = Command::new("prlimit")
+            .arg(format!("--as={}", mib << 20))
+            .arg("--")
+            .arg(env!("CARGO_BIN_EXE_impasto"))
+            .args(["render", "scene.toml", "--max-memory", "100G", "-q"])
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        let written = files_under(&dir.path().join("out"));
+        match out.status.code() {
+            Some(0) => assert!(!written.is_empty(), "{mib} MiB: exit 0 but no frame"),
+            Some(2) => {
+                assert!(err.contains("out of memory"), "{mib} MiB: {err}");
+                assert!(written.is_empty(), "{mib} MiB: output left behind: {written:?}");
+                seen.insert(if err.contains("cannot allocate the") {
+                    "reserved"
+                } else {
+                    "allocator"
+                });
+            }
+            c => panic!("{mib} MiB: exit {c:?} (a signal: an abort?): {err}"),
+        }
+    }
+    assert!(seen.contains("reserved"), "no limit was low enough to refuse a field");
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Inputs the fuzz targets (`fuzz/fuzz_targets/`) once crashed on, kept as regression
 //! tests: each file of `tests/fuzz_regressions/` goes through the same reader as its
-//! target, named by its prefix (`scene_toml-`, `obj_mesh-`), and must be refused or
+//! target, named by its prefix (`scene_toml-`, `obj_mesh-`, `gltf_mesh-`), and must be refused or
 //! read, never panic.
 
 use std::collections::HashMap;
@@ -28,8 +28,23 @@ fn every_saved_crash_input_is_handled() {
             let obj = tmp.path().join("input.obj");
             std::fs::write(&obj, &bytes).unwrap();
             let _ = impasto::mesh::load_obj(&obj, true, &mut HashMap::new());
+        } else if name.starts_with("gltf_mesh-") {
+            let tmp = tempfile::tempdir().unwrap();
+            let glb = tmp.path().join("input.glb");
+            std::fs::write(&glb, &bytes).unwrap();
+            if let Ok(a) = impasto::mesh::gltf::GltfAsset::load(&glb) {
+                use impasto::mesh::gltf::NodeKind;
+                for node in a.nodes_with(NodeKind::Mesh) {
+                    for anim in std::iter::once(None).chain((0..a.animations().len()).map(Some)) {
+                        let _ = a.mesh_at(node, anim, 0.37);
+                    }
+                }
+                for node in a.nodes_with(NodeKind::Camera) {
+                    let _ = a.camera(node);
+                }
+            }
         } else {
-            panic!("{name}: no target prefix (scene_toml- or obj_mesh-)");
+            panic!("{name}: no target prefix (scene_toml-, obj_mesh- or gltf_mesh-)");
         }
         n += 1;
     }

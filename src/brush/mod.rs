@@ -48,6 +48,12 @@ pub trait BrushModel: Send + Sync {
     /// Per-stroke preparation. Must be deterministic in `stroke` (including its seed) and
     /// `params`, and must not depend on any canvas.
     fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke>;
+
+    /// The bytes [`BrushModel::prepare`] keeps for a stroke of `points` points, `width`
+    /// pixels wide and `length` pixels long (an estimate for the resource budget; it
+    /// allocates nothing).
+    fn prepared_bytes(&self, params: &BrushParams, points: usize, width: f32, length: f32)
+        -> usize;
 }
 
 /// Every registered brush model.

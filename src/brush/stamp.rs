@@ -163,6 +163,10 @@ impl BrushModel for Stamp {
         "anti-aliased tapered ribbon; fast, for previews"
     }
 
+    fn prepared_bytes(&self, _: &BrushParams, points: usize, _: f32, _: f32) -> usize {
+        std::mem::size_of::<PreparedStamp>() + PathFrame::heap_bytes(points)
+    }
+
     fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke> {
         Box::new(PreparedStamp {
             shape: StampShape::new(stroke, params),

@@ -57,6 +57,25 @@ pub enum Command {
     Scene(scene::SceneArgs),
 }
 
+/// Refuses (exit 2) a job over the resource budget of `--max-particles` and
+/// `--max-memory` (see [`crate::budget`]), before anything large is allocated.
+pub fn check_budget(
+    scene: &crate::scene::Scene,
+    max_particles: Option<u64>,
+    max_memory: Option<u64>,
+    work: &crate::budget::Work,
+) -> CmdResult {
+    let budget = crate::budget::Budget::new(max_particles, max_memory);
+    let problems = crate::budget::check(scene, &budget, work);
+    if problems.is_empty() {
+        return Ok(());
+    }
+    Err(Failure::input(anyhow::anyhow!(
+        "{}; nothing was written",
+        problems.join("\n  ")
+    )))
+}
+
 /// An error with the exit code it maps to.
 #[derive(Debug)]
 pub struct Failure {

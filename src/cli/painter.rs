@@ -30,6 +30,16 @@ pub struct ExportArgs {
     /// header seed and the stroke index).
     #[arg(long)]
     pub no_seeds: bool,
+    /// Refuse scenes that would scatter more particles than this, all objects together
+    /// (estimated from mesh area × density before anything is allocated).
+    /// Default: 100000000.
+    #[arg(long)]
+    pub max_particles: Option<u64>,
+    /// Refuse jobs that would need more memory than this, e.g. `8G`, `512M`.
+    /// Default: the smallest of 16 GiB, the address-space limit (`ulimit -v`), the
+    /// cgroup memory limit and the available RAM.
+    #[arg(long, value_parser = crate::budget::parse_bytes)]
+    pub max_memory: Option<u64>,
 }
 
 /// Arguments of `impasto replay`.
@@ -71,6 +81,12 @@ pub fn run_export(a: ExportArgs) -> CmdResult {
         )));
     }
     let scene = crate::scene::Scene::load(&a.scene).map_err(Failure::input)?;
+    super::check_budget(
+        &scene,
+        a.max_particles,
+        a.max_memory,
+        &crate::budget::Work::Export,
+    )?;
     let renderer = crate::render::Renderer::new(scene).map_err(Failure::input)?;
     let problems = renderer.validate_frames(&frames);
     if !problems.is_empty() {
@@ -118,15 +134,15 @@ pub fn run_replay(a: ReplayArgs) -> CmdResult {
     }
     // The documented canvas limits are only true within the memory the machine has:
     // the same budget as `impasto render` (canvas fields and output passes).
-    let (limit, source) = super::render::budget::default_memory();
-    let need = super::render::budget::canvas_bytes(stream.width, stream.height);
+    let (limit, source) = crate::budget::default_memory();
+    let need = crate::budget::canvas_bytes(stream.width, stream.height);
     if need > limit as f64 {
         return Err(Failure::input(anyhow!(
             "{name}: budget: the new_3 canvas {}×{} needs about {}, over the memory limit of {} ({source}); record a smaller canvas",
             stream.width,
             stream.height,
-            super::render::budget::bytes_text(need),
-            super::render::budget::bytes_text(limit as f64)
+            crate::budget::bytes_text(need),
+            crate::budget::bytes_text(limit as f64)
         )));
     }
     let canvas = crate::composite::paint(&stream, &Default::default()).map_err(Failure::runtime)?;

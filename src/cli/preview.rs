@@ -38,6 +38,16 @@ pub struct PreviewArgs {
     /// Worker threads (default: all cores). The picture does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Refuse scenes that would scatter more particles than this, all objects together
+    /// (estimated from mesh area × density before anything is allocated).
+    /// Default: 100000000.
+    #[arg(long)]
+    pub max_particles: Option<u64>,
+    /// Refuse jobs that would need more memory than this, e.g. `8G`, `512M`.
+    /// Default: the smallest of 16 GiB, the address-space limit (`ulimit -v`), the
+    /// cgroup memory limit and the available RAM.
+    #[arg(long, value_parser = crate::budget::parse_bytes)]
+    pub max_memory: Option<u64>,
 }
 
 fn fail(e: PreviewError) -> Failure {
@@ -56,8 +66,17 @@ pub fn run(a: PreviewArgs) -> CmdResult {
         brush_model: a.brush_model.clone(),
         ..Default::default()
     };
+    let budget = |scene: &Scene| {
+        super::check_budget(
+            scene,
+            a.max_particles,
+            a.max_memory,
+            &crate::budget::Work::Preview { scale: a.scale },
+        )
+    };
     if a.window {
         let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+        budget(&scene)?;
         let preview = Preview::new(scene, opts).map_err(fail)?;
         let cfg = window::WindowConfig {
             frame: a.frame,
@@ -89,9 +108,14 @@ pub fn run(a: PreviewArgs) -> CmdResult {
         if !(w.preview.scale > 0.0 && w.preview.scale <= 4.0) {
             return Err(fail(PreviewError::Scale(w.preview.scale)));
         }
+        // The scene as it is now; later edits are reserved as they are painted.
+        if let Ok(scene) = Scene::load(&a.scene) {
+            budget(&scene)?;
+        }
         return watch::run(&w, |m| eprintln!("{m}")).map_err(fail);
     }
     let scene = Scene::load(&a.scene).map_err(Failure::input)?;
+    budget(&scene)?;
     let frame = a.frame.unwrap_or(scene.file.frames.start);
     let (_, msg) = watch::render_to_file(&a.scene, frame, &out, &opts).map_err(fail)?;
     eprintln!("{msg}");

@@ -11,7 +11,7 @@
 //!
 //! This file sequences the work; it must not carry any state from one frame to the next.
 
-pub(crate) mod budget;
+pub(crate) use crate::budget;
 mod preflight;
 mod progress;
 mod record;

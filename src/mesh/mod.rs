@@ -68,6 +68,16 @@ impl Mesh {
         ]
     }
 
+    /// Bytes of its vertex and face arrays (not its textures).
+    pub fn bytes(&self) -> usize {
+        use std::mem::size_of_val;
+        size_of_val(self.positions.as_slice())
+            + size_of_val(self.normals.as_slice())
+            + self.uvs.as_ref().map_or(0, |u| size_of_val(u.as_slice()))
+            + size_of_val(self.triangles.as_slice())
+            + size_of_val(self.tri_material.as_slice())
+    }
+
     /// Area of triangle `t`.
     pub fn area(&self, t: usize) -> f32 {
         let [a, b, c] = self.corners(t);

@@ -19,6 +19,12 @@ pub struct Texture {
 impl Texture {
     /// Reads an image file (PNG, JPEG or TIFF, sRGB-encoded).
     pub fn load(path: &Path) -> Result<Texture, String> {
+        // The decoded image, its RGB copy and the linear texels, reserved first so that
+        // a texture the memory cannot hold is an error naming it, not an abort.
+        if let Ok((w, h)) = image::image_dimensions(path) {
+            crate::memory::reserve::<[f32; 4]>("texture", w as usize * h as usize)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
         let img = image::open(path)
             .map_err(|e| format!("{}: cannot read texture: {e}", path.display()))?;
         Ok(Texture::from_image(&img))
@@ -52,6 +58,11 @@ impl Texture {
                 .collect(),
             ..self.clone()
         }
+    }
+
+    /// Bytes of its texels.
+    pub fn bytes(&self) -> usize {
+        std::mem::size_of_val(self.texels.as_slice())
     }
 
     /// A texture from linear texels, row-major from the top row.

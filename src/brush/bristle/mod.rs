@@ -271,6 +271,25 @@ impl BrushModel for Bristle {
     fn prepare(&self, stroke: &Stroke, params: &BrushParams) -> Box<dyn PreparedStroke> {
         Box::new(prepare::prepare(stroke, params))
     }
+
+    fn prepared_bytes(
+        &self,
+        params: &BrushParams,
+        points: usize,
+        width: f32,
+        length: f32,
+    ) -> usize {
+        // The tables `prepare` keeps: the path, a cut per segment, the arc-length
+        // samples, the hair groups, a tone per hair and the tone levels.
+        let (samples, hairs) = prepare::table_sizes(params, width, length);
+        std::mem::size_of::<PreparedBristle>()
+            + crate::brush::geometry::PathFrame::heap_bytes(points)
+            + (points + 1) * std::mem::size_of::<f32>()
+            + samples * std::mem::size_of::<Sample>()
+            + (hairs.div_ceil(LANES) + 1) * std::mem::size_of::<HairLanes>()
+            + (hairs + 1) * std::mem::size_of::<f32>()
+            + TONE_LEVELS * std::mem::size_of::<[f32; BANDS]>()
+    }
 }
 
 impl PreparedStroke for PreparedBristle {

@@ -128,6 +128,13 @@ fn tone_levels(color: [f32; 3], streaks: f32) -> Vec<[f32; BANDS]> {
 /// Bristles across a brush `width` pixels wide whose preset asks for `bristles` at
 /// [`REFERENCE_WIDTH`]: `bristles · √(width / REFERENCE_WIDTH)`, in `[3, 256]` (fewer
 /// only if the preset asks for fewer).
+/// The number of arc-length samples and of bristles [`prepare`] makes for a stroke
+/// `width` pixels wide and `length` pixels long.
+pub(super) fn table_sizes(params: &BrushParams, width: f32, length: f32) -> (usize, usize) {
+    let m = ((length.max(0.0).ceil() as usize) + 1).clamp(2, MAX_SAMPLES);
+    (m, bristle_count(params.bristles, width.min(MAX_WIDTH)))
+}
+
 fn bristle_count(bristles: f32, width: f32) -> usize {
     let n = bristles * (width.max(1.0) / REFERENCE_WIDTH).sqrt();
     let floor = bristles.round().clamp(1.0, 3.0);

@@ -45,6 +45,12 @@ pub struct PathPoint {
 }
 
 impl PathFrame {
+    /// The heap bytes of the frame of a path of `points` points (at most).
+    pub fn heap_bytes(points: usize) -> usize {
+        points * std::mem::size_of::<super::segments::Segment>()
+            + points.div_ceil(super::segments::OCTET) * std::mem::size_of::<super::segments::Octet>()
+    }
+
     /// Builds the frame of a stroke path. Zero-length segments are dropped; a path whose
     /// points all coincide becomes a single point with direction +x.
     pub fn new(points: &[StrokePoint]) -> PathFrame {

@@ -116,18 +116,21 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
     problems.extend(camera_problems(&scene, &frames));
     let shade = scene.file.impasto.clone();
     // The budget comes before Renderer::new, which scatters the particles.
+    let step = super::progress::Step::start("estimating particles and memory", a.quiet);
     let over_budget = super::budget::check(
         &scene,
         &super::budget::Budget::new(a.max_particles, a.max_memory),
+        &super::budget::Work::Render(render_work(a, &frames, &pattern)),
     );
     if !over_budget.is_empty() {
         problems.extend(over_budget);
         problems.extend(mesh_problems(&scene, &frames));
         return Err(report(problems));
     }
-    let renderer = match Renderer::new(scene.clone()) {
+    let tell = |m: String| step.set(m);
+    let renderer = match Renderer::new_reporting(scene.clone(), &tell) {
         Ok(r) => {
-            problems.extend(r.validate_frames(&frames));
+            problems.extend(r.validate_frames_reporting(&frames, &tell));
             Some(r)
         }
         Err(e) => {
@@ -142,6 +145,7 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
             None
         }
     };
+    drop(step);
     match renderer {
         Some(renderer) if problems.is_empty() => Ok(Job {
             renderer,
@@ -166,6 +170,26 @@ pub fn check(a: &RenderArgs) -> Result<Job, Failure> {
             },
         }),
         _ => Err(report(problems)),
+    }
+}
+
+/// What `a` does with each frame, for the memory estimate: the files of the first
+/// frame decide the formats.
+fn render_work(a: &RenderArgs, frames: &[i64], pattern: &str) -> super::budget::RenderWork {
+    let files = frames
+        .first()
+        .and_then(|&f| targets(&PathBuf::from(expand_pattern(pattern, f)), a.format).ok())
+        .unwrap_or_default();
+    let has = |k: FileKind| files.iter().any(|(_, f)| *f == k);
+    super::budget::RenderWork {
+        tile_size: a.tile_size,
+        png: has(FileKind::Png),
+        alpha: a.alpha,
+        exr: has(FileKind::Exr),
+        ids: a.passes.contains(&crate::output::Pass::Id),
+        mattes: a.passes.contains(&crate::output::Pass::Mattes),
+        brush_model: a.brush_model.clone(),
+        ..Default::default()
     }
 }
 
