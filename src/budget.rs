@@ -22,7 +22,6 @@
 
 use std::collections::HashMap;
 
-
 use crate::scene::{ObjectSpec, Scene};
 use crate::sources::{object_mesh, GltfCamera, Sources};
 
@@ -286,7 +285,11 @@ pub fn estimate(scene: &Scene, work: &Work) -> Estimate {
             let px = |v: &crate::scene::Distribution| {
                 let v = (v.mean + 3.0 * v.std).min(v.max).max(v.mean);
                 let p = camera.pixels_at(v, d);
-                if p.is_finite() { p.min(1e6) } else { 1e6 }
+                if p.is_finite() {
+                    p.min(1e6)
+                } else {
+                    1e6
+                }
             };
             let textures: usize = mesh
                 .materials
@@ -344,7 +347,11 @@ pub fn frame_bytes(scene: &Scene, work: &Work) -> f64 {
     let (w, h) = (scene.file.canvas.width, scene.file.canvas.height);
     match work {
         Work::Render(r) => {
-            let k = if r.mattes { scene.file.objects.len() } else { 0 };
+            let k = if r.mattes {
+                scene.file.objects.len()
+            } else {
+                0
+            };
             render_frame_bytes(w, h, k, r)
         }
         Work::Preview { scale } => {

@@ -122,9 +122,8 @@ unsafe impl GlobalAlloc for ExitOnOom {
         let p = unsafe { System.realloc(ptr, layout, new_size) };
         if p.is_null() {
             // SAFETY: `realloc`'s contract guarantees the new layout is valid.
-            return self.refused(unsafe {
-                Layout::from_size_align_unchecked(new_size, layout.align())
-            });
+            return self
+                .refused(unsafe { Layout::from_size_align_unchecked(new_size, layout.align()) });
         }
         p
     }

@@ -142,7 +142,8 @@ pub fn scatter(mesh: &Mesh, spec: &ObjectSpec, seed: u64) -> Result<Vec<Particle
         .map(|a| (a * density as f64).ceil())
         .sum();
     let mut out = Vec::new();
-    if !(bound.is_finite() && bound < u32::MAX as f64) || crate::memory::fallibly(|| out.try_reserve(bound as usize)).is_err()
+    if !(bound.is_finite() && bound < u32::MAX as f64)
+        || crate::memory::fallibly(|| out.try_reserve(bound as usize)).is_err()
     {
         return Err(format!(
             "object `{}`: cannot allocate memory for about {bound:.3e} particles; lower its density",

@@ -617,7 +617,10 @@ fn out_of_memory_never_aborts() {
             Some(0) => assert!(!written.is_empty(), "{mib} MiB: exit 0 but no frame"),
             Some(2) => {
                 assert!(err.contains("out of memory"), "{mib} MiB: {err}");
-                assert!(written.is_empty(), "{mib} MiB: output left behind: {written:?}");
+                assert!(
+                    written.is_empty(),
+                    "{mib} MiB: output left behind: {written:?}"
+                );
                 seen.insert(if err.contains("cannot allocate the") {
                     "reserved"
                 } else {
@@ -627,7 +630,10 @@ fn out_of_memory_never_aborts() {
             c => panic!("{mib} MiB: exit {c:?} (a signal: an abort?): {err}"),
         }
     }
-    assert!(seen.contains("reserved"), "no limit was low enough to refuse a field");
+    assert!(
+        seen.contains("reserved"),
+        "no limit was low enough to refuse a field"
+    );
 }
 
 #[test]

@@ -44,13 +44,7 @@ fn measured_peak(dir: &Path, scene: &Path, args: &[&str]) -> f64 {
 fn check(name: &str, scene: &Path, work: RenderWork, args: &[&str]) {
     let dir = scene.parent().unwrap();
     let s = impasto::shot::load_scene(scene, None).unwrap();
-    let est = estimate(
-        &s,
-        &Work::Render(RenderWork {
-            threads: 2,
-            ..work
-        }),
-    );
+    let est = estimate(&s, &Work::Render(RenderWork { threads: 2, ..work }));
     let peak = measured_peak(dir, scene, args);
     let mib = |b: f64| b / (1 << 20) as f64;
     eprintln!(
@@ -97,7 +91,12 @@ fn quad_scene(dir: &Path, brush: &str, density: f32) -> std::path::PathBuf {
 fn estimate_covers_a_bristle_render() {
     let dir = tempfile::tempdir().unwrap();
     let scene = quad_scene(dir.path(), "round-oil", 25_000.0);
-    check("bristle, 100 k particles", &scene, RenderWork::default(), &[]);
+    check(
+        "bristle, 100 k particles",
+        &scene,
+        RenderWork::default(),
+        &[],
+    );
 }
 
 #[test]

@@ -87,8 +87,11 @@ pub fn run_export(a: ExportArgs) -> CmdResult {
         a.max_memory,
         &crate::budget::Work::Export,
     )?;
-    let renderer = crate::render::Renderer::new(scene).map_err(Failure::input)?;
-    let problems = renderer.validate_frames(&frames);
+    let step = super::render::Step::start("reading the scene", false);
+    let tell = |m: String| step.set(m);
+    let renderer = crate::render::Renderer::new_reporting(scene, &tell).map_err(Failure::input)?;
+    let problems = renderer.validate_frames_reporting(&frames, &tell);
+    drop(step);
     if !problems.is_empty() {
         return Err(Failure::input(anyhow!("{}", problems.join("\n"))));
     }

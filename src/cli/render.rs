@@ -26,7 +26,7 @@ use super::{CmdResult, Failure};
 use crate::frames::expand_pattern;
 use crate::output::{targets, write_passes, FileKind, FramePasses};
 
-pub use progress::Progress;
+pub use progress::{Progress, Step};
 pub use record::{memory_kb, FrameRecord};
 
 /// Arguments of `impasto demo`.

@@ -48,7 +48,8 @@ impl PathFrame {
     /// The heap bytes of the frame of a path of `points` points (at most).
     pub fn heap_bytes(points: usize) -> usize {
         points * std::mem::size_of::<super::segments::Segment>()
-            + points.div_ceil(super::segments::OCTET) * std::mem::size_of::<super::segments::Octet>()
+            + points.div_ceil(super::segments::OCTET)
+                * std::mem::size_of::<super::segments::Octet>()
     }
 
     /// Builds the frame of a stroke path. Zero-length segments are dropped; a path whose

@@ -94,8 +94,11 @@ const LOG_EVERY: Duration = Duration::from_secs(60);
 /// taken [`LOG_AFTER`], and every [`LOG_EVERY`] after that. Nothing for quick steps, and
 /// nothing with `--quiet`. Cleared when dropped.
 pub struct Step {
-    state: Option<(Arc<Mutex<String>>, mpsc::Sender<()>, JoinHandle<()>)>,
+    state: Option<Watcher>,
 }
+
+/// A running [`Step`]'s message, the sender whose drop ends it, and its thread.
+type Watcher = (Arc<Mutex<String>>, mpsc::Sender<()>, JoinHandle<()>);
 
 impl Step {
     /// Starts reporting; `message` says what is being done.
@@ -141,14 +144,15 @@ fn watch(msg: &Mutex<String>, rx: &mpsc::Receiver<()>, terminal: bool) {
         if rx.recv_timeout(SHOW_AFTER) != Err(mpsc::RecvTimeoutError::Timeout) {
             return;
         }
-        let bar = indicatif::ProgressBar::new_spinner();
+        // The time shown is the step's, not the spinner's.
+        let bar = indicatif::ProgressBar::new_spinner().with_elapsed(start.elapsed());
+        bar.set_message(text());
         bar.set_style(
             indicatif::ProgressStyle::with_template("{spinner} preflight: {msg} ({elapsed})")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
         );
         bar.enable_steady_tick(Duration::from_millis(120));
-        while rx.recv_timeout(Duration::from_millis(120)) == Err(mpsc::RecvTimeoutError::Timeout)
-        {
+        while rx.recv_timeout(Duration::from_millis(120)) == Err(mpsc::RecvTimeoutError::Timeout) {
             bar.set_message(text());
         }
         bar.finish_and_clear();
