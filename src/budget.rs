@@ -12,7 +12,7 @@
 //! limit is refused with exit 2 and a message giving the estimate, the limit and the
 //! flag that changes it (`--max-particles`, `--max-memory`).
 //!
-//! The estimate is checked against measured peak memory (`tests/farm_memory.rs`): it
+//! The estimate is checked against measured peak memory (`tests/budget_estimate.rs`): it
 //! must not be below it. The default memory limit is the smallest of
 //! [`DEFAULT_MAX_MEMORY`], the room left under the process's address-space limit
 //! (RLIMIT_AS, `ulimit -v`), the room left under its cgroup memory limit (a Slurm
@@ -34,7 +34,7 @@ pub const DEFAULT_MAX_PARTICLES: u64 = 100_000_000;
 const BASE_BYTES: f64 = (32 << 20) as f64;
 /// Bytes a painted stroke costs besides its particle, its stroke and the brush's
 /// prepared tables: the allocator's bookkeeping of those blocks, the bins, the
-/// per-stroke vectors of culling and ordering (measured: see `tests/farm_memory.rs`).
+/// per-stroke vectors of culling and ordering (measured: see `tests/budget_estimate.rs`).
 const STROKE_OVERHEAD: usize = 1536;
 /// Copies of a mesh alive at once in a frame (the reference, the frame's, its
 /// transformed copy, the next frame's for motion).

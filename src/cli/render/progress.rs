@@ -89,9 +89,9 @@ const LOG_EVERY: Duration = Duration::from_secs(60);
 
 /// A long step before the first frame (reading meshes, scattering particles, checking
 /// every frame's mesh), so that a big job never looks hung: on a terminal, a spinner
-/// with the step and the time taken, shown only once the step has taken
-/// [`SHOW_AFTER`]; in a log, a line `preflight: … still working after N s` once it has
-/// taken [`LOG_AFTER`], and every [`LOG_EVERY`] after that. Nothing for quick steps, and
+/// with the step and the time taken, shown only once the step has taken a second; in
+/// a log, a line `preflight: … still working after N s` once it has taken ten seconds,
+/// and every minute after that. Nothing for quick steps, and
 /// nothing with `--quiet`. Cleared when dropped.
 pub struct Step {
     state: Option<Watcher>,
