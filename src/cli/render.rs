@@ -11,7 +11,7 @@
 //!
 //! This file sequences the work; it must not carry any state from one frame to the next.
 
-pub(crate) mod budget;
+pub(crate) use crate::budget;
 mod preflight;
 mod progress;
 mod record;
@@ -26,7 +26,7 @@ use super::{CmdResult, Failure};
 use crate::frames::expand_pattern;
 use crate::output::{targets, write_passes, FileKind, FramePasses};
 
-pub use progress::Progress;
+pub use progress::{Progress, Step};
 pub use record::{memory_kb, FrameRecord};
 
 /// Arguments of `impasto demo`.
