@@ -54,6 +54,11 @@ pub fn load_obj(
         single_index: true,
         ..Default::default()
     };
+    // Face indices are checked before tobj sees them: tobj's relative-index arithmetic
+    // overflows (a panic with overflow checks on) on an index below the first vertex.
+    if let Some((line, what)) = diagnose_faces(&text) {
+        return Err(invalid(format!("line {line}: {what}")));
+    }
     let loaded = tobj::load_obj_buf(&mut text.as_slice(), &opts, |p| {
         let mtl = dir.join(p);
         if with_materials && !mtl.is_file() {
@@ -326,6 +331,17 @@ fn sanitize(raw: &[u8]) -> Result<(Vec<u8>, Vec<String>), (usize, String)> {
 /// Finds the first line that makes an OBJ invalid: an unparsable or non-finite number,
 /// or a face index outside the vertices defined so far. Returns `(line, problem)`.
 fn diagnose(text: &[u8]) -> Option<(usize, String)> {
+    diagnose_with(text, false)
+}
+
+/// The first face with a zero index or a relative (negative) one that reaches before
+/// the first element (the face part of [`diagnose`] only; other lines are counted, not
+/// checked, and absolute indices are left to tobj).
+fn diagnose_faces(text: &[u8]) -> Option<(usize, String)> {
+    diagnose_with(text, true)
+}
+
+fn diagnose_with(text: &[u8], faces_only: bool) -> Option<(usize, String)> {
     let text = String::from_utf8_lossy(text);
     let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
     for (i, line) in text.lines().enumerate() {
@@ -334,6 +350,9 @@ fn diagnose(text: &[u8]) -> Option<(usize, String)> {
         let Some(tag) = it.next() else { continue };
         let rest: Vec<&str> = it.collect();
         let floats = |want: usize, what: &str| -> Option<String> {
+            if faces_only {
+                return None;
+            }
             if rest.len() < want {
                 return Some(format!(
                     "`{tag}` needs {want} numbers, found {}",
@@ -401,6 +420,9 @@ fn diagnose(text: &[u8]) -> Option<(usize, String)> {
                                 format!("face index `{part}` in `{tok}` is not an integer"),
                             ));
                         };
+                        if faces_only && idx > 0 {
+                            continue; // absolute indices are tobj's to resolve
+                        }
                         let resolved = if idx < 0 { count + idx + 1 } else { idx };
                         if idx == 0 || resolved < 1 || resolved > count {
                             return Some((line_no, format!("face refers to {what} {idx}, but only {count} are defined so far")));
@@ -425,6 +447,13 @@ mod tests {
         assert_eq!(l, 4);
         assert!(m.contains("vertex 4") && m.contains("only 3"), "{m}");
         assert!(diagnose(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -1\n").is_none());
+        // Only faces: a short `v` line is tobj's to judge, a relative index below the
+        // first normal is ours (tobj's arithmetic would overflow on it).
+        assert!(diagnose_faces(b"v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").is_none());
+        let (l, m) =
+            diagnose_faces(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//-1 2//-1 3//-13\n").unwrap();
+        assert_eq!(l, 5);
+        assert!(m.contains("normal -13"), "{m}");
     }
 
     #[test]
