@@ -26,6 +26,8 @@ use impasto::composite::{paint, CompositeOptions, Compositor};
 use impasto::shade::{self, ShadeConfig};
 use impasto::stream::StrokeStream;
 
+#[path = "../tests/common/icosphere.rs"]
+mod icosphere;
 #[path = "common/workload.rs"]
 mod workload;
 
@@ -131,22 +133,7 @@ fn report(name: &str, stream: &StrokeStream, threads: usize) {
 /// about 20,000 particles (about 10,000 facing the camera); `extra` is added to the
 /// object. The files live in `dir`.
 fn sphere_renderer(dir: &std::path::Path, extra: &str) -> impasto::render::Renderer {
-    let (pos, tris) = icosphere(5);
-    let mut obj = String::new();
-    for p in &pos {
-        obj += &format!(
-            "v {} {} {}\nvn {} {} {}\n",
-            p[0], p[1], p[2], p[0], p[1], p[2]
-        );
-    }
-    for t in &tris {
-        obj += &format!(
-            "f {0}//{0} {1}//{1} {2}//{2}\n",
-            t[0] + 1,
-            t[1] + 1,
-            t[2] + 1
-        );
-    }
+    let obj = icosphere::icosphere_obj(5);
     std::fs::write(dir.join("ball.obj"), obj).expect("write");
     let scene = format!(
         "seed = 1\n[canvas]\nwidth = 1920\nheight = 1080\n[frames]\nstart = 1\nend = 1\n\
@@ -158,70 +145,6 @@ fn sphere_renderer(dir: &std::path::Path, extra: &str) -> impasto::render::Rende
     let path = dir.join(format!("ball{}.toml", extra.len()));
     std::fs::write(&path, scene).expect("write");
     impasto::render::load(&path).expect("scene")
-}
-
-/// A unit icosphere subdivided `levels` times.
-fn icosphere(levels: usize) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-    let t = (1.0 + 5f32.sqrt()) / 2.0;
-    let norm = |p: [f32; 3]| {
-        let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
-        p.map(|c| c / l)
-    };
-    let mut pos: Vec<[f32; 3]> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .map(norm)
-    .to_vec();
-    let mut tris: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid = std::collections::HashMap::new();
-        let mut next = Vec::with_capacity(tris.len() * 4);
-        for [a, b, c] in tris {
-            let mut m = |x: u32, y: u32| -> u32 {
-                *mid.entry((x.min(y), x.max(y))).or_insert_with(|| {
-                    let (p, q) = (pos[x as usize], pos[y as usize]);
-                    pos.push(norm([p[0] + q[0], p[1] + q[1], p[2] + q[2]]));
-                    pos.len() as u32 - 1
-                })
-            };
-            let (ab, bc, ca) = (m(a, b), m(b, c), m(c, a));
-            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        tris = next;
-    }
-    (pos, tris)
 }
 
 /// One run of stroke building with and without tracing, against the frame's paint time.

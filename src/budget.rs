@@ -266,17 +266,17 @@ pub fn estimate(scene: &Scene, work: &Work) -> Estimate {
             // as the renderer resolves them (one that cannot be resolved counts 0 and
             // keeps its own sizes; preflight reports it when the renderer is built).
             let init_cam = crate::sources::scene_camera(scene, gltf_camera.as_ref(), init);
-            let layers: Vec<ObjectSpec> =
-                spec.paint_layers()
-                    .into_iter()
-                    .map(|l| {
-                        crate::sizing::resolve_in_scene(scene, &l.spec, &world, &init_cam)
-                            .unwrap_or(ObjectSpec {
-                                density: Some(0.0),
-                                ..l.spec
-                            })
+            let view = crate::sizing::InitView::new(&world, &init_cam);
+            let layers: Vec<ObjectSpec> = spec
+                .paint_layers()
+                .into_iter()
+                .map(|l| {
+                    crate::sizing::resolve_in_scene(scene, &l.spec, &view).unwrap_or(ObjectSpec {
+                        density: Some(0.0),
+                        ..l.spec
                     })
-                    .collect();
+                })
+                .collect();
             let particles: f64 = layers
                 .iter()
                 .map(|l| {

@@ -171,14 +171,17 @@ impl Renderer {
             lo = lo.min(a);
             hi = hi.max(b);
             let cam = scene_camera(&scene, gltf_camera.as_ref(), init);
+            let view = crate::sizing::InitView::new(&world, &cam);
             let okey = format!("objects[{}] ({})", objects.len(), spec.name);
             let mut layers = Vec::new();
             for mut paint in spec.paint_layers() {
                 let key = paint.key(&okey, spec);
-                paint.spec = crate::sizing::resolve_in_scene(&scene, &paint.spec, &world, &cam)
-                    .map_err(|e| match &paint.name {
-                        None => Error::Invalid(e),
-                        Some(_) => Error::Invalid(format!("{key}: {e}")),
+                paint.spec =
+                    crate::sizing::resolve_in_scene(&scene, &paint.spec, &view).map_err(|e| {
+                        match &paint.name {
+                            None => Error::Invalid(e),
+                            Some(_) => Error::Invalid(format!("{key}: {e}")),
+                        }
                     })?;
                 let maps =
                     LayerMaps::load(&key, &paint.maps, paint.fade, &world, &scene.dir, &mut maps)

@@ -92,16 +92,40 @@ impl Footprint {
     }
 }
 
+/// An object's init-frame mesh (scene space) and camera, with its [`Footprint`] computed
+/// on first use: one per object, shared by its paint layers.
+pub struct InitView<'a> {
+    mesh: &'a Mesh,
+    cam: &'a Camera,
+    foot: std::cell::OnceCell<Footprint>,
+}
+
+impl<'a> InitView<'a> {
+    /// `mesh` seen through `cam`.
+    pub fn new(mesh: &'a Mesh, cam: &'a Camera) -> InitView<'a> {
+        InitView {
+            mesh,
+            cam,
+            foot: std::cell::OnceCell::new(),
+        }
+    }
+
+    /// The footprint, computed once.
+    pub fn footprint(&self) -> &Footprint {
+        self.foot.get_or_init(|| Footprint::of(self.mesh, self.cam))
+    }
+}
+
 /// `spec` with its density and stroke sizes in scene units: pixel sizes (at the
 /// reference resolution, `k` being the canvas's
 /// [`crate::scene::CanvasSpec::resolution_scale`]) converted at the visible surface's
 /// mean scale, and a `strokes` or `coverage` target turned into `density`. `width_scale`
-/// is the object's brush's (the painted width is the stroke width times it). `frame`
+/// is the object's brush's (the painted width is the stroke width times it), `view` the
+/// object's init-frame mesh and camera. `frame`
 /// names the init frame in errors. A spec that needs none of this is returned as it is.
 pub fn resolve(
     spec: &ObjectSpec,
-    mesh: &Mesh,
-    cam: &Camera,
+    view: &InitView,
     k: f32,
     width_scale: f32,
     frame: i64,
@@ -110,7 +134,7 @@ pub fn resolve(
     if spec.size_units == SizeUnits::Scene && spec.strokes.is_none() && spec.coverage.is_none() {
         return Ok(out);
     }
-    let foot = Footprint::of(mesh, cam);
+    let foot = view.footprint();
     let unseen = |what: &str| {
         format!(
             "object `{}`: {what} needs some of the object in view on its init frame ({frame}), and none of it faces the camera inside the frame",
@@ -160,14 +184,13 @@ pub fn resolve(
     Ok(out)
 }
 
-/// [`resolve`] for object `spec` of `scene`, whose init-frame mesh in scene space is
-/// `mesh`, seen by the init-frame camera `cam`: the scene's resolution scale, and the
+/// [`resolve`] for object (or paint layer) `spec` of `scene`, seen in `view`: the
+/// scene's resolution scale, and the
 /// width scale of the object's brush preset (1 if it is unknown; preflight reports it).
 pub fn resolve_in_scene(
     scene: &Scene,
     spec: &ObjectSpec,
-    mesh: &Mesh,
-    cam: &Camera,
+    view: &InitView,
 ) -> Result<ObjectSpec, String> {
     let width_scale = scene
         .presets
@@ -175,8 +198,7 @@ pub fn resolve_in_scene(
         .map_or(1.0, |p| p.params.width_scale);
     resolve(
         spec,
-        mesh,
-        cam,
+        view,
         scene.file.canvas.resolution_scale(),
         width_scale,
         spec.init_frame(scene.file.frames.start),

@@ -11,24 +11,6 @@ use std::path::Path;
 use impasto::mesh::gltf::{GltfAsset, NodeKind};
 use impasto::mesh::load_obj;
 
-fn b64(bytes: &[u8]) -> String {
-    const A: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::new();
-    for c in bytes.chunks(3) {
-        let n = (c[0] as u32) << 16
-            | (*c.get(1).unwrap_or(&0) as u32) << 8
-            | *c.get(2).unwrap_or(&0) as u32;
-        for k in 0..4 {
-            s.push(if k <= c.len() {
-                A[(n >> (18 - 6 * k) & 63) as usize] as char
-            } else {
-                '='
-            });
-        }
-    }
-    s
-}
-
 #[test]
 fn mtl_kd_and_gltf_base_colour_are_both_linear_and_emission_is_read() {
     let dir = tempfile::tempdir().unwrap();
@@ -61,7 +43,7 @@ fn mtl_kd_and_gltf_base_colour_are_both_linear_and_emission_is_read() {
 "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
 "bufferViews":[{{"buffer":0,"byteLength":36}}],
 "buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,{}"}}]}}"#,
-        b64(&pos)
+        base64::encode(&pos)
     );
     common::write(d, "m.gltf", &json);
     let asset = GltfAsset::load(&d.join("m.gltf")).unwrap();
@@ -91,24 +73,7 @@ fn mean(png: &Path, x0: u32, x1: u32) -> [f64; 3] {
 /// Two squares in one OBJ, the left with material `panel` (dark `Kd`, bright `Ke`), the
 /// right with `wall`; rendered with `extra` object keys under an ambient-only light.
 fn render_panels(d: &Path, name: &str, extra: &str) -> (i32, String, [f64; 3], [f64; 3]) {
-    let left = common::square_obj(-0.9, 0.0, 0.0, 1.6, 2);
-    let right = common::square_obj(0.9, 0.0, 0.0, 1.6, 2);
-    let (lv, lf): (Vec<&str>, Vec<&str>) = left.lines().partition(|l| l.starts_with("v "));
-    let (rv, rf): (Vec<&str>, Vec<&str>) = right.lines().partition(|l| l.starts_with("v "));
-    let shift = |f: &str| {
-        let idx: Vec<String> = f[2..]
-            .split_whitespace()
-            .map(|i| (i.parse::<usize>().unwrap() + lv.len()).to_string())
-            .collect();
-        format!("f {}", idx.join(" "))
-    };
-    let obj = format!(
-        "mtllib p.mtl\n{}\n{}\nusemtl panel\n{}\nusemtl wall\n{}\n",
-        lv.join("\n"),
-        rv.join("\n"),
-        lf.join("\n"),
-        rf.iter().map(|f| shift(f)).collect::<Vec<_>>().join("\n")
-    );
+    let obj = common::two_squares_obj("p.mtl", ("panel", "wall"), 1.6, 2);
     common::write(d, "p.obj", &obj);
     common::write(
         d,

@@ -37,12 +37,12 @@ fn first_scene_example_renders_with_the_demo_meshes() {
     }
 }
 
-#[test]
-fn walk_sequence_example_renders_its_first_frame() {
+/// Renders frame 1 of docs/examples/`name` (which needs ../shared/data) as it is written.
+fn render_first_frame(name: &str) {
     let Some(_) = shared_data() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("walk.png");
-    let scene = docs().join("examples/walk-sequence.toml");
+    let out = dir.path().join("frame.png");
+    let scene = docs().join("examples").join(name);
     let (code, _, err) = impasto(&[
         "render",
         scene.to_str().unwrap(),
@@ -52,27 +52,18 @@ fn walk_sequence_example_renders_its_first_frame() {
         out.to_str().unwrap(),
         "-q",
     ]);
-    assert_eq!(code, 0, "{err}");
-    assert!(out.exists());
+    assert_eq!(code, 0, "{name}: {err}");
+    assert!(out.exists(), "{name}: no frame written");
+}
+
+#[test]
+fn walk_sequence_example_renders_its_first_frame() {
+    render_first_frame("walk-sequence.toml");
 }
 
 #[test]
 fn walk_gltf_example_renders_its_first_frame() {
-    let Some(_) = shared_data() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("walk.png");
-    let scene = docs().join("examples/walk-gltf.toml");
-    let (code, _, err) = impasto(&[
-        "render",
-        scene.to_str().unwrap(),
-        "--frames",
-        "1",
-        "-o",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    assert!(out.exists());
+    render_first_frame("walk-gltf.toml");
 }
 
 /// Renders docs/examples/`name` at 160×120: the scene text with its canvas shrunk and

@@ -12,63 +12,9 @@ use impasto::strokes::{trace, TraceSpec};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// A unit icosphere subdivided `levels` times (vertices shared, outward winding).
+/// The shared unit icosphere ([`common::icosphere`]) as a mesh.
 fn icosphere(levels: usize) -> Mesh {
-    let t = (1.0 + 5f32.sqrt()) / 2.0;
-    let mut pos: Vec<Vec3> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| Vec3::from(*p).normalize())
-    .collect();
-    let mut tris: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid = std::collections::HashMap::new();
-        let mut m = |a: u32, b: u32, pos: &mut Vec<Vec3>| -> u32 {
-            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                pos.push(((pos[a as usize] + pos[b as usize]) * 0.5).normalize());
-                pos.len() as u32 - 1
-            })
-        };
-        let mut next = Vec::with_capacity(tris.len() * 4);
-        for [a, b, c] in tris {
-            let (ab, bc, ca) = (m(a, b, &mut pos), m(b, c, &mut pos), m(c, a, &mut pos));
-            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        tris = next;
-    }
+    let (pos, tris) = common::icosphere::icosphere(levels);
     Mesh {
         source: PathBuf::from("icosphere"),
         normals: pos.clone(),
@@ -343,7 +289,7 @@ fn a_walk_stops_at_a_non_manifold_edge_and_a_degenerate_face() {
 fn traced_renders_are_identical_across_thread_counts() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let mesh_text = icosphere_obj(3);
+    let mesh_text = common::icosphere::icosphere_obj(3);
     common::write(d, "ball.obj", &mesh_text);
     let scene = format!(
         "{}{}",
@@ -394,7 +340,7 @@ fn traced_renders_are_identical_across_thread_counts() {
 fn follow_surface_false_is_the_same_as_no_key_and_bad_values_name_their_key() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    common::write(d, "ball.obj", &icosphere_obj(2));
+    common::write(d, "ball.obj", &common::icosphere::icosphere_obj(2));
     let base = common::header(96, 64, (1, 1));
     let render = |extra: &str, name: &str| {
         let scene = format!("{base}{}", common::object("ball", "ball.obj", 200.0, extra));
@@ -423,17 +369,4 @@ fn follow_surface_false_is_the_same_as_no_key_and_bad_values_name_their_key() {
     let ((c, _, e), _) = render("follow_surface = { pionts = 8 }", "typo");
     assert_eq!(c, 2, "{e}");
     assert!(e.contains("pionts"), "{e}");
-}
-
-/// The icosphere as OBJ text.
-fn icosphere_obj(levels: usize) -> String {
-    let m = icosphere(levels);
-    let mut s = String::new();
-    for p in &m.positions {
-        s += &format!("v {} {} {}\nvn {} {} {}\n", p.x, p.y, p.z, p.x, p.y, p.z);
-    }
-    for [a, b, c] in &m.triangles {
-        s += &format!("f {0}//{0} {1}//{1} {2}//{2}\n", a + 1, b + 1, c + 1);
-    }
-    s
 }

@@ -358,25 +358,6 @@ fn cameras_sample() {
 
 // ---- hand-written files: sampling modes, data URIs, errors ----
 
-/// A base64 encoder for the test's data URIs.
-fn b64(bytes: &[u8]) -> String {
-    const A: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::new();
-    for c in bytes.chunks(3) {
-        let n = (c[0] as u32) << 16
-            | (*c.get(1).unwrap_or(&0) as u32) << 8
-            | *c.get(2).unwrap_or(&0) as u32;
-        for k in 0..4 {
-            if k <= c.len() {
-                s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                s.push('=');
-            }
-        }
-    }
-    s
-}
-
 fn f32s(v: &[f32]) -> Vec<u8> {
     v.iter().flat_map(|x| x.to_le_bytes()).collect()
 }
@@ -418,7 +399,10 @@ fn hand_gltf(
     let n_trans = if interp == "CUBICSPLINE" { 6 } else { 2 };
     let uri = match bin_file {
         Some(f) => f.to_string(),
-        None => format!("data:application/octet-stream;base64,{}", b64(&buf)),
+        None => format!(
+            "data:application/octet-stream;base64,{}",
+            base64::encode(&buf)
+        ),
     };
     let json = format!(
         r#"{{"asset":{{"version":"2.0"}},{extra}"scene":0,"scenes":[{{"nodes":[0]}}],

@@ -408,7 +408,10 @@ fn with_lights(dir: &Path, src: &Path) -> PathBuf {
         .flat_map(|v| v.to_le_bytes())
         .collect();
     let bytes: Vec<u8> = times.iter().chain(&keys).copied().collect();
-    let uri = format!("data:application/octet-stream;base64,{}", b64(&bytes));
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::encode(&bytes)
+    );
     j["buffers"]
         .as_array_mut()
         .unwrap()
@@ -430,24 +433,6 @@ fn with_lights(dir: &Path, src: &Path) -> PathBuf {
     let p = dir.join("lights.gltf");
     std::fs::write(&p, j.to_string()).unwrap();
     p
-}
-
-fn b64(bytes: &[u8]) -> String {
-    const A: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::new();
-    for c in bytes.chunks(3) {
-        let n = (c[0] as u32) << 16
-            | (*c.get(1).unwrap_or(&0) as u32) << 8
-            | *c.get(2).unwrap_or(&0) as u32;
-        for k in 0..4 {
-            s.push(if k <= c.len() {
-                A[(n >> (18 - 6 * k) & 63) as usize] as char
-            } else {
-                '='
-            });
-        }
-    }
-    s
 }
 
 #[test]

@@ -33,24 +33,7 @@ fn each_face_takes_its_materials_kd() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     // Two squares of 2×2 quads; the second's vertices follow the first's nine.
-    let left = common::square_obj(-0.9, 0.0, 0.0, 1.4, 2);
-    let right = common::square_obj(0.9, 0.0, 0.0, 1.4, 2);
-    let (lv, lf): (Vec<&str>, Vec<&str>) = left.lines().partition(|l| l.starts_with("v "));
-    let (rv, rf): (Vec<&str>, Vec<&str>) = right.lines().partition(|l| l.starts_with("v "));
-    let shift = |f: &str| {
-        let idx: Vec<String> = f[2..]
-            .split_whitespace()
-            .map(|i| (i.parse::<usize>().unwrap() + lv.len()).to_string())
-            .collect();
-        format!("f {}", idx.join(" "))
-    };
-    let obj = format!(
-        "mtllib two.mtl\n{}\n{}\nusemtl red\n{}\nusemtl green\n{}\n",
-        lv.join("\n"),
-        rv.join("\n"),
-        lf.join("\n"),
-        rf.iter().map(|f| shift(f)).collect::<Vec<_>>().join("\n")
-    );
+    let obj = common::two_squares_obj("two.mtl", ("red", "green"), 1.4, 2);
     common::write(d, "two.obj", &obj);
     common::write(
         d,

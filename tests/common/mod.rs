@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod icosphere;
+
 use std::path::{Path, PathBuf};
 
 /// `../shared/data`, or `None` (with a note) when it is missing outside CI.
@@ -51,6 +53,30 @@ pub fn square_obj(cx: f32, cy: f32, z: f32, size: f32, n: usize) -> String {
         }
     }
     s
+}
+
+/// Two squares of `n × n` quads in one OBJ, side `size`, centred on x = ∓0.9: the left
+/// with material `left`, the right with `right`, from the library `mtllib`.
+pub fn two_squares_obj(mtllib: &str, (left, right): (&str, &str), size: f32, n: usize) -> String {
+    let l = square_obj(-0.9, 0.0, 0.0, size, n);
+    let r = square_obj(0.9, 0.0, 0.0, size, n);
+    let (lv, lf): (Vec<&str>, Vec<&str>) = l.lines().partition(|l| l.starts_with("v "));
+    let (rv, rf): (Vec<&str>, Vec<&str>) = r.lines().partition(|l| l.starts_with("v "));
+    // The right square's vertices follow the left's.
+    let shift = |f: &str| {
+        let idx: Vec<String> = f[2..]
+            .split_whitespace()
+            .map(|i| (i.parse::<usize>().unwrap() + lv.len()).to_string())
+            .collect();
+        format!("f {}", idx.join(" "))
+    };
+    format!(
+        "mtllib {mtllib}\n{}\n{}\nusemtl {left}\n{}\nusemtl {right}\n{}\n",
+        lv.join("\n"),
+        rv.join("\n"),
+        lf.join("\n"),
+        rf.iter().map(|f| shift(f)).collect::<Vec<_>>().join("\n")
+    )
 }
 
 /// A scene header: canvas, frames, a camera on +Z looking at the origin.
